@@ -17,7 +17,11 @@ impl Stat {
     pub fn push(&mut self, v: f64) {
         self.sum_sq += v * v;
         self.n += 1;
-        self.peak_abs = self.peak_abs.max(v.abs());
+        // A compare-and-select: the same as `f64::max` here (a NaN sample leaves the peak), cheaper.
+        let a = v.abs();
+        if a > self.peak_abs {
+            self.peak_abs = a;
+        }
     }
 
     /// Root mean square of the samples (0 with none).

@@ -180,6 +180,77 @@ pub struct RideModel {
     c_s: [f64; 4],
     c_sky: f64,
     n_static: [f64; 4],
+    /// `1 / m_s`, `1 / I_y`, `1 / I_x`, `1 / m_u,i`: the derivative multiplies.
+    inv_m_s: f64,
+    inv_i_y: f64,
+    inv_i_x: f64,
+    inv_m_u: [f64; 4],
+    /// The corner parameters as two pairs of lanes: front (fl, fr), rear (rl, rr).
+    pairs: [Lanes; 2],
+}
+
+/// Two `f64` lanes: the element-wise operations below compile to packed vector instructions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct F2([f64; 2]);
+
+impl F2 {
+    #[inline(always)]
+    fn splat(v: f64) -> Self {
+        Self([v, v])
+    }
+    #[inline(always)]
+    fn at(s: &[f64], i: usize) -> Self {
+        Self([s[i], s[i + 1]])
+    }
+    /// `max(v, 0)` per lane as compare-and-select (NaN gives 0, as `f64::max(NaN, 0.0)` does).
+    #[inline(always)]
+    fn pos(self) -> Self {
+        Self(self.0.map(|v| if v > 0.0 { v } else { 0.0 }))
+    }
+}
+
+macro_rules! f2_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl std::ops::$tr for F2 {
+            type Output = F2;
+            #[inline(always)]
+            fn $f(self, o: F2) -> F2 {
+                F2([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+            }
+        }
+    };
+}
+f2_op!(Add, add, +);
+f2_op!(Sub, sub, -);
+f2_op!(Mul, mul, *);
+
+/// Corner parameters of one axle's two corners (left, right), as lanes for the derivative.
+#[derive(Debug, Clone, Copy)]
+struct Lanes {
+    x_c: F2,
+    y_c: F2,
+    neg_k_s: F2,
+    c_s: F2,
+    neg_c_sky: F2,
+    k_t: F2,
+    n_static: F2,
+    inv_m_u: F2,
+}
+
+impl Lanes {
+    fn placeholder() -> Self {
+        let z = F2::splat(0.0);
+        Self {
+            x_c: z,
+            y_c: z,
+            neg_k_s: z,
+            c_s: z,
+            neg_c_sky: z,
+            k_t: z,
+            n_static: z,
+            inv_m_u: z,
+        }
+    }
 }
 
 impl RideModel {
@@ -235,7 +306,32 @@ impl RideModel {
                 sprung_rear + mur * g_m_per_s2,
                 sprung_rear + mur * g_m_per_s2,
             ],
+            inv_m_s: 1.0 / p.sprung_mass_kg,
+            inv_i_y: 1.0 / p.pitch_inertia_kg_m2,
+            inv_i_x: 1.0 / p.roll_inertia_kg_m2,
+            inv_m_u: [1.0 / muf, 1.0 / muf, 1.0 / mur, 1.0 / mur],
+            pairs: [Lanes::placeholder(); 2],
         }
+        .with_lanes()
+    }
+
+    /// Fill `pairs` from the per-corner arrays.
+    fn with_lanes(mut self) -> Self {
+        let two = |a: &[f64; 4], j: usize| F2([a[j], a[j + 1]]);
+        for (pair, lanes) in self.pairs.iter_mut().enumerate() {
+            let j = 2 * pair;
+            *lanes = Lanes {
+                x_c: two(&self.x_c, j),
+                y_c: two(&self.y_c, j),
+                neg_k_s: two(&self.k_s.map(|k| -k), j),
+                c_s: two(&self.c_s, j),
+                neg_c_sky: F2::splat(-self.c_sky),
+                k_t: two(&self.k_t, j),
+                n_static: two(&self.n_static, j),
+                inv_m_u: two(&self.inv_m_u, j),
+            };
+        }
+        self
     }
 
     /// Static tyre normal force per corner (sprung share plus wheel weight), N.
@@ -257,56 +353,86 @@ impl RideModel {
     /// Time derivative of the state for road heights `z_road_m` under the four tyres (corner order).
     #[inline]
     pub fn derivative(&self, x: &State, z_road_m: &[f64; 4]) -> State {
-        // A plain array, filled entry by entry (every entry is written below): cheaper than zeroing a
-        // matrix first.
         let mut d = [0.0; N_STATE];
-        let (mut fz, mut mth, mut mph) = (0.0, 0.0, 0.0);
-        let (mut diss, mut p_net, mut p_pos) = (0.0, 0.0, 0.0);
-        for i in 0..4 {
-            let zb = x[0] - self.x_c[i] * x[1] + self.y_c[i] * x[2];
-            let vb = x[7] - self.x_c[i] * x[8] + self.y_c[i] * x[9];
-            let (zw, vw) = (x[3 + i], x[10 + i]);
-            let rel_v = vb - vw;
-            let f_act = -self.c_sky * vb;
-            let f = -self.k_s[i] * (zb - zw) - self.c_s[i] * rel_v + f_act;
-            let tyre =
-                (self.n_static[i] + self.k_t[i] * (z_road_m[i] - zw)).max(0.0) - self.n_static[i];
-            fz += f;
-            mth -= self.x_c[i] * f;
-            mph += self.y_c[i] * f;
-            d[10 + i] = (tyre - f) / self.m_u[i];
-            diss += self.c_s[i] * rel_v * rel_v;
-            let p = f_act * rel_v;
-            p_net += p;
-            p_pos += p.max(0.0);
-        }
-        for k in 0..N_DOF {
-            d[k] = x[N_DOF + k];
-        }
-        d[7] = fz / self.m_s;
-        d[8] = mth / self.i_y;
-        d[9] = mph / self.i_x;
-        d[I_DAMPER_J] = diss;
-        d[I_ACT_NET_J] = p_net;
-        d[I_ACT_POS_J] = p_pos;
+        self.kernel(x.as_slice(), z_road_m, &mut d, None);
         State::from(d)
+    }
+
+    /// [`RideModel::derivative`] and [`RideModel::corner_outputs`] of one state in one pass (the corner
+    /// quantities are the derivative's intermediate results).
+    #[inline]
+    pub fn derivative_and_corners(
+        &self,
+        x: &State,
+        z_road_m: &[f64; 4],
+    ) -> (State, [CornerOutputs; 4]) {
+        let mut d = [0.0; N_STATE];
+        let mut c = [CornerOutputs::default(); 4];
+        self.kernel(x.as_slice(), z_road_m, &mut d, Some(&mut c));
+        (State::from(d), c)
+    }
+
+    /// The derivative of `x` into `d`, and the corner outputs into `corners` when asked. The corners are
+    /// computed in two pairs of lanes (front, rear), each pair written as two-element operations so the
+    /// compiler maps them onto vector registers.
+    #[inline(always)]
+    fn kernel(
+        &self,
+        x: &[f64],
+        zr: &[f64; 4],
+        d: &mut [f64; N_STATE],
+        mut corners: Option<&mut [CornerOutputs; 4]>,
+    ) {
+        let (z, th, ph) = (F2::splat(x[0]), F2::splat(x[1]), F2::splat(x[2]));
+        let (vz, vth, vph) = (F2::splat(x[7]), F2::splat(x[8]), F2::splat(x[9]));
+        let zero = F2::splat(0.0);
+        let mut sums = [zero; 6];
+        for (pair, lanes) in self.pairs.iter().enumerate() {
+            let j = 2 * pair;
+            let zw = F2::at(x, 3 + j);
+            let vw = F2::at(x, 10 + j);
+            let zb = z - lanes.x_c * th + lanes.y_c * ph;
+            let vb = vz - lanes.x_c * vth + lanes.y_c * vph;
+            let rel_v = vb - vw;
+            let f_act = lanes.neg_c_sky * vb;
+            let travel = zb - zw;
+            let f = lanes.neg_k_s * travel - lanes.c_s * rel_v + f_act;
+            let tyre = (lanes.n_static + lanes.k_t * (F2::at(zr, j) - zw)).pos();
+            let acc = (tyre - lanes.n_static - f) * lanes.inv_m_u;
+            d[10 + j] = acc.0[0];
+            d[11 + j] = acc.0[1];
+            let cs_rel = lanes.c_s * rel_v;
+            let p = f_act * rel_v;
+            let terms = [f, lanes.x_c * f, lanes.y_c * f, cs_rel * rel_v, p, p.pos()];
+            for (s, t) in sums.iter_mut().zip(terms) {
+                *s = *s + t;
+            }
+            if let Some(c) = corners.as_deref_mut() {
+                for l in 0..2 {
+                    c[j + l] = CornerOutputs {
+                        body_height_m: zb.0[l],
+                        body_velocity_m_per_s: vb.0[l],
+                        travel_m: travel.0[l],
+                        actuator_force_n: f_act.0[l],
+                        actuator_power_w: p.0[l],
+                        tyre_force_n: tyre.0[l],
+                    };
+                }
+            }
+        }
+        let total = sums.map(|s| s.0[0] + s.0[1]);
+        d[..N_DOF].copy_from_slice(&x[N_DOF..N_MECH]);
+        d[7] = total[0] * self.inv_m_s;
+        d[8] = -total[1] * self.inv_i_y;
+        d[9] = total[2] * self.inv_i_x;
+        d[I_DAMPER_J] = total[3];
+        d[I_ACT_NET_J] = total[4];
+        d[I_ACT_POS_J] = total[5];
     }
 
     /// Per-corner outputs of a state on road heights `z_road_m`.
     pub fn corner_outputs(&self, x: &State, z_road_m: &[f64; 4]) -> [CornerOutputs; 4] {
-        std::array::from_fn(|i| {
-            let zb = x[0] - self.x_c[i] * x[1] + self.y_c[i] * x[2];
-            let vb = x[7] - self.x_c[i] * x[8] + self.y_c[i] * x[9];
-            let f_act = -self.c_sky * vb;
-            CornerOutputs {
-                body_height_m: zb,
-                body_velocity_m_per_s: vb,
-                travel_m: zb - x[3 + i],
-                actuator_force_n: f_act,
-                actuator_power_w: f_act * (vb - x[10 + i]),
-                tyre_force_n: (self.n_static[i] + self.k_t[i] * (z_road_m[i] - x[3 + i])).max(0.0),
-            }
-        })
+        self.derivative_and_corners(x, z_road_m).1
     }
 
     /// Mechanical energy of a state relative to static equilibrium on a flat road (kinetic plus spring and

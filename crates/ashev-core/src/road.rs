@@ -385,15 +385,26 @@ fn validate_iso(i: &Iso8608Spec) -> Result<(), Invalid> {
 #[derive(Debug, Clone)]
 pub struct Road {
     profile: Profile,
+    /// Both tracks are the same profile: [`Road::heights_m`] computes one.
+    same_tracks: bool,
 }
 
 #[derive(Debug, Clone)]
 enum Profile {
     Flat,
-    Bumps(BumpsSpec),
+    Bumps(BumpsSpec, BumpShape),
     Sine(SineSpec),
     Grid(Grid),
     Table(Table),
+}
+
+/// Constants of the 1-cos bump shape, from its spec.
+#[derive(Debug, Clone)]
+struct BumpShape {
+    /// h / 2, m.
+    half_height_m: f64,
+    /// 2π / λ, rad/m.
+    rad_per_m: f64,
 }
 
 /// ISO 8608 profile on a periodic uniform grid; `right` is None for identical tracks.
@@ -456,7 +467,13 @@ impl Road {
         check::non_negative("length_m", length_m, "m").map_err(bad)?;
         let profile = match spec {
             RoadSpec::Flat => Profile::Flat,
-            RoadSpec::Bumps(b) => Profile::Bumps(b.clone()),
+            RoadSpec::Bumps(b) => Profile::Bumps(
+                b.clone(),
+                BumpShape {
+                    half_height_m: 0.5 * b.height_m,
+                    rad_per_m: 2.0 * PI / b.length_m,
+                },
+            ),
             RoadSpec::Sine(s) => Profile::Sine(s.clone()),
             RoadSpec::Iso8608(i) => {
                 let points = (length_m / i.spacing_m).ceil() + 1.0;
@@ -477,22 +494,25 @@ impl Road {
             }
             RoadSpec::Csv(c) => Profile::Table(read_csv(&base_dir.join(&c.path))?),
         };
-        Ok(Road { profile })
+        let same_tracks = match &profile {
+            Profile::Flat => true,
+            Profile::Bumps(b, _) => b.tracks == BumpTracks::Both,
+            Profile::Sine(s) => s.phase_right_rad == 0.0,
+            Profile::Grid(g) => g.right.is_none(),
+            Profile::Table(t) => t.right.is_none(),
+        };
+        Ok(Road {
+            profile,
+            same_tracks,
+        })
     }
 
     /// Heights of both tracks `[left, right]` at `x_m`, m: `[height_m(Left, x_m), height_m(Right, x_m)]`,
     /// computed once where the tracks are the same profile.
     #[inline]
     pub fn heights_m(&self, x_m: f64) -> [f64; 2] {
-        let same = match &self.profile {
-            Profile::Flat => true,
-            Profile::Bumps(b) => b.tracks == BumpTracks::Both,
-            Profile::Sine(s) => s.phase_right_rad == 0.0,
-            Profile::Grid(g) => g.right.is_none(),
-            Profile::Table(t) => t.right.is_none(),
-        };
         let left = self.height_m(Side::Left, x_m);
-        if same {
+        if self.same_tracks {
             [left, left]
         } else {
             [left, self.height_m(Side::Right, x_m)]
@@ -507,7 +527,7 @@ impl Road {
         }
         match &self.profile {
             Profile::Flat => 0.0,
-            Profile::Bumps(b) => {
+            Profile::Bumps(b, shape) => {
                 let on_track = match b.tracks {
                     BumpTracks::Both => true,
                     BumpTracks::Left => side == Side::Left,
@@ -517,12 +537,13 @@ impl Road {
                 if !on_track || s < 0.0 {
                     return 0.0;
                 }
-                let i = (s / b.spacing_m).floor();
+                // s >= 0 here, so truncation is the floor (a conversion, not a libm call).
+                let i = (s / b.spacing_m) as i64 as f64;
                 let s = s - i * b.spacing_m;
                 if b.count.is_some_and(|c| i >= f64::from(c)) || s >= b.length_m {
                     return 0.0;
                 }
-                0.5 * b.height_m * (1.0 - (2.0 * PI * s / b.length_m).cos())
+                shape.half_height_m * (1.0 - (shape.rad_per_m * s).cos())
             }
             Profile::Sine(s) => {
                 let phase = if side == Side::Left {

@@ -302,14 +302,19 @@ impl RideRun {
         let mut f = |tt: f64, x: &State| part.model.derivative(x, &road(tt));
         self.x = rk4::step_with_k1(&mut f, t - h, &self.x, &self.k, h);
         self.zr = road(t);
-        self.k = part.model.derivative(&self.x, &self.zr);
-        if let Some(i) = (0..N_MECH).find(|&i| !self.x[i].is_finite() || !self.k[i].is_finite()) {
+        (self.k, self.corners) = part.model.derivative_and_corners(&self.x, &self.zr);
+        // A non-finite entry makes the sum non-finite (inf - inf is NaN): one test per step, the search
+        // for the entry only when it fails.
+        let sum: f64 = (0..N_MECH).map(|i| self.x[i] + self.k[i]).sum();
+        if !sum.is_finite() {
+            let i = (0..N_MECH)
+                .find(|&i| !self.x[i].is_finite() || !self.k[i].is_finite())
+                .unwrap_or(0);
             return Err(Error::Diverged {
                 t_s: t,
                 channel: format!("ride state {i}"),
             });
         }
-        self.corners = part.model.corner_outputs(&self.x, &self.zr);
         self.a_w = self.wk.step(self.k[7]);
         self.supply_w = self
             .corners
@@ -323,7 +328,9 @@ impl RideRun {
         self.wk_stat.push(self.a_w);
         for c in &self.corners {
             self.travel.push(c.travel_m);
-            self.tyre_min = self.tyre_min.min(c.tyre_force_n);
+            if c.tyre_force_n < self.tyre_min {
+                self.tyre_min = c.tyre_force_n;
+            }
         }
         if self.corners.iter().any(|c| c.tyre_force_n <= 0.0) {
             self.lift_s += h;
@@ -526,8 +533,10 @@ impl Prepared {
         let mut pt_t0 = 0.0;
         let mut pt_cursor = Cursor::default();
         let mut row_cursor = Cursor::default();
+        // Countdowns instead of `n % k` (a 64-bit division per test and step).
+        let (mut to_pt, mut to_row) = (self.powertrain_every, 0u64);
         for n in 0..=self.steps {
-            if n % 4096 == 0 {
+            if n & 4095 == 0 {
                 if let Some(p) = progress {
                     p.store(n, Ordering::Relaxed);
                 }
@@ -538,7 +547,8 @@ impl Prepared {
                     run.advance(part, cycle, t, h)?;
                 }
                 if let Some(p) = pt.as_mut() {
-                    if n % self.powertrain_every == 0 || n == self.steps {
+                    to_pt -= 1;
+                    if to_pt == 0 || n == self.steps {
                         // Hand over the AS supply energy of exactly these ride steps: nothing lost or invented.
                         let supply_j = match ride.as_mut() {
                             Some((part, run)) => {
@@ -558,12 +568,14 @@ impl Prepared {
                             },
                         )?;
                         pt_t0 = t;
+                        to_pt = self.powertrain_every;
                         pt_values.clear();
                         p.channel_values(&step, &mut pt_values);
                     }
                 }
             }
-            if n % self.decimation == 0 {
+            if to_row == 0 {
+                to_row = self.decimation;
                 row[0] = t;
                 row[1] = cycle.speed_m_per_s_from(t, &mut row_cursor);
                 row[2] = cycle.distance_m_from(t, &mut row_cursor);
@@ -573,6 +585,7 @@ impl Prepared {
                 row[pt_start..].copy_from_slice(&pt_values);
                 sink.row(&row)?;
             }
+            to_row -= 1;
         }
         if let Some(p) = progress {
             p.store(self.steps, Ordering::Relaxed);
