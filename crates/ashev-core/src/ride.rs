@@ -430,6 +430,50 @@ impl RideModel {
         d[I_ACT_POS_J] = total[5];
     }
 
+    /// One classical RK4 step of the ride model over `h` (the same stages and arithmetic as
+    /// [`crate::rk4::step_with_k1`]), in place: on entry `x` is the state and `k` its derivative (on the
+    /// road at the start of the step); on return `x` is the new state, `k` its derivative on
+    /// `z_road_end_m` (the next step's first stage) and `corners` its corner outputs. The stage states
+    /// carry the mechanical entries only: the energy integrals do not feed back into the derivative.
+    #[inline]
+    pub fn rk4_step(
+        &self,
+        x: &mut State,
+        k: &mut State,
+        corners: &mut [CornerOutputs; 4],
+        h: f64,
+        z_road_mid_m: &[f64; 4],
+        z_road_end_m: &[f64; 4],
+    ) {
+        let half = 0.5 * h;
+        let xs: &mut [f64; N_STATE] = &mut x.data.0[0];
+        let k1: &mut [f64; N_STATE] = &mut k.data.0[0];
+        let stage = |x: &[f64; N_STATE], k: &[f64; N_STATE], c: f64| {
+            let mut s = [0.0; N_MECH];
+            for i in 0..N_MECH {
+                s[i] = x[i] + k[i] * c;
+            }
+            s
+        };
+        let mut k2 = [0.0; N_STATE];
+        self.stage_derivative(&stage(xs, k1, half), z_road_mid_m, &mut k2);
+        let mut k3 = [0.0; N_STATE];
+        self.stage_derivative(&stage(xs, &k2, half), z_road_mid_m, &mut k3);
+        let mut k4 = [0.0; N_STATE];
+        self.stage_derivative(&stage(xs, &k3, h), z_road_end_m, &mut k4);
+        let sixth = h / 6.0;
+        for i in 0..N_STATE {
+            xs[i] += (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * sixth;
+        }
+        self.kernel(xs, z_road_end_m, k1, Some(corners));
+    }
+
+    /// The derivative at one RK4 stage state (kept out of line: four inlined copies cost more).
+    #[inline(never)]
+    fn stage_derivative(&self, s: &[f64; N_MECH], zr: &[f64; 4], d: &mut [f64; N_STATE]) {
+        self.kernel(s, zr, d, None);
+    }
+
     /// Per-corner outputs of a state on road heights `z_road_m`.
     pub fn corner_outputs(&self, x: &State, z_road_m: &[f64; 4]) -> [CornerOutputs; 4] {
         self.derivative_and_corners(x, z_road_m).1
@@ -574,6 +618,102 @@ mod tests {
     fn params() -> RideParams {
         let v: Vehicle = serde_yaml::from_str(builtin_vehicle_text("small_car").unwrap()).unwrap();
         v.ride
+    }
+
+    /// The plain scalar derivative, written straight from the module docs (the reference for the
+    /// vectorised kernel).
+    fn derivative_reference(m: &RideModel, x: &State, zr: &[f64; 4]) -> State {
+        let mut d = State::zeros();
+        for k in 0..N_DOF {
+            d[k] = x[N_DOF + k];
+        }
+        for i in 0..4 {
+            let zb = x[0] - m.x_c[i] * x[1] + m.y_c[i] * x[2];
+            let vb = x[7] - m.x_c[i] * x[8] + m.y_c[i] * x[9];
+            let rel_v = vb - x[10 + i];
+            let f_act = -m.c_sky * vb;
+            let f = -m.k_s[i] * (zb - x[3 + i]) - m.c_s[i] * rel_v + f_act;
+            let n = (m.n_static[i] + m.k_t[i] * (zr[i] - x[3 + i])).max(0.0);
+            d[7] += f / m.m_s;
+            d[8] -= m.x_c[i] * f / m.i_y;
+            d[9] += m.y_c[i] * f / m.i_x;
+            d[10 + i] = (n - m.n_static[i] - f) / m.m_u[i];
+            d[I_DAMPER_J] += m.c_s[i] * rel_v * rel_v;
+            d[I_ACT_NET_J] += f_act * rel_v;
+            d[I_ACT_POS_J] += (f_act * rel_v).max(0.0);
+        }
+        d
+    }
+
+    /// A reproducible state with every entry moving, large enough to lift one tyre off.
+    fn busy_state(seed: u64) -> (State, [f64; 4]) {
+        let mut u = seed;
+        let mut next = move || {
+            u = u
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (u >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut x = State::zeros();
+        for i in 0..N_DOF {
+            x[i] = 0.05 * next();
+            x[N_DOF + i] = 0.8 * next();
+        }
+        x[3] = 0.1; // well above the road: the front-left tyre is off the ground
+        let zr = std::array::from_fn(|_| 0.02 * next());
+        (x, zr)
+    }
+
+    #[test]
+    fn vectorised_derivative_and_rk4_step_equal_the_plain_formulas() {
+        for spec in [
+            SuspensionSpec::default(),
+            SuspensionSpec {
+                mode: SuspensionMode::Skyhook,
+                ..SuspensionSpec::default()
+            },
+        ] {
+            let m = RideModel::new(&params(), &spec);
+            for seed in 0..50 {
+                let (x, zr) = busy_state(seed);
+                let (fast, corners) = m.derivative_and_corners(&x, &zr);
+                let slow = derivative_reference(&m, &x, &zr);
+                for i in 0..N_STATE {
+                    let tol = 1e-12 * (1.0 + slow[i].abs());
+                    assert!(
+                        (fast[i] - slow[i]).abs() <= tol,
+                        "entry {i}: {} vs {}",
+                        fast[i],
+                        slow[i]
+                    );
+                }
+                assert_eq!(
+                    corners[0].tyre_force_n, 0.0,
+                    "seed {seed}: the lifted tyre carries nothing"
+                );
+                // The in-place RK4 step against the generic stepper on the reference derivative.
+                let h = 1e-3;
+                let zr_mid = zr.map(|z| 0.5 * z);
+                let mut f = |t: f64, s: &State| {
+                    derivative_reference(&m, s, if t < 0.75 * h { &zr_mid } else { &zr })
+                };
+                let k1 = derivative_reference(&m, &x, &[0.0; 4]);
+                let want = crate::rk4::step_with_k1(&mut f, 0.0, &x, &k1, h);
+                let (mut got, mut k, mut c) = (x, k1, [CornerOutputs::default(); 4]);
+                m.rk4_step(&mut got, &mut k, &mut c, h, &zr_mid, &zr);
+                for i in 0..N_STATE {
+                    let tol = 1e-12 * (1.0 + want[i].abs());
+                    assert!(
+                        (got[i] - want[i]).abs() <= tol,
+                        "rk4 entry {i}: {} vs {}",
+                        got[i],
+                        want[i]
+                    );
+                }
+                let k_want = derivative_reference(&m, &want, &zr);
+                assert!((k - k_want).amax() <= 1e-9 * (1.0 + k_want.amax()));
+            }
+        }
     }
 
     #[test]

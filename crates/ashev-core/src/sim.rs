@@ -9,7 +9,6 @@ use crate::iso2631::WkFilter;
 use crate::metrics::{mean_over, ActiveSuspensionMetrics, RideMetrics, Stat};
 use crate::powertrain::{AsLoad, Powertrain, PowertrainStep, PowertrainSummary};
 use crate::ride::{CornerOutputs, RideModel, State, I_ACT_NET_J, I_ACT_POS_J, I_DAMPER_J, N_MECH};
-use crate::rk4;
 use crate::road::Road;
 use crate::scenario::Variant;
 use serde::Serialize;
@@ -289,20 +288,16 @@ impl RideRun {
     /// Advance one step to `t` (the end of the step) and record it.
     #[inline]
     fn advance(&mut self, part: &RidePart, cycle: &DriveCycle, t: f64, h: f64) -> Result<()> {
-        // RK4 asks for the road at t - h/2 twice and at (t - h) + h, which is usually t itself: each
-        // distinct time is looked up once (the same numbers, a third of the work).
-        let cursor = &mut self.cursor;
-        let mut memo = (f64::NAN, [0.0; 4]);
-        let mut road = |tt: f64| {
-            if tt.to_bits() != memo.0.to_bits() {
-                memo = (tt, part.road_at(cycle.distance_m_from(tt, cursor)));
-            }
-            memo.1
-        };
-        let mut f = |tt: f64, x: &State| part.model.derivative(x, &road(tt));
-        self.x = rk4::step_with_k1(&mut f, t - h, &self.x, &self.k, h);
-        self.zr = road(t);
-        (self.k, self.corners) = part.model.derivative_and_corners(&self.x, &self.zr);
+        let road_mid = part.road_at(cycle.distance_m_from((t - h) + 0.5 * h, &mut self.cursor));
+        self.zr = part.road_at(cycle.distance_m_from(t, &mut self.cursor));
+        part.model.rk4_step(
+            &mut self.x,
+            &mut self.k,
+            &mut self.corners,
+            h,
+            &road_mid,
+            &self.zr,
+        );
         // A non-finite entry makes the sum non-finite (inf - inf is NaN): one test per step, the search
         // for the entry only when it fails.
         let sum: f64 = (0..N_MECH).map(|i| self.x[i] + self.k[i]).sum();
