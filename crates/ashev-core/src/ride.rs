@@ -180,77 +180,71 @@ pub struct RideModel {
     c_s: [f64; 4],
     c_sky: f64,
     n_static: [f64; 4],
-    /// `1 / m_s`, `1 / I_y`, `1 / I_x`, `1 / m_u,i`: the derivative multiplies.
+    /// `1 / m_s`, `1 / I_y`, `1 / I_x`: the derivative multiplies.
     inv_m_s: f64,
     inv_i_y: f64,
     inv_i_x: f64,
-    inv_m_u: [f64; 4],
-    /// The corner parameters as two pairs of lanes: front (fl, fr), rear (rl, rr).
-    pairs: [Lanes; 2],
+    /// The corner parameters as lanes.
+    lanes: Lanes,
 }
 
-/// Two `f64` lanes: the element-wise operations below compile to packed vector instructions.
+/// Four `f64` lanes, one per corner: the element-wise operations below compile to packed vector
+/// instructions.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct F2([f64; 2]);
+struct F4([f64; 4]);
 
-impl F2 {
+impl F4 {
     #[inline(always)]
     fn splat(v: f64) -> Self {
-        Self([v, v])
+        Self([v; 4])
     }
     #[inline(always)]
     fn at(s: &[f64], i: usize) -> Self {
-        Self([s[i], s[i + 1]])
+        Self([s[i], s[i + 1], s[i + 2], s[i + 3]])
     }
     /// `max(v, 0)` per lane as compare-and-select (NaN gives 0, as `f64::max(NaN, 0.0)` does).
     #[inline(always)]
     fn pos(self) -> Self {
         Self(self.0.map(|v| if v > 0.0 { v } else { 0.0 }))
     }
+    /// Sum of the lanes, `(l0 + l1) + (l2 + l3)`.
+    #[inline(always)]
+    fn sum(self) -> f64 {
+        (self.0[0] + self.0[1]) + (self.0[2] + self.0[3])
+    }
 }
 
-macro_rules! f2_op {
+macro_rules! f4_op {
     ($tr:ident, $f:ident, $op:tt) => {
-        impl std::ops::$tr for F2 {
-            type Output = F2;
+        impl std::ops::$tr for F4 {
+            type Output = F4;
             #[inline(always)]
-            fn $f(self, o: F2) -> F2 {
-                F2([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+            fn $f(self, o: F4) -> F4 {
+                F4([
+                    self.0[0] $op o.0[0],
+                    self.0[1] $op o.0[1],
+                    self.0[2] $op o.0[2],
+                    self.0[3] $op o.0[3],
+                ])
             }
         }
     };
 }
-f2_op!(Add, add, +);
-f2_op!(Sub, sub, -);
-f2_op!(Mul, mul, *);
+f4_op!(Add, add, +);
+f4_op!(Sub, sub, -);
+f4_op!(Mul, mul, *);
 
-/// Corner parameters of one axle's two corners (left, right), as lanes for the derivative.
+/// The corner parameters as lanes (corner order) for the derivative.
 #[derive(Debug, Clone, Copy)]
 struct Lanes {
-    x_c: F2,
-    y_c: F2,
-    neg_k_s: F2,
-    c_s: F2,
-    neg_c_sky: F2,
-    k_t: F2,
-    n_static: F2,
-    inv_m_u: F2,
-}
-
-impl Lanes {
-    fn placeholder() -> Self {
-        let z = F2::splat(0.0);
-        Self {
-            x_c: z,
-            y_c: z,
-            neg_k_s: z,
-            c_s: z,
-            neg_c_sky: z,
-            k_t: z,
-            n_static: z,
-            inv_m_u: z,
-        }
-    }
+    x_c: F4,
+    y_c: F4,
+    neg_k_s: F4,
+    c_s: F4,
+    neg_c_sky: F4,
+    k_t: F4,
+    n_static: F4,
+    inv_m_u: F4,
 }
 
 impl RideModel {
@@ -309,29 +303,37 @@ impl RideModel {
             inv_m_s: 1.0 / p.sprung_mass_kg,
             inv_i_y: 1.0 / p.pitch_inertia_kg_m2,
             inv_i_x: 1.0 / p.roll_inertia_kg_m2,
-            inv_m_u: [1.0 / muf, 1.0 / muf, 1.0 / mur, 1.0 / mur],
-            pairs: [Lanes::placeholder(); 2],
+            lanes: Lanes {
+                x_c: F4([lf, lf, -lr, -lr]),
+                y_c: F4([half_t, -half_t, half_t, -half_t]),
+                neg_k_s: F4([
+                    -scale * p.spring_stiffness_front_n_per_m,
+                    -scale * p.spring_stiffness_front_n_per_m,
+                    -scale * p.spring_stiffness_rear_n_per_m,
+                    -scale * p.spring_stiffness_rear_n_per_m,
+                ]),
+                c_s: F4([
+                    p.damper_front_n_s_per_m,
+                    p.damper_front_n_s_per_m,
+                    p.damper_rear_n_s_per_m,
+                    p.damper_rear_n_s_per_m,
+                ]),
+                neg_c_sky: F4::splat(if active { -s.c_sky_n_s_per_m } else { -0.0 }),
+                k_t: F4([
+                    p.tyre_stiffness_front_n_per_m,
+                    p.tyre_stiffness_front_n_per_m,
+                    p.tyre_stiffness_rear_n_per_m,
+                    p.tyre_stiffness_rear_n_per_m,
+                ]),
+                n_static: F4([
+                    sprung_front + muf * g_m_per_s2,
+                    sprung_front + muf * g_m_per_s2,
+                    sprung_rear + mur * g_m_per_s2,
+                    sprung_rear + mur * g_m_per_s2,
+                ]),
+                inv_m_u: F4([1.0 / muf, 1.0 / muf, 1.0 / mur, 1.0 / mur]),
+            },
         }
-        .with_lanes()
-    }
-
-    /// Fill `pairs` from the per-corner arrays.
-    fn with_lanes(mut self) -> Self {
-        let two = |a: &[f64; 4], j: usize| F2([a[j], a[j + 1]]);
-        for (pair, lanes) in self.pairs.iter_mut().enumerate() {
-            let j = 2 * pair;
-            *lanes = Lanes {
-                x_c: two(&self.x_c, j),
-                y_c: two(&self.y_c, j),
-                neg_k_s: two(&self.k_s.map(|k| -k), j),
-                c_s: two(&self.c_s, j),
-                neg_c_sky: F2::splat(-self.c_sky),
-                k_t: two(&self.k_t, j),
-                n_static: two(&self.n_static, j),
-                inv_m_u: two(&self.inv_m_u, j),
-            };
-        }
-        self
     }
 
     /// Static tyre normal force per corner (sprung share plus wheel weight), N.
@@ -381,46 +383,36 @@ impl RideModel {
         x: &[f64],
         zr: &[f64; 4],
         d: &mut [f64; N_STATE],
-        mut corners: Option<&mut [CornerOutputs; 4]>,
+        corners: Option<&mut [CornerOutputs; 4]>,
     ) {
-        let (z, th, ph) = (F2::splat(x[0]), F2::splat(x[1]), F2::splat(x[2]));
-        let (vz, vth, vph) = (F2::splat(x[7]), F2::splat(x[8]), F2::splat(x[9]));
-        let zero = F2::splat(0.0);
-        let mut sums = [zero; 6];
-        for (pair, lanes) in self.pairs.iter().enumerate() {
-            let j = 2 * pair;
-            let zw = F2::at(x, 3 + j);
-            let vw = F2::at(x, 10 + j);
-            let zb = z - lanes.x_c * th + lanes.y_c * ph;
-            let vb = vz - lanes.x_c * vth + lanes.y_c * vph;
-            let rel_v = vb - vw;
-            let f_act = lanes.neg_c_sky * vb;
-            let travel = zb - zw;
-            let f = lanes.neg_k_s * travel - lanes.c_s * rel_v + f_act;
-            let tyre = (lanes.n_static + lanes.k_t * (F2::at(zr, j) - zw)).pos();
-            let acc = (tyre - lanes.n_static - f) * lanes.inv_m_u;
-            d[10 + j] = acc.0[0];
-            d[11 + j] = acc.0[1];
-            let cs_rel = lanes.c_s * rel_v;
-            let p = f_act * rel_v;
-            let terms = [f, lanes.x_c * f, lanes.y_c * f, cs_rel * rel_v, p, p.pos()];
-            for (s, t) in sums.iter_mut().zip(terms) {
-                *s = *s + t;
-            }
-            if let Some(c) = corners.as_deref_mut() {
-                for l in 0..2 {
-                    c[j + l] = CornerOutputs {
-                        body_height_m: zb.0[l],
-                        body_velocity_m_per_s: vb.0[l],
-                        travel_m: travel.0[l],
-                        actuator_force_n: f_act.0[l],
-                        actuator_power_w: p.0[l],
-                        tyre_force_n: tyre.0[l],
-                    };
-                }
+        let l = &self.lanes;
+        let (z, th, ph) = (F4::splat(x[0]), F4::splat(x[1]), F4::splat(x[2]));
+        let (vz, vth, vph) = (F4::splat(x[7]), F4::splat(x[8]), F4::splat(x[9]));
+        let zw = F4::at(x, 3);
+        let vw = F4::at(x, 10);
+        let zb = z - l.x_c * th + l.y_c * ph;
+        let vb = vz - l.x_c * vth + l.y_c * vph;
+        let rel_v = vb - vw;
+        let f_act = l.neg_c_sky * vb;
+        let travel = zb - zw;
+        let f = l.neg_k_s * travel - l.c_s * rel_v + f_act;
+        let tyre = (l.n_static + l.k_t * (F4::at(zr, 0) - zw)).pos();
+        let acc = (tyre - l.n_static - f) * l.inv_m_u;
+        d[10..14].copy_from_slice(&acc.0);
+        let p = f_act * rel_v;
+        let total = [f, l.x_c * f, l.y_c * f, l.c_s * rel_v * rel_v, p, p.pos()].map(F4::sum);
+        if let Some(c) = corners {
+            for i in 0..4 {
+                c[i] = CornerOutputs {
+                    body_height_m: zb.0[i],
+                    body_velocity_m_per_s: vb.0[i],
+                    travel_m: travel.0[i],
+                    actuator_force_n: f_act.0[i],
+                    actuator_power_w: p.0[i],
+                    tyre_force_n: tyre.0[i],
+                };
             }
         }
-        let total = sums.map(|s| s.0[0] + s.0[1]);
         d[..N_DOF].copy_from_slice(&x[N_DOF..N_MECH]);
         d[7] = total[0] * self.inv_m_s;
         d[8] = -total[1] * self.inv_i_y;

@@ -522,9 +522,7 @@ impl Prepared {
         sink.begin(&names)?;
         let mut row = vec![0.0; names.len()];
         let mut pt_values: Vec<f64> = Vec::with_capacity(names.len() - pt_start);
-        if let Some(p) = &pt {
-            p.channel_values(&PowertrainStep::default(), &mut pt_values);
-        }
+        let mut last_step = PowertrainStep::default();
         let mut pt_t0 = 0.0;
         let mut pt_cursor = Cursor::default();
         let mut row_cursor = Cursor::default();
@@ -564,8 +562,7 @@ impl Prepared {
                         )?;
                         pt_t0 = t;
                         to_pt = self.powertrain_every;
-                        pt_values.clear();
-                        p.channel_values(&step, &mut pt_values);
+                        last_step = step;
                     }
                 }
             }
@@ -577,7 +574,12 @@ impl Prepared {
                 if let Some((_, run)) = &ride {
                     run.write_row(&mut row[BASE_CHANNELS.len()..pt_start]);
                 }
-                row[pt_start..].copy_from_slice(&pt_values);
+                if let Some(p) = &pt {
+                    // The channels of the last powertrain step, formed only for the rows written.
+                    pt_values.clear();
+                    p.channel_values(&last_step, &mut pt_values);
+                    row[pt_start..].copy_from_slice(&pt_values);
+                }
                 sink.row(&row)?;
             }
             to_row -= 1;
