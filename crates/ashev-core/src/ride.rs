@@ -402,8 +402,8 @@ impl RideModel {
         let p = f_act * rel_v;
         let total = [f, l.x_c * f, l.y_c * f, l.c_s * rel_v * rel_v, p, p.pos()].map(F4::sum);
         if let Some(c) = corners {
-            for i in 0..4 {
-                c[i] = CornerOutputs {
+            for (i, c) in c.iter_mut().enumerate() {
+                *c = CornerOutputs {
                     body_height_m: zb.0[i],
                     body_velocity_m_per_s: vb.0[i],
                     travel_m: travel.0[i],
