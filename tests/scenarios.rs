@@ -146,3 +146,21 @@ fn the_shipped_scenarios_load_and_runs_are_deterministic() {
     assert_eq!(a, b);
     assert!(!a.contains("null") && !a.contains("NaN"), "{a}");
 }
+
+#[test]
+fn the_channels_end_with_the_last_step_whatever_the_decimation() {
+    // 1.234 s at 1 ms is 1234 steps: decimation 100 writes steps 0, 100, ..., 1200 and then the last one.
+    let s = load_text(
+        "version: 1\nvehicle: {base: small_car}\nroad: {bumps: {}}\n\
+         cycle: {constant: {speed_kmh: 30, duration_s: 1.234}}\nsimulation: {output_decimation: 100}\n",
+    );
+    let (summary, sink) = run_variant(&s, "base");
+    let t = column(&sink, "time_s");
+    assert_eq!(t.len(), 14, "rows {t:?}");
+    assert!((t[12] - 1.2).abs() < 1e-12);
+    assert!(
+        (t[13] - summary.run.duration_s).abs() < 1e-12,
+        "last row at {}",
+        t[13]
+    );
+}

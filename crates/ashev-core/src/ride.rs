@@ -188,6 +188,13 @@ pub struct RideModel {
     lanes: Lanes,
 }
 
+/// Eigenvalues of `a` by the real Schur decomposition with a bounded number of iterations (None if it
+/// does not converge: extreme parameter values must not hang a run).
+fn eigenvalues(a: &SMatrix<f64, N_MECH, N_MECH>) -> Option<Vec<Complex<f64>>> {
+    nalgebra::Schur::try_new(*a, f64::EPSILON, 10_000)
+        .map(|s| s.complex_eigenvalues().iter().copied().collect())
+}
+
 /// Four `f64` lanes, one per corner: the element-wise operations below compile to packed vector
 /// instructions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -533,10 +540,13 @@ impl RideModel {
 
     /// Eigen-analysis of the linearised model: one [`Mode`] per complex-conjugate pair (over-damped real
     /// pairs are skipped), sorted by natural frequency. Mode shapes come from inverse iteration on `A`.
+    /// Empty if the eigenvalue iteration does not converge (bounded, see [`RideModel::max_eigen_rad_per_s`]).
     pub fn modes(&self) -> Vec<Mode> {
         let a = self.state_matrix();
         let (m, _, _) = self.linear_matrices();
-        let eig = a.complex_eigenvalues();
+        let Some(eig) = eigenvalues(&a) else {
+            return Vec::new();
+        };
         let ad =
             DMatrix::<Complex<f64>>::from_fn(N_MECH, N_MECH, |r, c| Complex::new(a[(r, c)], 0.0));
         let mut modes = Vec::new();
@@ -585,12 +595,17 @@ impl RideModel {
     }
 
     /// Largest eigenvalue magnitude of the linearised model, rad/s (sets the stable RK4 step).
+    /// If the eigenvalue iteration does not converge, the Gershgorin bound (largest absolute row sum of
+    /// `A`), which is never below the true value.
     pub fn max_eigen_rad_per_s(&self) -> f64 {
-        self.state_matrix()
-            .complex_eigenvalues()
-            .iter()
-            .map(|l| l.norm())
-            .fold(0.0, f64::max)
+        let a = self.state_matrix();
+        match eigenvalues(&a) {
+            Some(eig) => eig.iter().map(|l| l.norm()).fold(0.0, f64::max),
+            None => a
+                .row_iter()
+                .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+                .fold(0.0, f64::max),
+        }
     }
 
     /// Largest step the simulation accepts: at most 1/20 of the period of the fastest mode and inside

@@ -566,7 +566,8 @@ impl Prepared {
                     }
                 }
             }
-            if to_row == 0 {
+            // Every `decimation`-th step, and the last step whatever the decimation.
+            if to_row == 0 || n == self.steps {
                 to_row = self.decimation;
                 row[0] = t;
                 row[1] = cycle.speed_m_per_s_from(t, &mut row_cursor);
