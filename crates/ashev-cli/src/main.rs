@@ -1,8 +1,8 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
-use ashev_core::output::{write_summary, CsvSink, McapSink, StagedDir, TeeSink};
+use ashev_core::output::{write_result_with, Format};
 use ashev_core::scenario::{self, Scenario};
-use ashev_core::sim::{Prepared, Sink, Summary};
+use ashev_core::sim::{Prepared, Summary};
 use clap::{Parser, Subcommand};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
@@ -308,33 +308,15 @@ fn run(
 }
 
 fn run_job(job: &Job, formats: &[ChannelFormat]) -> ashev_core::Result<Summary> {
-    let staged = StagedDir::new(&job.dir)?;
-    let mut csv = match formats.contains(&ChannelFormat::Csv) {
-        true => Some(CsvSink::create(staged.path().join("channels.csv"))?),
-        false => None,
-    };
-    let mut mcap = match formats.contains(&ChannelFormat::Mcap) {
-        true => Some(McapSink::create(staged.path().join("channels.mcap"))?),
-        false => None,
-    };
-    let mut sinks: Vec<&mut dyn Sink> = Vec::new();
-    if let Some(c) = csv.as_mut() {
-        sinks.push(c);
-    }
-    if let Some(m) = mcap.as_mut() {
-        sinks.push(m);
-    }
-    let summary = job
-        .prepared
-        .run_observed(&mut TeeSink(sinks), Some(&job.progress))?;
-    if let Some(c) = csv {
-        c.finish()?;
-    }
-    if let Some(m) = mcap {
-        m.finish()?;
-    }
-    write_summary(staged.path(), &summary)?;
-    staged.commit()?;
+    let mut files = vec![Format::Summary];
+    files.extend(formats.iter().filter_map(|f| match f {
+        ChannelFormat::Csv => Some(Format::Csv),
+        ChannelFormat::Mcap => Some(Format::Mcap),
+        ChannelFormat::None => None,
+    }));
+    let (summary, _) = write_result_with(&job.dir, &files, |sink| {
+        job.prepared.run_observed(sink, Some(&job.progress))
+    })?;
     Ok(summary)
 }
 

@@ -338,6 +338,44 @@ pub fn replay(ch: &MemorySink, sink: &mut dyn Sink) -> Result<()> {
     Ok(())
 }
 
+/// Write one result folder atomically (it appears only complete, replacing a previous one only then):
+/// the channel files among `formats` are opened as one sink for `fill` (a run streaming into them, or a
+/// replay), then `summary.json` of the summary `fill` returns if [`Format::Summary`] is among `formats`.
+/// Returns the summary and the folder.
+pub fn write_result_with(
+    dir: &Path,
+    formats: &[Format],
+    fill: impl FnOnce(&mut dyn Sink) -> Result<Summary>,
+) -> Result<(Summary, PathBuf)> {
+    let staged = StagedDir::new(dir)?;
+    let mut csv = match formats.contains(&Format::Csv) {
+        true => Some(CsvSink::create(staged.path().join("channels.csv"))?),
+        false => None,
+    };
+    let mut mcap = match formats.contains(&Format::Mcap) {
+        true => Some(McapSink::create(staged.path().join("channels.mcap"))?),
+        false => None,
+    };
+    let mut sinks: Vec<&mut dyn Sink> = Vec::new();
+    if let Some(c) = csv.as_mut() {
+        sinks.push(c);
+    }
+    if let Some(m) = mcap.as_mut() {
+        sinks.push(m);
+    }
+    let summary = fill(&mut TeeSink(sinks))?;
+    if let Some(c) = csv {
+        c.finish()?;
+    }
+    if let Some(m) = mcap {
+        m.finish()?;
+    }
+    if formats.contains(&Format::Summary) {
+        write_summary(staged.path(), &summary)?;
+    }
+    Ok((summary, staged.commit()?))
+}
+
 /// Write a finished result (summary and, if given, channels kept in memory) into `dir` atomically, in
 /// the formats asked for; returns the folder.
 pub fn write_result(
@@ -346,38 +384,22 @@ pub fn write_result(
     channels: Option<&MemorySink>,
     formats: &[Format],
 ) -> Result<PathBuf> {
-    let staged = StagedDir::new(dir)?;
-    if formats.contains(&Format::Summary) {
-        write_summary(staged.path(), summary)?;
-    }
-    if let Some(ch) = channels {
-        let mut csv = if formats.contains(&Format::Csv) {
-            Some(CsvSink::create(staged.path().join("channels.csv"))?)
-        } else {
-            None
-        };
-        let mut mcap = if formats.contains(&Format::Mcap) {
-            Some(McapSink::create(staged.path().join("channels.mcap"))?)
-        } else {
-            None
-        };
-        let mut sinks: Vec<&mut dyn Sink> = Vec::new();
-        if let Some(c) = csv.as_mut() {
-            sinks.push(c);
+    // Without channels in memory there are no channel files to write.
+    let formats: Vec<Format> = match channels {
+        Some(_) => formats.to_vec(),
+        None => formats
+            .iter()
+            .copied()
+            .filter(|f| *f == Format::Summary)
+            .collect(),
+    };
+    let (_, path) = write_result_with(dir, &formats, |sink| {
+        if let Some(ch) = channels {
+            replay(ch, sink)?;
         }
-        if let Some(m) = mcap.as_mut() {
-            sinks.push(m);
-        }
-        let mut tee = TeeSink(sinks);
-        replay(ch, &mut tee)?;
-        if let Some(c) = csv {
-            c.finish()?;
-        }
-        if let Some(m) = mcap {
-            m.finish()?;
-        }
-    }
-    staged.commit()
+        Ok(summary.clone())
+    })?;
+    Ok(path)
 }
 
 #[cfg(test)]
