@@ -12,7 +12,7 @@ use ashev_core::cycle::{CycleSpec, DriveCycle};
 use ashev_core::fuzzy::FuzzySystem;
 use ashev_core::output::{CsvSink, McapSink, TeeSink};
 use ashev_core::powertrain::{AsLoad, Powertrain};
-use ashev_core::ride::{RideModel, State, SuspensionMode, SuspensionSpec};
+use ashev_core::ride::{CornerOutputs, RideModel, State, SuspensionMode, SuspensionSpec};
 use ashev_core::rk4;
 use ashev_core::scenario::{self, Scenario};
 use ashev_core::sim::{NullSink, Prepared, Sink};
@@ -92,7 +92,18 @@ fn ride_step(c: &mut Criterion) {
     let mut x = State::zeros();
     x[0] = 0.01;
     let mut g = c.benchmark_group("ride");
+    // The step the simulation takes: RideModel::rk4_step (in place, the end derivative and corner
+    // outputs included).
     g.bench_function("ride_rk4_step", |b| {
+        let mut k = model.derivative(&x, &road);
+        let mut corners = [CornerOutputs::default(); 4];
+        b.iter(|| {
+            model.rk4_step(&mut x, &mut k, &mut corners, 1e-3, black_box(&road), &road);
+            black_box(&corners);
+        })
+    });
+    // The generic stepper on the same model, for comparison.
+    g.bench_function("ride_rk4_step_generic", |b| {
         b.iter(|| {
             let mut f = |_t: f64, s: &State| model.derivative(s, &road);
             x = rk4::step(&mut f, 0.0, black_box(&x), 1e-3);
