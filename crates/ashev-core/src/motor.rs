@@ -90,6 +90,8 @@ pub struct MotorMap {
     electrical_power_w: Table2,
     torque_max_n_m: Table1,
     torque_min_n_m: Table1,
+    /// The two torque limit curves share their speed axis (one search serves both).
+    limits_share_axis: bool,
     overtorque_factor: f64,
     current_max_a: f64,
     voltage_min_v: f64,
@@ -231,7 +233,9 @@ impl MotorMap {
         check::non_negative("surface_area_m2", t.surface_area_m2, "m²").map_err(w)?;
 
         let electrical_power_w = electrical_power_grid(&efficiency, zero)?;
+        let limits_share_axis = torque_max_n_m.same_axis(&torque_min_n_m);
         Ok(Self {
+            limits_share_axis,
             info,
             efficiency,
             electrical_power_w,
@@ -328,6 +332,20 @@ impl MotorMap {
     /// Continuous generating torque limit at `speed`, N·m (≤ 0; linear, edge value outside).
     pub fn torque_min_n_m(&self, speed_rad_per_s: f64) -> f64 {
         self.torque_min_n_m.eval(speed_rad_per_s)
+    }
+
+    /// Both continuous torque limits at `speed`, (motoring max ≥ 0, generating min ≤ 0), N·m: the same
+    /// values as [`MotorMap::torque_max_n_m`] and [`MotorMap::torque_min_n_m`], for one search of the speed
+    /// axis when the two curves share it.
+    #[inline]
+    pub fn torque_limits_n_m(&self, speed_rad_per_s: f64) -> (f64, f64) {
+        let (hi, lo) = (&self.torque_max_n_m, &self.torque_min_n_m);
+        if self.limits_share_axis {
+            let c = hi.locate(speed_rad_per_s);
+            (hi.eval_at(c), lo.eval_at(c))
+        } else {
+            (hi.eval(speed_rad_per_s), lo.eval(speed_rad_per_s))
+        }
     }
 
     /// Short-time (peak) torque as a multiple of the continuous limits.

@@ -361,6 +361,17 @@ impl Table2 {
         }
     }
 
+    /// The value at grid column `j` (`y[j]`) with `x` located by [`Table2::locate_x`]: exactly
+    /// `eval_at` of the cell `(cx, j)` at weight 0 on the second axis, i.e. `eval(x, y[j])` for `j` below
+    /// the last column. Along a fixed `x` the table is linear in `y` between these values.
+    #[inline]
+    pub fn eval_on_column(&self, cx: Cell1, j: usize) -> f64 {
+        let ny = self.y.len();
+        let a = self.z[cx.i * ny + j];
+        let b = self.z[(cx.i + 1) * ny + j];
+        a + cx.t * (b - a)
+    }
+
     /// `true` when `other` has the same axes and extrapolation, so a [`Cell2`] of one serves both.
     pub fn same_grid(&self, other: &Table2) -> bool {
         self.x == other.x && self.y == other.y && self.extrapolation == other.extrapolation

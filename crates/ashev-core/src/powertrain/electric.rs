@@ -30,6 +30,7 @@
 use crate::battery::BatteryPack;
 use crate::motor::MotorMap;
 use crate::powertrain::lag::FirstOrderLag;
+use crate::table::{Cell1, Table2};
 
 /// Torques below this are "off" for the inverter, N·m.
 const MOTOR_OFF_N_M: f64 = 1e-9;
@@ -194,6 +195,12 @@ impl Electric {
     /// Motor torque limits at the shaft, (max ≥ 0, min ≤ 0), N·m, at shaft speed `w_in` with
     /// `other_bus_load_w` (accessories, AS) already on the bus: within the motor's continuous curves, the
     /// battery's power limits, and no regeneration where it would draw power.
+    ///
+    /// Where the battery binds, the limit is the torque at which the motor's electrical power equals the
+    /// battery's headroom, solved exactly: at the step's speed the bilinear power map is linear in torque
+    /// between the torque breakpoints, so the breakpoints are walked outwards from zero torque to the
+    /// interval where the power crosses the headroom and the linear equation is solved there (then checked
+    /// against the lookup itself, so the limit never asks more of the battery than it allows).
     pub fn motor_limits_at_shaft(
         &self,
         shaft_speed_rad_per_s: f64,
@@ -203,31 +210,18 @@ impl Electric {
         let w_in = shaft_speed_rad_per_s.max(0.0);
         let w_m = k * w_in;
         let (p_dis, p_chg) = self.battery_limits_w();
-        let t_hi = self.motor.torque_max_n_m(w_m) * k;
-        let t_lo = self.motor.torque_min_n_m(w_m) * k;
-        // `motor_power_w(w_in, t)` with the speed looked up once: the bisections below ask for up to 49
-        // torques at this one speed (the same numbers).
-        let map = self.motor.electrical_power_map_w();
-        let at_speed = map.locate_x(k * w_in);
-        let last_j = std::cell::Cell::new(0);
-        let power = |t: f64| {
-            let t = t / k;
-            if t.abs() < MOTOR_OFF_N_M {
-                0.0
-            } else {
-                let (cell, j) = map.locate_y_near(at_speed, t, last_j.get());
-                last_j.set(j);
-                map.eval_at(cell)
-            }
-        };
+        let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(w_m);
+        let t_hi = t_max_m * k;
+        let t_lo = t_min_m * k;
+        let row = PowerAtSpeed::new(&self.motor, k, w_m);
         // Motoring: largest torque with power ≤ the battery's discharge headroom.
         let avail = p_dis - other_bus_load_w;
         let t_max = if avail <= 0.0 || t_hi <= 0.0 {
             0.0
-        } else if power(t_hi) <= avail {
+        } else if row.power(t_hi) <= avail {
             t_hi
         } else {
-            bisect(0.0, t_hi, |t| power(t) <= avail)
+            row.motoring_limit(t_hi, avail)
         };
         // Generating: only where the largest generating torque returns power, then within the charge
         // headroom (`avail_chg` ≤ 0 is the most negative motor power the battery accepts).
@@ -236,13 +230,13 @@ impl Electric {
             0.0
         } else {
             // The power at the generating limit, looked up once.
-            let p_lo = power(t_lo);
+            let p_lo = row.power(t_lo);
             if p_lo >= 0.0 {
                 0.0
             } else if p_lo >= avail_chg {
                 t_lo
             } else {
-                -bisect(0.0, -t_lo, |t| power(-t) >= avail_chg)
+                row.generating_limit(t_lo, avail_chg)
             }
         };
         (t_max, t_min)
@@ -265,14 +259,24 @@ impl Electric {
             self.at_soc.r_chg_ohm
         };
         let disc = (voc * voc - 4.0 * r * p).max(0.0);
-        let current_a = 2.0 * p / (voc + disc.sqrt());
+        let mut current_a = 2.0 * p / (voc + disc.sqrt());
+        let mut p = p;
         let charge_factor = if current_a < 0.0 {
             self.coulombic_efficiency
         } else {
             1.0
         };
+        let mut soc = self.soc - charge_factor * current_a * dt_s / self.capacity_a_s;
+        if soc > 1.0 || soc < 0.0 {
+            // The step would carry the SOC past full (or empty): the battery takes (gives) only the charge
+            // that ends the step exactly there; the rest of the demand is refused (unmet).
+            let bound = if soc > 1.0 { 1.0 } else { 0.0 };
+            current_a = (self.soc - bound) * self.capacity_a_s / (charge_factor * dt_s);
+            p = voc * current_a - r * current_a * current_a;
+            soc = bound;
+        }
         let chemical_w = voc * current_a * charge_factor;
-        self.soc -= charge_factor * current_a * dt_s / self.capacity_a_s;
+        self.soc = soc;
         self.at_soc = PackAtSoc::of(&self.pack, self.soc, self.temperature_c);
         BatteryStep {
             current_a,
@@ -280,24 +284,132 @@ impl Electric {
             terminal_w: p,
             chemical_w,
             loss_w: chemical_w - p,
-            unmet_w: (demand_w - p_dis).max(0.0),
-            refused_w: (p_chg - demand_w).max(0.0),
+            unmet_w: (demand_w - p).max(0.0),
+            refused_w: (p - demand_w).max(0.0),
         }
     }
 }
 
-/// Largest `x` in `[lo, hi]` with `ok(x)`, given `ok(lo)` (bisection, 48 halvings).
-fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
-    let (mut a, mut b) = (lo, hi);
-    for _ in 0..48 {
-        let m = 0.5 * (a + b);
-        if ok(m) {
-            a = m;
-        } else {
-            b = m;
+/// The motor's electrical power at one speed as a function of the shaft torque: the speed located once on
+/// the power map, [`Electric::motor_power_w`] for any torque at that speed, and the exact inverse where the
+/// battery limits the torque.
+struct PowerAtSpeed<'a> {
+    map: &'a Table2,
+    at_speed: Cell1,
+    /// Coupler ratio (shaft torque = `k` × motor torque).
+    k: f64,
+}
+
+impl<'a> PowerAtSpeed<'a> {
+    fn new(motor: &'a MotorMap, k: f64, motor_speed_rad_per_s: f64) -> Self {
+        let map = motor.electrical_power_map_w();
+        Self {
+            map,
+            at_speed: map.locate_x(motor_speed_rad_per_s),
+            k,
         }
     }
-    a
+
+    /// Electrical power at shaft torque `t`, W: the same number as [`Electric::motor_power_w`].
+    #[inline]
+    fn power(&self, shaft_torque_n_m: f64) -> f64 {
+        let t = shaft_torque_n_m / self.k;
+        if t.abs() < MOTOR_OFF_N_M {
+            0.0
+        } else {
+            self.map.eval_at(self.map.locate_y(self.at_speed, t))
+        }
+    }
+
+    /// Power at torque breakpoint `j` at this speed (exactly the lookup at that torque).
+    #[inline]
+    fn node(&self, j: usize) -> f64 {
+        self.map.eval_on_column(self.at_speed, j)
+    }
+
+    /// Motor torque in interval `[y[j], y[j+1]]` where the power (linear there, `v0` → `v1`) is `p`.
+    /// A flat interval (`v0 == v1`) gives its end `flat` (0: lower, 1: upper).
+    #[inline]
+    fn solve_in(&self, j: usize, v0: f64, v1: f64, p: f64, flat: f64) -> f64 {
+        let y = self.map.y();
+        let s = if v1 != v0 {
+            ((p - v0) / (v1 - v0)).clamp(0.0, 1.0)
+        } else {
+            flat
+        };
+        y[j] + s * (y[j + 1] - y[j])
+    }
+
+    /// Index of the first torque breakpoint ≥ 0 (the map's torque axis contains zero).
+    fn zero_index(&self) -> usize {
+        self.map.y().partition_point(|&t| t < 0.0)
+    }
+
+    /// Largest shaft torque in `[0, t_hi]` whose power is ≤ `avail` (> 0), given `power(t_hi) > avail`.
+    fn motoring_limit(&self, t_hi: f64, avail: f64) -> f64 {
+        let y = self.map.y();
+        let tau_hi = t_hi / self.k;
+        let mut j = self.zero_index();
+        let mut v0 = self.node(j);
+        let mut tau = 0.0;
+        // The power just above zero torque is the zero-torque column's; if that alone is too much, only
+        // the inverter off (0 N·m) fits.
+        if v0 <= avail {
+            tau = tau_hi;
+            while j + 1 < y.len() {
+                let v1 = self.node(j + 1);
+                if v1 > avail || y[j + 1] >= tau_hi {
+                    tau = self
+                        .solve_in(j, v0, v1, avail, 1.0)
+                        .clamp(y[j].max(0.0), tau_hi);
+                    break;
+                }
+                j += 1;
+                v0 = v1;
+            }
+        }
+        // Round-off in the solve may land a hair beyond the headroom: step back towards zero until the
+        // lookup itself is within it (as the torque the bus will actually be asked for).
+        let mut t = self.k * tau;
+        let mut step = f64::EPSILON * t.abs();
+        while t > 0.0 && self.power(t) > avail {
+            t = (t - step).max(0.0);
+            step *= 2.0;
+        }
+        t
+    }
+
+    /// Most negative shaft torque in `[t_lo, 0]` whose power is ≥ `avail_chg` (< 0), given
+    /// `power(t_lo) < avail_chg`.
+    fn generating_limit(&self, t_lo: f64, avail_chg: f64) -> f64 {
+        let y = self.map.y();
+        let tau_lo = t_lo / self.k;
+        // Walk down from the interval just below zero torque.
+        let mut j = self.zero_index();
+        let mut v1 = self.node(j);
+        let mut tau = 0.0;
+        if v1 >= avail_chg {
+            tau = tau_lo;
+            while j > 0 {
+                let v0 = self.node(j - 1);
+                if v0 < avail_chg || y[j - 1] <= tau_lo {
+                    tau = self
+                        .solve_in(j - 1, v0, v1, avail_chg, 0.0)
+                        .clamp(tau_lo, y[j].min(0.0));
+                    break;
+                }
+                j -= 1;
+                v1 = v0;
+            }
+        }
+        let mut t = self.k * tau;
+        let mut step = f64::EPSILON * t.abs();
+        while t < 0.0 && self.power(t) < avail_chg {
+            t = (t + step).min(0.0);
+            step *= 2.0;
+        }
+        t
+    }
 }
 
 #[cfg(test)]
@@ -315,6 +427,143 @@ mod tests {
             .pack(14, 1.0)
             .unwrap();
         Electric::new(m, b, 1.7368, 20.0, soc, 0.0, 700.0)
+    }
+
+    /// Largest `x` in `[lo, hi]` with `ok(x)`, given `ok(lo)` (bisection, 48 halvings): the method the
+    /// exact solve replaced, kept as the reference.
+    fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
+        let (mut a, mut b) = (lo, hi);
+        for _ in 0..48 {
+            let m = 0.5 * (a + b);
+            if ok(m) {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        a
+    }
+
+    /// The motor limits as they were computed before the exact solve: by bisection on the lookup.
+    fn limits_by_bisection(e: &Electric, w_shaft: f64, other: f64) -> (f64, f64) {
+        let k = e.coupler_ratio();
+        let w_in = w_shaft.max(0.0);
+        let (p_dis, p_chg) = e.battery_limits_w();
+        let t_hi = e.motor().torque_max_n_m(k * w_in) * k;
+        let t_lo = e.motor().torque_min_n_m(k * w_in) * k;
+        let power = |t: f64| e.motor_power_w(w_in, t);
+        let avail = p_dis - other;
+        let t_max = if avail <= 0.0 || t_hi <= 0.0 {
+            0.0
+        } else if power(t_hi) <= avail {
+            t_hi
+        } else {
+            bisect(0.0, t_hi, |t| power(t) <= avail)
+        };
+        let avail_chg = p_chg - other;
+        let t_min = if avail_chg >= 0.0 || t_lo >= 0.0 {
+            0.0
+        } else {
+            let p_lo = power(t_lo);
+            if p_lo >= 0.0 {
+                0.0
+            } else if p_lo >= avail_chg {
+                t_lo
+            } else {
+                -bisect(0.0, -t_lo, |t| power(-t) >= avail_chg)
+            }
+        };
+        (t_max, t_min)
+    }
+
+    #[test]
+    fn exact_motor_limits_agree_with_the_bisection_and_stay_within_the_battery() {
+        // Speeds: every motor-map breakpoint (cell edges), midpoints, zero, the map's maximum and beyond;
+        // loads from none to more than the battery gives; SOCs where the discharge limit, the charge
+        // limit (and at full charge only the accessories) bind.
+        let base = electric(0.65);
+        let k = base.coupler_ratio();
+        let axis = base.motor().speed_axis_rad_per_s().to_vec();
+        let mut speeds: Vec<f64> = axis.iter().map(|w| w / k).collect();
+        speeds.extend(axis.windows(2).map(|w| 0.5 * (w[0] + w[1]) / k));
+        speeds.extend(axis.windows(2).map(|w| (0.9 * w[0] + 0.1 * w[1]) / k));
+        speeds.extend([0.0, 1e-6, 0.5, 3.0, 1.2 * axis[axis.len() - 1] / k]);
+        let mut n_solved = 0;
+        for soc in [0.0, 0.02, 0.3, 0.65, 0.97, 0.999_999, 1.0] {
+            let e = electric(soc);
+            let (p_dis, p_chg) = e.battery_limits_w();
+            let mut loads = vec![-20_000.0, -5000.0, -700.0, 0.0, 300.0, 700.0, 3000.0];
+            for f in [0.1, 0.5, 0.9, 0.99, 1.0, 1.01] {
+                loads.push(f * p_dis);
+                loads.push(f * p_chg);
+            }
+            for &w in &speeds {
+                for &other in &loads {
+                    let (hi, lo) = e.motor_limits_at_shaft(w, other);
+                    let (hi_b, lo_b) = limits_by_bisection(&e, w, other);
+                    // The bisection stops 2^-48 of the range short, and below 1e-9 N·m (inverter off)
+                    // it still counts a torque as free: agreement to 1e-8 N·m.
+                    assert!(
+                        (hi - hi_b).abs() <= 1e-8,
+                        "soc {soc} w {w} load {other}: {hi} vs {hi_b}"
+                    );
+                    assert!(
+                        (lo - lo_b).abs() <= 1e-8,
+                        "soc {soc} w {w} load {other}: {lo} vs {lo_b}"
+                    );
+                    // Never beyond the battery's headroom (exactly, by the lookup itself).
+                    if hi > 0.0 {
+                        assert!(e.motor_power_w(w, hi) <= (p_dis - other).max(0.0));
+                    }
+                    if lo < 0.0 {
+                        assert!(e.motor_power_w(w, lo) >= p_chg - other);
+                    }
+                    let t_hi = k * e.motor().torque_max_n_m(k * w.max(0.0));
+                    let t_lo = k * e.motor().torque_min_n_m(k * w.max(0.0));
+                    n_solved +=
+                        usize::from(hi > 1e-6 && hi < t_hi) + usize::from(lo < -1e-6 && lo > t_lo);
+                }
+            }
+        }
+        // The battery did bind in many of the cases (the solve is exercised, not only the motor curves).
+        assert!(n_solved > 100, "{n_solved}");
+    }
+
+    #[test]
+    fn a_charging_step_just_below_full_stops_at_full_and_refuses_the_rest() {
+        // Regression: the 10 h run ended at SOC 1 + 7.8e-10, the whole last charging step accepted.
+        for (soc0, demand) in [
+            (1.0 - 1e-9, -5000.0),
+            (1.0 - 3e-8, -1e9),
+            (1.0 - 1e-15, -10.0),
+        ] {
+            let mut e = electric(soc0);
+            let (_, p_chg) = e.battery_limits_w();
+            let s = e.battery_step(1e-3, demand);
+            assert_eq!(e.soc(), 1.0, "{soc0}");
+            // Only the charge that fills the pack: I = −(1 − SOC₀) Q / (η dt), at the R-int terminal power.
+            let want_i = -(1.0 - soc0) * e.capacity_a_s() / (0.9 * 1e-3);
+            assert!(
+                (s.current_a - want_i).abs() <= 1e-9 * want_i.abs(),
+                "{soc0}"
+            );
+            assert!(s.terminal_w > demand.max(p_chg));
+            // Bus balance: accepted + refused = demand; cell balance: chemical = terminal + loss.
+            assert!((s.terminal_w - s.refused_w - demand).abs() <= 1e-9 * demand.abs());
+            assert!((s.chemical_w - s.terminal_w - s.loss_w).abs() <= 1e-9);
+            assert!(s.loss_w >= 0.0);
+            // Chemical energy in = V_oc × charge stored.
+            let stored_j = (1.0 - soc0) * e.capacity_a_s() * e.voc_v(soc0);
+            assert!((-s.chemical_w * 1e-3 - stored_j).abs() <= 1e-6 * stored_j.max(1e-9));
+            // Full: nothing more goes in.
+            let s = e.battery_step(1e-3, demand);
+            assert_eq!((e.soc(), s.terminal_w, s.current_a), (1.0, 0.0, 0.0));
+        }
+        // The same at empty.
+        let mut e = electric(1e-9);
+        let s = e.battery_step(1e-3, 5000.0);
+        assert_eq!(e.soc(), 0.0);
+        assert!(s.unmet_w > 0.0 && (s.terminal_w + s.unmet_w - 5000.0).abs() < 1e-9);
     }
 
     #[test]
