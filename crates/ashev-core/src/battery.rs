@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use crate::check;
 use crate::error::Invalid;
 use crate::maps::{self, check_each, check_grid, MapInfo, Source};
-use crate::table::{Table1, Table2};
+use crate::table::{Cell1, Table1, Table2};
 
 /// Thermal data of one module (values reached through a validated [`BatteryModule`] have been checked).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -278,6 +278,16 @@ impl BatteryModule {
     }
 }
 
+/// A pack temperature located on the module's tables, for repeated lookups by SOC at that temperature
+/// ([`BatteryPack::at_temperature`], [`BatteryPack::voc_and_resistances`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PackTemperature {
+    temperature_c: f64,
+    cell: Cell1,
+    /// The three SOC tables share one grid: one search of the SOC axis serves all three.
+    shared: bool,
+}
+
 /// A validated pack of identical modules in series, scaled as ADVISOR does (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct BatteryPack {
@@ -339,6 +349,41 @@ impl BatteryPack {
     /// Pack resistance when charging, Ω.
     pub fn resistance_charge_ohm(&self, soc: f64, temperature_c: f64) -> f64 {
         self.n() / self.capacity_scale * self.module.resistance_charge_ohm(soc, temperature_c)
+    }
+
+    /// `temperature_c` located on the module's tables, for [`BatteryPack::voc_and_resistances`].
+    pub fn at_temperature(&self, temperature_c: f64) -> PackTemperature {
+        let m = &self.module;
+        let voc = &m.open_circuit_voltage_v;
+        PackTemperature {
+            temperature_c,
+            cell: voc.locate_x(temperature_c),
+            shared: voc.same_grid(&m.resistance_discharge_ohm)
+                && voc.same_grid(&m.resistance_charge_ohm),
+        }
+    }
+
+    /// (open-circuit voltage V, discharge resistance Ω, charge resistance Ω) at `soc` and the located
+    /// temperature: the same numbers as [`BatteryPack::voc_v`], [`BatteryPack::resistance_discharge_ohm`]
+    /// and [`BatteryPack::resistance_charge_ohm`], for one search of the SOC axis.
+    #[inline]
+    pub fn voc_and_resistances(&self, at: &PackTemperature, soc: f64) -> (f64, f64, f64) {
+        if !at.shared {
+            let t = at.temperature_c;
+            return (
+                self.voc_v(soc, t),
+                self.resistance_discharge_ohm(soc, t),
+                self.resistance_charge_ohm(soc, t),
+            );
+        }
+        let m = &self.module;
+        let c = m.open_circuit_voltage_v.locate_y(at.cell, soc);
+        let r_scale = self.n() / self.capacity_scale;
+        (
+            self.n() * m.open_circuit_voltage_v.eval_at(c),
+            r_scale * m.resistance_discharge_ohm.eval_at(c),
+            r_scale * m.resistance_charge_ohm.eval_at(c),
+        )
     }
 
     /// Pack capacity, A·h.
@@ -410,6 +455,23 @@ mod tests {
         // Outside the axes the edge value holds.
         assert_eq!(b.voc_v(1.2, 22.0), 12.89);
         assert_eq!(b.voc_v(-0.1, 22.0), 11.7);
+    }
+
+    #[test]
+    fn located_temperature_gives_the_same_pack_values() {
+        let pack = pb25().pack(14, 1.3).unwrap();
+        for t in [-10.0, 0.0, 11.0, 22.0, 40.0, 55.0] {
+            let at = pack.at_temperature(t);
+            for soc in [-0.1, 0.0, 0.05, 0.33, 0.5, 0.6, 0.999, 1.0, 1.2] {
+                let (voc, rd, rc) = pack.voc_and_resistances(&at, soc);
+                assert_eq!(voc.to_bits(), pack.voc_v(soc, t).to_bits());
+                assert_eq!(
+                    rd.to_bits(),
+                    pack.resistance_discharge_ohm(soc, t).to_bits()
+                );
+                assert_eq!(rc.to_bits(), pack.resistance_charge_ohm(soc, t).to_bits());
+            }
+        }
     }
 
     #[test]

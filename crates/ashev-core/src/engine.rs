@@ -216,6 +216,8 @@ pub struct EngineMap {
     exhaust_temperature_c: Table2,
     torque_max_n_m: Table1,
     closed_throttle_torque_n_m: Table1,
+    /// The two torque curves share their speed axis (one search serves both).
+    limits_share_axis: bool,
     inertia_kg_m2: f64,
     displacement_l: f64,
     fuel_lower_heating_value_j_per_g: f64,
@@ -473,7 +475,9 @@ impl EngineMap {
             &raw.exhaust,
         )?;
 
+        let limits_share_axis = torque_max_n_m.same_axis(&closed_throttle_torque_n_m);
         Ok(Self {
+            limits_share_axis,
             info,
             fuel_g_per_kwh: fuel_bs,
             fuel_g_per_s: fuel_rate,
@@ -607,6 +611,20 @@ impl EngineMap {
     /// Wide-open-throttle torque at `speed`, N·m (linear in speed, edge value outside the axis).
     pub fn torque_max_n_m(&self, speed_rad_per_s: f64) -> f64 {
         self.torque_max_n_m.eval(speed_rad_per_s)
+    }
+
+    /// (closed-throttle torque, wide-open-throttle torque) at `speed`, N·m: the same values as
+    /// [`EngineMap::closed_throttle_torque_n_m`] and [`EngineMap::torque_max_n_m`], for one search of the
+    /// speed axis when the two curves share it.
+    #[inline]
+    pub fn torque_range_n_m(&self, speed_rad_per_s: f64) -> (f64, f64) {
+        let (lo, hi) = (&self.closed_throttle_torque_n_m, &self.torque_max_n_m);
+        if self.limits_share_axis {
+            let c = hi.locate(speed_rad_per_s);
+            (lo.eval_at(c), hi.eval_at(c))
+        } else {
+            (lo.eval(speed_rad_per_s), hi.eval(speed_rad_per_s))
+        }
     }
 
     /// Closed-throttle (motoring) torque at `speed`, N·m, ≤ 0 (linear in speed, edge value outside).
@@ -786,6 +804,16 @@ mod tests {
 
     fn rel(a: f64, b: f64) -> f64 {
         (a - b).abs() / b.abs()
+    }
+
+    #[test]
+    fn torque_range_is_the_two_curves() {
+        let e = crate::maps::engine("fc_si41_emis", std::path::Path::new(".")).unwrap();
+        for w in [0.0, 84.0, 104.5, 130.0, 364.1, 596.9, 700.0] {
+            let (lo, hi) = e.torque_range_n_m(w);
+            assert_eq!(lo.to_bits(), e.closed_throttle_torque_n_m(w).to_bits());
+            assert_eq!(hi.to_bits(), e.torque_max_n_m(w).to_bits());
+        }
     }
 
     #[test]

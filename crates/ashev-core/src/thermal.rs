@@ -195,6 +195,8 @@ pub struct ThermalModel {
     /// The three conversion curves share one temperature axis (one search serves all three).
     conversion_shared_axis: bool,
     light_off_temp_c: Option<f64>,
+    /// Remembered update factors: engine below, engine above the thermostat, catalyst.
+    phi_memo: [PhiMemo; 3],
     // State.
     time_s: f64,
     engine_temp_c: f64,
@@ -229,9 +231,43 @@ fn phi(dt_s: f64, c: f64, g: f64) -> f64 {
     }
 }
 
-/// Exact solution of `C dT/dt = a − g T` after `dt_s` from `t0`.
-fn advance(t0: f64, dt_s: f64, c: f64, a: f64, g: f64) -> f64 {
-    t0 + (a - g * t0) * phi(dt_s, c, g)
+/// [`phi`] remembered for its last arguments: the steps of a run mostly repeat them (the same step, the
+/// engine node's two fixed conductances, the catalyst's while the fuel rate holds), so the exponential is
+/// evaluated only when they change. The same numbers as `phi`.
+#[derive(Debug, Clone, Copy)]
+struct PhiMemo {
+    dt_s: f64,
+    c: f64,
+    g: f64,
+    value: f64,
+}
+
+impl PhiMemo {
+    const EMPTY: PhiMemo = PhiMemo {
+        dt_s: f64::NAN,
+        c: f64::NAN,
+        g: f64::NAN,
+        value: f64::NAN,
+    };
+
+    #[inline]
+    fn phi(&mut self, dt_s: f64, c: f64, g: f64) -> f64 {
+        if !(dt_s == self.dt_s && g == self.g && c == self.c) {
+            *self = PhiMemo {
+                dt_s,
+                c,
+                g,
+                value: phi(dt_s, c, g),
+            };
+        }
+        self.value
+    }
+
+    /// Exact solution of `C dT/dt = a − g T` after `dt_s` from `t0`, with the factor from this memo.
+    #[inline]
+    fn advance(&mut self, t0: f64, dt_s: f64, c: f64, a: f64, g: f64) -> f64 {
+        t0 + (a - g * t0) * self.phi(dt_s, c, g)
+    }
 }
 
 /// Time for `C dT/dt = a − g T` to go from `t0` to `target`, s, if it ever does.
@@ -317,6 +353,7 @@ impl ThermalModel {
             conversion: Species::ALL.map(|s| catalyst.conversion_curve(s).clone()),
             conversion_shared_axis: false,
             light_off_temp_c: None,
+            phi_memo: [PhiMemo::EMPTY; 3],
             time_s: 0.0,
             engine_temp_c: ambient_c,
             catalyst_temp_c: ambient_c,
@@ -458,7 +495,7 @@ impl ThermalModel {
         let g = eps * mcp + self.catalyst_loss_w_per_k;
         let a = eps * q_exhaust_w + exotherm_w + g * self.ambient_c;
         let c = self.catalyst_heat_capacity_j_per_k;
-        let t_cat1 = advance(t_cat0, dt_s, c, a, g);
+        let t_cat1 = self.phi_memo[2].advance(t_cat0, dt_s, c, a, g);
         if self.light_off_time_s.is_none() {
             if let Some(t_lo) = self.light_off_temp_c {
                 if t_cat0 < t_lo && t_cat1 >= t_lo {
@@ -481,7 +518,7 @@ impl ThermalModel {
     }
 
     /// Exact engine-node update over `dt_s` with `q_w` into the node, crossing the thermostat kink exactly.
-    fn advance_engine(&self, dt_s: f64, q_w: f64) -> f64 {
+    fn advance_engine(&mut self, dt_s: f64, q_w: f64) -> f64 {
         let c = self.engine_heat_capacity_j_per_k;
         let (g, ta) = (self.engine_loss_w_per_k, self.ambient_c);
         let (gt, tt) = (self.thermostat_w_per_k, self.thermostat_c);
@@ -493,7 +530,7 @@ impl ThermalModel {
         for _ in 0..2 {
             let is_above = t > tt || (t == tt && below.0 - below.1 * tt > 0.0);
             let (a, gg) = if is_above { above } else { below };
-            let next = advance(t, rem, c, a, gg);
+            let next = self.phi_memo[usize::from(is_above)].advance(t, rem, c, a, gg);
             let crosses = if is_above { next < tt } else { next > tt };
             if !crosses {
                 return next;

@@ -27,7 +27,7 @@
 //! then the battery gives what it can and the rest is reported (unmet load: shortage; refused charge:
 //! surplus).
 
-use crate::battery::BatteryPack;
+use crate::battery::{BatteryPack, PackTemperature};
 use crate::motor::MotorMap;
 use crate::powertrain::lag::FirstOrderLag;
 use crate::table::{Cell1, Table2};
@@ -61,6 +61,8 @@ pub struct Electric {
     pack: BatteryPack,
     coupler_ratio: f64,
     temperature_c: f64,
+    /// The battery temperature located on the pack's tables (it is fixed).
+    at_temperature: PackTemperature,
     capacity_a_s: f64,
     coulombic_efficiency: f64,
     soc: f64,
@@ -80,11 +82,12 @@ struct PackAtSoc {
 }
 
 impl PackAtSoc {
-    fn of(pack: &BatteryPack, soc: f64, temperature_c: f64) -> Self {
+    fn of(pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
+        let (voc_v, r_dis_ohm, r_chg_ohm) = pack.voc_and_resistances(at, soc);
         Self {
-            voc_v: pack.voc_v(soc, temperature_c),
-            r_dis_ohm: pack.resistance_discharge_ohm(soc, temperature_c),
-            r_chg_ohm: pack.resistance_charge_ohm(soc, temperature_c),
+            voc_v,
+            r_dis_ohm,
+            r_chg_ohm,
         }
     }
 }
@@ -103,9 +106,11 @@ impl Electric {
     ) -> Self {
         let capacity_a_s = pack.capacity_ah(temperature_c) * 3600.0;
         let coulombic_efficiency = pack.coulombic_efficiency(temperature_c);
-        let at_soc = PackAtSoc::of(&pack, soc_initial, temperature_c);
+        let at_temperature = pack.at_temperature(temperature_c);
+        let at_soc = PackAtSoc::of(&pack, soc_initial, &at_temperature);
         Self {
             at_soc,
+            at_temperature,
             motor,
             pack,
             coupler_ratio,
@@ -206,14 +211,40 @@ impl Electric {
         shaft_speed_rad_per_s: f64,
         other_bus_load_w: f64,
     ) -> (f64, f64) {
+        self.motor_limits_at(&self.motor_speed(shaft_speed_rad_per_s), other_bus_load_w)
+    }
+
+    /// Shaft speed `w_in` (≥ 0) located on the motor's maps, for [`Electric::motor_limits_at`] and
+    /// [`Electric::motor_power_at`] within one step.
+    pub fn motor_speed(&self, shaft_speed_rad_per_s: f64) -> MotorSpeed {
+        let w_m = self.coupler_ratio * shaft_speed_rad_per_s.max(0.0);
+        MotorSpeed {
+            motor_speed_rad_per_s: w_m,
+            at_speed: self.motor.electrical_power_map_w().locate_x(w_m),
+        }
+    }
+
+    /// [`Electric::motor_power_w`] at a located speed: the same number.
+    pub fn motor_power_at(&self, speed: &MotorSpeed, shaft_torque_n_m: f64) -> f64 {
+        self.power_at_speed(speed).power(shaft_torque_n_m)
+    }
+
+    fn power_at_speed(&self, speed: &MotorSpeed) -> PowerAtSpeed<'_> {
+        PowerAtSpeed {
+            map: self.motor.electrical_power_map_w(),
+            at_speed: speed.at_speed,
+            k: self.coupler_ratio,
+        }
+    }
+
+    /// [`Electric::motor_limits_at_shaft`] at a located speed.
+    pub fn motor_limits_at(&self, speed: &MotorSpeed, other_bus_load_w: f64) -> (f64, f64) {
         let k = self.coupler_ratio;
-        let w_in = shaft_speed_rad_per_s.max(0.0);
-        let w_m = k * w_in;
         let (p_dis, p_chg) = self.battery_limits_w();
-        let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(w_m);
+        let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s);
         let t_hi = t_max_m * k;
         let t_lo = t_min_m * k;
-        let row = PowerAtSpeed::new(&self.motor, k, w_m);
+        let row = self.power_at_speed(speed);
         // Motoring: largest torque with power ≤ the battery's discharge headroom.
         let avail = p_dis - other_bus_load_w;
         let t_max = if avail <= 0.0 || t_hi <= 0.0 {
@@ -277,7 +308,7 @@ impl Electric {
         }
         let chemical_w = voc * current_a * charge_factor;
         self.soc = soc;
-        self.at_soc = PackAtSoc::of(&self.pack, self.soc, self.temperature_c);
+        self.at_soc = PackAtSoc::of(&self.pack, self.soc, &self.at_temperature);
         BatteryStep {
             current_a,
             voltage_v: voc - r * current_a,
@@ -290,6 +321,13 @@ impl Electric {
     }
 }
 
+/// A motor speed located on the motor's maps ([`Electric::motor_speed`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorSpeed {
+    motor_speed_rad_per_s: f64,
+    at_speed: Cell1,
+}
+
 /// The motor's electrical power at one speed as a function of the shaft torque: the speed located once on
 /// the power map, [`Electric::motor_power_w`] for any torque at that speed, and the exact inverse where the
 /// battery limits the torque.
@@ -300,16 +338,7 @@ struct PowerAtSpeed<'a> {
     k: f64,
 }
 
-impl<'a> PowerAtSpeed<'a> {
-    fn new(motor: &'a MotorMap, k: f64, motor_speed_rad_per_s: f64) -> Self {
-        let map = motor.electrical_power_map_w();
-        Self {
-            map,
-            at_speed: map.locate_x(motor_speed_rad_per_s),
-            k,
-        }
-    }
-
+impl PowerAtSpeed<'_> {
     /// Electrical power at shaft torque `t`, W: the same number as [`Electric::motor_power_w`].
     #[inline]
     fn power(&self, shaft_torque_n_m: f64) -> f64 {
@@ -527,6 +556,25 @@ mod tests {
         }
         // The battery did bind in many of the cases (the solve is exercised, not only the motor curves).
         assert!(n_solved > 100, "{n_solved}");
+    }
+
+    #[test]
+    fn located_speed_gives_the_same_power_and_limits() {
+        let e = electric(0.9);
+        for w in [0.0, 1.0, 60.0, 200.0, 602.9, 2000.0] {
+            let s = e.motor_speed(w);
+            assert_eq!(
+                e.motor_limits_at(&s, 700.0),
+                e.motor_limits_at_shaft(w, 700.0)
+            );
+            for t in [-400.0, -100.0, -1e-12, 0.0, 3.0, 47.1, 300.0] {
+                assert_eq!(
+                    e.motor_power_at(&s, t).to_bits(),
+                    e.motor_power_w(w, t).to_bits(),
+                    "{w} {t}"
+                );
+            }
+        }
     }
 
     #[test]

@@ -133,8 +133,7 @@ impl EngineUnit {
     /// Run over `dt_s` at `speed` with torque demand `demand_n_m` (see the module docs).
     pub fn run(&mut self, dt_s: f64, speed_rad_per_s: f64, demand_n_m: f64) -> EngineOp {
         let w = speed_rad_per_s.max(0.0);
-        let t_max = self.map.torque_max_n_m(w);
-        let t_min = self.map.closed_throttle_torque_n_m(w);
+        let (t_min, t_max) = self.map.torque_range_n_m(w);
         let target = demand_n_m.clamp(t_min, t_max);
         let limit_deficit = (demand_n_m - t_max).max(0.0);
         let lag = self.lag.advance(dt_s, target, t_min, t_max);

@@ -42,7 +42,10 @@ pub(crate) fn split(
     let w_in = input.shaft_speed_rad_per_s;
     let t_req = input.torque_request_n_m;
     let other_bus_w = hev.electric.accessory_elec_power_w() + input.as_power_w;
-    let (m_max, m_min) = hev.electric.motor_limits_at_shaft(w_in, other_bus_w);
+    // Shaft speeds are ≥ 0 here (validated speeds, positive ratios): the located speed serves the limits
+    // and the motor's power below.
+    let motor_speed = hev.electric.motor_speed(w_in);
+    let (m_max, m_min) = hev.electric.motor_limits_at(&motor_speed, other_bus_w);
     let w_e_on = w_in.max(idle);
     let t_e_max = engine.torque_max_n_m(w_e_on);
     let request = SplitRequest {
@@ -86,7 +89,7 @@ pub(crate) fn split(
     let t_m = hev
         .electric
         .motor_response(input.dt_s, target, m_min, m_max);
-    let p_motor = hev.electric.motor_power_w(w_in, t_m);
+    let p_motor = hev.electric.motor_power_at(&motor_speed, t_m);
     let bus_w = p_motor + other_bus_w;
     let battery = hev.electric.battery_step(input.dt_s, bus_w);
 

@@ -9,10 +9,20 @@
 //! shortage (to rounding). `τ = 0` is an instantaneous response.
 
 /// A first-order lag with its current output.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy)]
 pub struct FirstOrderLag {
     tau_s: f64,
     value: f64,
+    /// `1 − e^{−dt/τ}` for the step `rise_dt_s` (steps are usually all the same length: computed once).
+    rise_dt_s: f64,
+    rise: f64,
+}
+
+/// Lags are equal when their time constants and outputs are (the cached factor is not state).
+impl PartialEq for FirstOrderLag {
+    fn eq(&self, other: &Self) -> bool {
+        self.tau_s == other.tau_s && self.value == other.value
+    }
 }
 
 /// What one [`FirstOrderLag::advance`] produced.
@@ -40,6 +50,8 @@ impl FirstOrderLag {
         Self {
             tau_s,
             value: initial,
+            rise_dt_s: f64::NAN,
+            rise: f64::NAN,
         }
     }
 
@@ -70,9 +82,12 @@ impl FirstOrderLag {
                 surplus_integral: 0.0,
             }
         } else {
-            let x = dt_s / self.tau_s;
-            // 1 − e^{−x}, accurate for small x.
-            let rise = -(-x).exp_m1();
+            if dt_s != self.rise_dt_s {
+                // 1 − e^{−x}, accurate for small x.
+                self.rise = -(-(dt_s / self.tau_s)).exp_m1();
+                self.rise_dt_s = dt_s;
+            }
+            let rise = self.rise;
             let gap_integral = (target - y0) * self.tau_s * rise;
             LagStep {
                 end: target + (y0 - target) * (1.0 - rise),
