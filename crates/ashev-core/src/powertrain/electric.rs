@@ -16,7 +16,9 @@
 //! R_chg otherwise), terminal voltage `V = V_oc − R I`. The power is limited so that `V` stays within
 //! `n ×` the module's voltage limits: discharge at most `V_min (V_oc − V_min)/R_dis` (or `V_oc²/4R_dis`,
 //! the maximum-power point, if `V_min < V_oc/2`), charge at most `V_max (V_max − V_oc)/R_chg`; no discharge
-//! at SOC ≤ 0, no charge at SOC ≥ 1. `V_oc` and `R` are taken at the SOC at the start of the step.
+//! at SOC ≤ 0, no charge at SOC ≥ 1, and over a step no more charge than fills the pack (no more discharge
+//! than empties it), so the SOC stays within [0, 1]. `V_oc` and `R` are taken at the SOC at the start of
+//! the step.
 //! Charge: `dSOC = −I dt / Q` discharging and `−η_c I dt / Q` charging (coulombic efficiency η_c on
 //! charge). Chemical power = `V_oc I` discharging, `η_c V_oc I` charging; losses = chemical − terminal
 //! (the `R I²` heat plus, on charge, the coulombic loss `(1 − η_c) V_oc |I|`).
@@ -186,6 +188,32 @@ impl Electric {
         (discharge, charge)
     }
 
+    /// Battery terminal power limits over a step of `dt_s` (> 0): [`Electric::battery_limits_w`], and
+    /// within the charge left to full (to empty): at most the power whose current fills (empties) the pack
+    /// exactly in this step, `I = −(1 − SOC) Q / (η_c dt)` (`I = SOC · Q / dt`) at the R-int terminal power
+    /// `V_oc I − R I²`. So a step never carries the SOC past 1 (below 0), and the motor's limits, which
+    /// use these, never ask the battery for charge it cannot take.
+    pub fn battery_limits_over_w(&self, dt_s: f64) -> (f64, f64) {
+        let (mut discharge, mut charge) = self.battery_limits_w();
+        let PackAtSoc {
+            voc_v: voc,
+            r_dis_ohm: r_dis,
+            r_chg_ohm: r_chg,
+        } = self.at_soc;
+        if charge < 0.0 {
+            let i_full = -(1.0 - self.soc) * self.capacity_a_s / (self.coulombic_efficiency * dt_s);
+            charge = charge.max(voc * i_full - r_chg * i_full * i_full);
+        }
+        // Terminal power rises with the current up to the maximum-power point V_oc/2R only.
+        if discharge > 0.0 {
+            let i_empty = self.soc * self.capacity_a_s / dt_s;
+            if 2.0 * r_dis * i_empty < voc {
+                discharge = discharge.min(voc * i_empty - r_dis * i_empty * i_empty);
+            }
+        }
+        (discharge, charge)
+    }
+
     /// Motor electrical power at shaft speed `w_in` and shaft torque `t_shaft`, W (0 with the inverter off).
     pub fn motor_power_w(&self, shaft_speed_rad_per_s: f64, shaft_torque_n_m: f64) -> f64 {
         let t = shaft_torque_n_m / self.coupler_ratio;
@@ -198,8 +226,9 @@ impl Electric {
     }
 
     /// Motor torque limits at the shaft, (max ≥ 0, min ≤ 0), N·m, at shaft speed `w_in` with
-    /// `other_bus_load_w` (accessories, AS) already on the bus: within the motor's continuous curves, the
-    /// battery's power limits, and no regeneration where it would draw power.
+    /// `other_bus_load_w` (accessories, AS) already on the bus, for a step of `dt_s`: within the motor's
+    /// continuous curves, the battery's power limits over the step ([`Electric::battery_limits_over_w`]),
+    /// and no regeneration where it would draw power.
     ///
     /// Where the battery binds, the limit is the torque at which the motor's electrical power equals the
     /// battery's headroom, solved exactly: at the step's speed the bilinear power map is linear in torque
@@ -210,8 +239,13 @@ impl Electric {
         &self,
         shaft_speed_rad_per_s: f64,
         other_bus_load_w: f64,
+        dt_s: f64,
     ) -> (f64, f64) {
-        self.motor_limits_at(&self.motor_speed(shaft_speed_rad_per_s), other_bus_load_w)
+        self.motor_limits_at(
+            &self.motor_speed(shaft_speed_rad_per_s),
+            other_bus_load_w,
+            dt_s,
+        )
     }
 
     /// Shaft speed `w_in` (≥ 0) located on the motor's maps, for [`Electric::motor_limits_at`] and
@@ -238,9 +272,14 @@ impl Electric {
     }
 
     /// [`Electric::motor_limits_at_shaft`] at a located speed.
-    pub fn motor_limits_at(&self, speed: &MotorSpeed, other_bus_load_w: f64) -> (f64, f64) {
+    pub fn motor_limits_at(
+        &self,
+        speed: &MotorSpeed,
+        other_bus_load_w: f64,
+        dt_s: f64,
+    ) -> (f64, f64) {
         let k = self.coupler_ratio;
-        let (p_dis, p_chg) = self.battery_limits_w();
+        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
         let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s);
         let t_hi = t_max_m * k;
         let t_lo = t_min_m * k;
@@ -252,7 +291,7 @@ impl Electric {
         } else if row.power(t_hi) <= avail {
             t_hi
         } else {
-            row.motoring_limit(t_hi, avail)
+            row.motoring_limit(t_hi, other_bus_load_w, p_dis)
         };
         // Generating: only where the largest generating torque returns power, then within the charge
         // headroom (`avail_chg` ≤ 0 is the most negative motor power the battery accepts).
@@ -267,7 +306,7 @@ impl Electric {
             } else if p_lo >= avail_chg {
                 t_lo
             } else {
-                row.generating_limit(t_lo, avail_chg)
+                row.generating_limit(t_lo, other_bus_load_w, p_chg)
             }
         };
         (t_max, t_min)
@@ -281,7 +320,7 @@ impl Electric {
 
     /// Draw `demand_w` at the battery terminals over `dt_s` (see the module docs); updates the SOC.
     pub fn battery_step(&mut self, dt_s: f64, demand_w: f64) -> BatteryStep {
-        let (p_dis, p_chg) = self.battery_limits_w();
+        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
         let p = demand_w.clamp(p_chg, p_dis);
         let voc = self.at_soc.voc_v;
         let r = if p >= 0.0 {
@@ -290,22 +329,15 @@ impl Electric {
             self.at_soc.r_chg_ohm
         };
         let disc = (voc * voc - 4.0 * r * p).max(0.0);
-        let mut current_a = 2.0 * p / (voc + disc.sqrt());
-        let mut p = p;
+        let current_a = 2.0 * p / (voc + disc.sqrt());
         let charge_factor = if current_a < 0.0 {
             self.coulombic_efficiency
         } else {
             1.0
         };
-        let mut soc = self.soc - charge_factor * current_a * dt_s / self.capacity_a_s;
-        if soc > 1.0 || soc < 0.0 {
-            // The step would carry the SOC past full (or empty): the battery takes (gives) only the charge
-            // that ends the step exactly there; the rest of the demand is refused (unmet).
-            let bound = if soc > 1.0 { 1.0 } else { 0.0 };
-            current_a = (self.soc - bound) * self.capacity_a_s / (charge_factor * dt_s);
-            p = voc * current_a - r * current_a * current_a;
-            soc = bound;
-        }
+        // Within [0, 1] by the limits over the step; the clamp takes off the rounding of a step that fills
+        // (empties) the pack exactly.
+        let soc = (self.soc - charge_factor * current_a * dt_s / self.capacity_a_s).clamp(0.0, 1.0);
         let chemical_w = voc * current_a * charge_factor;
         self.soc = soc;
         self.at_soc = PackAtSoc::of(&self.pack, self.soc, &self.at_temperature);
@@ -315,8 +347,8 @@ impl Electric {
             terminal_w: p,
             chemical_w,
             loss_w: chemical_w - p,
-            unmet_w: (demand_w - p).max(0.0),
-            refused_w: (p - demand_w).max(0.0),
+            unmet_w: (demand_w - p_dis).max(0.0),
+            refused_w: (p_chg - demand_w).max(0.0),
         }
     }
 }
@@ -374,8 +406,10 @@ impl PowerAtSpeed<'_> {
         self.map.y().partition_point(|&t| t < 0.0)
     }
 
-    /// Largest shaft torque in `[0, t_hi]` whose power is ≤ `avail` (> 0), given `power(t_hi) > avail`.
-    fn motoring_limit(&self, t_hi: f64, avail: f64) -> f64 {
+    /// Largest shaft torque in `[0, t_hi]` whose power with `other` on the bus is ≤ the discharge limit
+    /// `p_dis` (headroom `p_dis − other` > 0), given that `t_hi` exceeds it.
+    fn motoring_limit(&self, t_hi: f64, other: f64, p_dis: f64) -> f64 {
+        let avail = p_dis - other;
         let y = self.map.y();
         let tau_hi = t_hi / self.k;
         let mut j = self.zero_index();
@@ -398,19 +432,20 @@ impl PowerAtSpeed<'_> {
             }
         }
         // Round-off in the solve may land a hair beyond the headroom: step back towards zero until the
-        // lookup itself is within it (as the torque the bus will actually be asked for).
+        // bus demand the battery will see (this lookup plus the other loads) is within its limit.
         let mut t = self.k * tau;
         let mut step = f64::EPSILON * t.abs();
-        while t > 0.0 && self.power(t) > avail {
+        while t > 0.0 && self.power(t) + other > p_dis {
             t = (t - step).max(0.0);
             step *= 2.0;
         }
         t
     }
 
-    /// Most negative shaft torque in `[t_lo, 0]` whose power is ≥ `avail_chg` (< 0), given
-    /// `power(t_lo) < avail_chg`.
-    fn generating_limit(&self, t_lo: f64, avail_chg: f64) -> f64 {
+    /// Most negative shaft torque in `[t_lo, 0]` whose power with `other` on the bus is ≥ the charge
+    /// limit `p_chg` (headroom `p_chg − other` < 0), given that `t_lo` exceeds it.
+    fn generating_limit(&self, t_lo: f64, other: f64, p_chg: f64) -> f64 {
+        let avail_chg = p_chg - other;
         let y = self.map.y();
         let tau_lo = t_lo / self.k;
         // Walk down from the interval just below zero torque.
@@ -433,7 +468,7 @@ impl PowerAtSpeed<'_> {
         }
         let mut t = self.k * tau;
         let mut step = f64::EPSILON * t.abs();
-        while t < 0.0 && self.power(t) < avail_chg {
+        while t < 0.0 && self.power(t) + other < p_chg {
             t = (t + step).min(0.0);
             step *= 2.0;
         }
@@ -474,10 +509,10 @@ mod tests {
     }
 
     /// The motor limits as they were computed before the exact solve: by bisection on the lookup.
-    fn limits_by_bisection(e: &Electric, w_shaft: f64, other: f64) -> (f64, f64) {
+    fn limits_by_bisection(e: &Electric, w_shaft: f64, other: f64, dt: f64) -> (f64, f64) {
         let k = e.coupler_ratio();
         let w_in = w_shaft.max(0.0);
-        let (p_dis, p_chg) = e.battery_limits_w();
+        let (p_dis, p_chg) = e.battery_limits_over_w(dt);
         let t_hi = e.motor().torque_max_n_m(k * w_in) * k;
         let t_lo = e.motor().torque_min_n_m(k * w_in) * k;
         let power = |t: f64| e.motor_power_w(w_in, t);
@@ -518,9 +553,19 @@ mod tests {
         speeds.extend(axis.windows(2).map(|w| (0.9 * w[0] + 0.1 * w[1]) / k));
         speeds.extend([0.0, 1e-6, 0.5, 3.0, 1.2 * axis[axis.len() - 1] / k]);
         let mut n_solved = 0;
-        for soc in [0.0, 0.02, 0.3, 0.65, 0.97, 0.999_999, 1.0] {
+        for (soc, dt) in [
+            (0.0, 1e-3),
+            (1e-9, 1e-3),
+            (0.02, 1.0),
+            (0.3, 1e-3),
+            (0.65, 1.0),
+            (0.97, 1e-3),
+            (0.999_999, 1.0),
+            (1.0 - 1e-9, 1e-3),
+            (1.0, 1e-3),
+        ] {
             let e = electric(soc);
-            let (p_dis, p_chg) = e.battery_limits_w();
+            let (p_dis, p_chg) = e.battery_limits_over_w(dt);
             let mut loads = vec![-20_000.0, -5000.0, -700.0, 0.0, 300.0, 700.0, 3000.0];
             for f in [0.1, 0.5, 0.9, 0.99, 1.0, 1.01] {
                 loads.push(f * p_dis);
@@ -528,8 +573,8 @@ mod tests {
             }
             for &w in &speeds {
                 for &other in &loads {
-                    let (hi, lo) = e.motor_limits_at_shaft(w, other);
-                    let (hi_b, lo_b) = limits_by_bisection(&e, w, other);
+                    let (hi, lo) = e.motor_limits_at_shaft(w, other, dt);
+                    let (hi_b, lo_b) = limits_by_bisection(&e, w, other, dt);
                     // The bisection stops 2^-48 of the range short, and below 1e-9 N·m (inverter off)
                     // it still counts a torque as free: agreement to 1e-8 N·m.
                     assert!(
@@ -541,14 +586,16 @@ mod tests {
                         "soc {soc} w {w} load {other}: {lo} vs {lo_b}"
                     );
                     // Never beyond the battery's headroom (exactly, by the lookup itself).
-                    if hi > 0.0 {
-                        assert!(e.motor_power_w(w, hi) <= (p_dis - other).max(0.0));
-                    }
-                    if lo < 0.0 {
-                        assert!(e.motor_power_w(w, lo) >= p_chg - other);
-                    }
+                    // Where the battery binds, the bus demand (motor + other loads, as the battery sees
+                    // it) is within its limits exactly.
                     let t_hi = k * e.motor().torque_max_n_m(k * w.max(0.0));
                     let t_lo = k * e.motor().torque_min_n_m(k * w.max(0.0));
+                    if hi > 0.0 && hi < t_hi {
+                        assert!(e.motor_power_w(w, hi) + other <= p_dis);
+                    }
+                    if lo < 0.0 && lo > t_lo {
+                        assert!(e.motor_power_w(w, lo) + other >= p_chg);
+                    }
                     n_solved +=
                         usize::from(hi > 1e-6 && hi < t_hi) + usize::from(lo < -1e-6 && lo > t_lo);
                 }
@@ -564,8 +611,8 @@ mod tests {
         for w in [0.0, 1.0, 60.0, 200.0, 602.9, 2000.0] {
             let s = e.motor_speed(w);
             assert_eq!(
-                e.motor_limits_at(&s, 700.0),
-                e.motor_limits_at_shaft(w, 700.0)
+                e.motor_limits_at(&s, 700.0, 1e-3),
+                e.motor_limits_at_shaft(w, 700.0, 1e-3)
             );
             for t in [-400.0, -100.0, -1e-12, 0.0, 3.0, 47.1, 300.0] {
                 assert_eq!(
@@ -587,6 +634,11 @@ mod tests {
         ] {
             let mut e = electric(soc0);
             let (_, p_chg) = e.battery_limits_w();
+            // The motor is told: it generates no more than the pack can still take (with the accessories).
+            let (_, p_full) = e.battery_limits_over_w(1e-3);
+            assert!(p_full > p_chg && p_full < 0.0);
+            let (_, lo) = e.motor_limits_at_shaft(300.0, 700.0, 1e-3);
+            assert!(lo < 0.0 && e.motor_power_w(300.0, lo) + 700.0 >= p_full);
             let s = e.battery_step(1e-3, demand);
             assert_eq!(e.soc(), 1.0, "{soc0}");
             // Only the charge that fills the pack: I = −(1 − SOC₀) Q / (η dt), at the R-int terminal power.
@@ -610,7 +662,7 @@ mod tests {
         // The same at empty.
         let mut e = electric(1e-9);
         let s = e.battery_step(1e-3, 5000.0);
-        assert_eq!(e.soc(), 0.0);
+        assert!((0.0..1e-18).contains(&e.soc()), "{}", e.soc());
         assert!(s.unmet_w > 0.0 && (s.terminal_w + s.unmet_w - 5000.0).abs() < 1e-9);
     }
 
@@ -652,15 +704,15 @@ mod tests {
     fn motor_limits_respect_the_battery_and_do_not_regenerate_at_standstill() {
         let e = electric(0.65);
         let k = 1.7368;
-        let (hi, lo) = e.motor_limits_at_shaft(200.0, 700.0);
+        let (hi, lo) = e.motor_limits_at_shaft(200.0, 700.0, 1e-3);
         assert!((hi - k * e.motor().torque_max_n_m(k * 200.0)).abs() < 1e-9);
         assert!((lo - k * e.motor().torque_min_n_m(k * 200.0)).abs() < 1e-9);
         // A large other load leaves less for the motor.
         let (dis, _) = e.battery_limits_w();
-        let (hi2, _) = e.motor_limits_at_shaft(200.0, dis - 2000.0);
+        let (hi2, _) = e.motor_limits_at_shaft(200.0, dis - 2000.0, 1e-3);
         assert!(hi2 < hi);
         assert!(e.motor_power_w(200.0, hi2) <= 2000.0 + 1e-6);
-        let (_, lo0) = e.motor_limits_at_shaft(0.0, 700.0);
+        let (_, lo0) = e.motor_limits_at_shaft(0.0, 700.0, 1e-3);
         assert_eq!(lo0, 0.0);
         assert_eq!(e.motor_power_w(100.0, 0.0), 0.0);
     }

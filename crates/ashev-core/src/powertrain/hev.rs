@@ -45,7 +45,9 @@ pub(crate) fn split(
     // Shaft speeds are ≥ 0 here (validated speeds, positive ratios): the located speed serves the limits
     // and the motor's power below.
     let motor_speed = hev.electric.motor_speed(w_in);
-    let (m_max, m_min) = hev.electric.motor_limits_at(&motor_speed, other_bus_w);
+    let (m_max, m_min) = hev
+        .electric
+        .motor_limits_at(&motor_speed, other_bus_w, input.dt_s);
     let w_e_on = w_in.max(idle);
     let t_e_max = engine.torque_max_n_m(w_e_on);
     let request = SplitRequest {
