@@ -200,13 +200,16 @@ impl Electric {
             r_dis_ohm: r_dis,
             r_chg_ohm: r_chg,
         } = self.at_soc;
-        if charge < 0.0 {
-            let i_full = -(1.0 - self.soc) * self.capacity_a_s / (self.coulombic_efficiency * dt_s);
+        let (q, eta) = (self.capacity_a_s, self.coulombic_efficiency);
+        // Skipped (no divisions) where the charge left cannot bind: the current at the charge limit is at
+        // most |P|/V_oc, at the discharge limit at most 2P/V_oc (the R-int quadratic).
+        if charge < 0.0 && -charge * eta * dt_s > (1.0 - self.soc) * q * voc {
+            let i_full = -(1.0 - self.soc) * q / (eta * dt_s);
             charge = charge.max(voc * i_full - r_chg * i_full * i_full);
         }
         // Terminal power rises with the current up to the maximum-power point V_oc/2R only.
-        if discharge > 0.0 {
-            let i_empty = self.soc * self.capacity_a_s / dt_s;
+        if discharge > 0.0 && 2.0 * discharge * dt_s > self.soc * q * voc {
+            let i_empty = self.soc * q / dt_s;
             if 2.0 * r_dis * i_empty < voc {
                 discharge = discharge.min(voc * i_empty - r_dis * i_empty * i_empty);
             }
