@@ -16,7 +16,9 @@
 //! R_chg otherwise), terminal voltage `V = V_oc − R I`. The power is limited so that `V` stays within
 //! `n ×` the module's voltage limits: discharge at most `V_min (V_oc − V_min)/R_dis` (or `V_oc²/4R_dis`,
 //! the maximum-power point, if `V_min < V_oc/2`), charge at most `V_max (V_max − V_oc)/R_chg`; no discharge
-//! at SOC ≤ 0, no charge at SOC ≥ 1. `V_oc` and `R` are taken at the SOC at the start of the step.
+//! at SOC ≤ 0, no charge at SOC ≥ 1, and over a step no more charge than fills the pack (no more discharge
+//! than empties it), so the SOC stays within [0, 1]. `V_oc` and `R` are taken at the SOC at the start of
+//! the step.
 //! Charge: `dSOC = −I dt / Q` discharging and `−η_c I dt / Q` charging (coulombic efficiency η_c on
 //! charge). Chemical power = `V_oc I` discharging, `η_c V_oc I` charging; losses = chemical − terminal
 //! (the `R I²` heat plus, on charge, the coulombic loss `(1 − η_c) V_oc |I|`).
@@ -27,9 +29,10 @@
 //! then the battery gives what it can and the rest is reported (unmet load: shortage; refused charge:
 //! surplus).
 
-use crate::battery::BatteryPack;
+use crate::battery::{BatteryPack, PackTemperature};
 use crate::motor::MotorMap;
 use crate::powertrain::lag::FirstOrderLag;
+use crate::table::{Cell1, Table2};
 
 /// Torques below this are "off" for the inverter, N·m.
 const MOTOR_OFF_N_M: f64 = 1e-9;
@@ -60,6 +63,8 @@ pub struct Electric {
     pack: BatteryPack,
     coupler_ratio: f64,
     temperature_c: f64,
+    /// The battery temperature located on the pack's tables (it is fixed).
+    at_temperature: PackTemperature,
     capacity_a_s: f64,
     coulombic_efficiency: f64,
     soc: f64,
@@ -79,11 +84,12 @@ struct PackAtSoc {
 }
 
 impl PackAtSoc {
-    fn of(pack: &BatteryPack, soc: f64, temperature_c: f64) -> Self {
+    fn of(pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
+        let (voc_v, r_dis_ohm, r_chg_ohm) = pack.voc_and_resistances(at, soc);
         Self {
-            voc_v: pack.voc_v(soc, temperature_c),
-            r_dis_ohm: pack.resistance_discharge_ohm(soc, temperature_c),
-            r_chg_ohm: pack.resistance_charge_ohm(soc, temperature_c),
+            voc_v,
+            r_dis_ohm,
+            r_chg_ohm,
         }
     }
 }
@@ -102,9 +108,11 @@ impl Electric {
     ) -> Self {
         let capacity_a_s = pack.capacity_ah(temperature_c) * 3600.0;
         let coulombic_efficiency = pack.coulombic_efficiency(temperature_c);
-        let at_soc = PackAtSoc::of(&pack, soc_initial, temperature_c);
+        let at_temperature = pack.at_temperature(temperature_c);
+        let at_soc = PackAtSoc::of(&pack, soc_initial, &at_temperature);
         Self {
             at_soc,
+            at_temperature,
             motor,
             pack,
             coupler_ratio,
@@ -180,6 +188,35 @@ impl Electric {
         (discharge, charge)
     }
 
+    /// Battery terminal power limits over a step of `dt_s` (> 0): [`Electric::battery_limits_w`], and
+    /// within the charge left to full (to empty): at most the power whose current fills (empties) the pack
+    /// exactly in this step, `I = −(1 − SOC) Q / (η_c dt)` (`I = SOC · Q / dt`) at the R-int terminal power
+    /// `V_oc I − R I²`. So a step never carries the SOC past 1 (below 0), and the motor's limits, which
+    /// use these, never ask the battery for charge it cannot take.
+    pub fn battery_limits_over_w(&self, dt_s: f64) -> (f64, f64) {
+        let (mut discharge, mut charge) = self.battery_limits_w();
+        let PackAtSoc {
+            voc_v: voc,
+            r_dis_ohm: r_dis,
+            r_chg_ohm: r_chg,
+        } = self.at_soc;
+        let (q, eta) = (self.capacity_a_s, self.coulombic_efficiency);
+        // Skipped (no divisions) where the charge left cannot bind: the current at the charge limit is at
+        // most |P|/V_oc, at the discharge limit at most 2P/V_oc (the R-int quadratic).
+        if charge < 0.0 && -charge * eta * dt_s > (1.0 - self.soc) * q * voc {
+            let i_full = -(1.0 - self.soc) * q / (eta * dt_s);
+            charge = charge.max(voc * i_full - r_chg * i_full * i_full);
+        }
+        // Terminal power rises with the current up to the maximum-power point V_oc/2R only.
+        if discharge > 0.0 && 2.0 * discharge * dt_s > self.soc * q * voc {
+            let i_empty = self.soc * q / dt_s;
+            if 2.0 * r_dis * i_empty < voc {
+                discharge = discharge.min(voc * i_empty - r_dis * i_empty * i_empty);
+            }
+        }
+        (discharge, charge)
+    }
+
     /// Motor electrical power at shaft speed `w_in` and shaft torque `t_shaft`, W (0 with the inverter off).
     pub fn motor_power_w(&self, shaft_speed_rad_per_s: f64, shaft_torque_n_m: f64) -> f64 {
         let t = shaft_torque_n_m / self.coupler_ratio;
@@ -192,42 +229,72 @@ impl Electric {
     }
 
     /// Motor torque limits at the shaft, (max ≥ 0, min ≤ 0), N·m, at shaft speed `w_in` with
-    /// `other_bus_load_w` (accessories, AS) already on the bus: within the motor's continuous curves, the
-    /// battery's power limits, and no regeneration where it would draw power.
+    /// `other_bus_load_w` (accessories, AS) already on the bus, for a step of `dt_s`: within the motor's
+    /// continuous curves, the battery's power limits over the step ([`Electric::battery_limits_over_w`]),
+    /// and no regeneration where it would draw power.
+    ///
+    /// Where the battery binds, the limit is the torque at which the motor's electrical power equals the
+    /// battery's headroom, solved exactly: at the step's speed the bilinear power map is linear in torque
+    /// between the torque breakpoints, so the breakpoints are walked outwards from zero torque to the
+    /// interval where the power crosses the headroom and the linear equation is solved there (then checked
+    /// against the lookup itself, so the limit never asks more of the battery than it allows).
     pub fn motor_limits_at_shaft(
         &self,
         shaft_speed_rad_per_s: f64,
         other_bus_load_w: f64,
+        dt_s: f64,
+    ) -> (f64, f64) {
+        self.motor_limits_at(
+            &self.motor_speed(shaft_speed_rad_per_s),
+            other_bus_load_w,
+            dt_s,
+        )
+    }
+
+    /// Shaft speed `w_in` (≥ 0) located on the motor's maps, for [`Electric::motor_limits_at`] and
+    /// [`Electric::motor_power_at`] within one step.
+    pub fn motor_speed(&self, shaft_speed_rad_per_s: f64) -> MotorSpeed {
+        let w_m = self.coupler_ratio * shaft_speed_rad_per_s.max(0.0);
+        MotorSpeed {
+            motor_speed_rad_per_s: w_m,
+            at_speed: self.motor.electrical_power_map_w().locate_x(w_m),
+        }
+    }
+
+    /// [`Electric::motor_power_w`] at a located speed: the same number.
+    pub fn motor_power_at(&self, speed: &MotorSpeed, shaft_torque_n_m: f64) -> f64 {
+        self.power_at_speed(speed).power(shaft_torque_n_m)
+    }
+
+    fn power_at_speed(&self, speed: &MotorSpeed) -> PowerAtSpeed<'_> {
+        PowerAtSpeed {
+            map: self.motor.electrical_power_map_w(),
+            at_speed: speed.at_speed,
+            k: self.coupler_ratio,
+        }
+    }
+
+    /// [`Electric::motor_limits_at_shaft`] at a located speed.
+    pub fn motor_limits_at(
+        &self,
+        speed: &MotorSpeed,
+        other_bus_load_w: f64,
+        dt_s: f64,
     ) -> (f64, f64) {
         let k = self.coupler_ratio;
-        let w_in = shaft_speed_rad_per_s.max(0.0);
-        let w_m = k * w_in;
-        let (p_dis, p_chg) = self.battery_limits_w();
-        let t_hi = self.motor.torque_max_n_m(w_m) * k;
-        let t_lo = self.motor.torque_min_n_m(w_m) * k;
-        // `motor_power_w(w_in, t)` with the speed looked up once: the bisections below ask for up to 49
-        // torques at this one speed (the same numbers).
-        let map = self.motor.electrical_power_map_w();
-        let at_speed = map.locate_x(k * w_in);
-        let last_j = std::cell::Cell::new(0);
-        let power = |t: f64| {
-            let t = t / k;
-            if t.abs() < MOTOR_OFF_N_M {
-                0.0
-            } else {
-                let (cell, j) = map.locate_y_near(at_speed, t, last_j.get());
-                last_j.set(j);
-                map.eval_at(cell)
-            }
-        };
+        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
+        let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s);
+        let t_hi = t_max_m * k;
+        let t_lo = t_min_m * k;
+        let row = self.power_at_speed(speed);
         // Motoring: largest torque with power ≤ the battery's discharge headroom.
         let avail = p_dis - other_bus_load_w;
         let t_max = if avail <= 0.0 || t_hi <= 0.0 {
             0.0
-        } else if power(t_hi) <= avail {
+        } else if row.power(t_hi) <= avail {
             t_hi
         } else {
-            bisect(0.0, t_hi, |t| power(t) <= avail)
+            row.motoring_limit(t_hi, other_bus_load_w, p_dis)
         };
         // Generating: only where the largest generating torque returns power, then within the charge
         // headroom (`avail_chg` ≤ 0 is the most negative motor power the battery accepts).
@@ -236,13 +303,13 @@ impl Electric {
             0.0
         } else {
             // The power at the generating limit, looked up once.
-            let p_lo = power(t_lo);
+            let p_lo = row.power(t_lo);
             if p_lo >= 0.0 {
                 0.0
             } else if p_lo >= avail_chg {
                 t_lo
             } else {
-                -bisect(0.0, -t_lo, |t| power(-t) >= avail_chg)
+                row.generating_limit(t_lo, other_bus_load_w, p_chg)
             }
         };
         (t_max, t_min)
@@ -256,7 +323,7 @@ impl Electric {
 
     /// Draw `demand_w` at the battery terminals over `dt_s` (see the module docs); updates the SOC.
     pub fn battery_step(&mut self, dt_s: f64, demand_w: f64) -> BatteryStep {
-        let (p_dis, p_chg) = self.battery_limits_w();
+        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
         let p = demand_w.clamp(p_chg, p_dis);
         let voc = self.at_soc.voc_v;
         let r = if p >= 0.0 {
@@ -271,9 +338,12 @@ impl Electric {
         } else {
             1.0
         };
+        // Within [0, 1] by the limits over the step; the clamp takes off the rounding of a step that fills
+        // (empties) the pack exactly.
+        let soc = (self.soc - charge_factor * current_a * dt_s / self.capacity_a_s).clamp(0.0, 1.0);
         let chemical_w = voc * current_a * charge_factor;
-        self.soc -= charge_factor * current_a * dt_s / self.capacity_a_s;
-        self.at_soc = PackAtSoc::of(&self.pack, self.soc, self.temperature_c);
+        self.soc = soc;
+        self.at_soc = PackAtSoc::of(&self.pack, self.soc, &self.at_temperature);
         BatteryStep {
             current_a,
             voltage_v: voc - r * current_a,
@@ -286,18 +356,127 @@ impl Electric {
     }
 }
 
-/// Largest `x` in `[lo, hi]` with `ok(x)`, given `ok(lo)` (bisection, 48 halvings).
-fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
-    let (mut a, mut b) = (lo, hi);
-    for _ in 0..48 {
-        let m = 0.5 * (a + b);
-        if ok(m) {
-            a = m;
+/// A motor speed located on the motor's maps ([`Electric::motor_speed`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MotorSpeed {
+    motor_speed_rad_per_s: f64,
+    at_speed: Cell1,
+}
+
+/// The motor's electrical power at one speed as a function of the shaft torque: the speed located once on
+/// the power map, [`Electric::motor_power_w`] for any torque at that speed, and the exact inverse where the
+/// battery limits the torque.
+struct PowerAtSpeed<'a> {
+    map: &'a Table2,
+    at_speed: Cell1,
+    /// Coupler ratio (shaft torque = `k` × motor torque).
+    k: f64,
+}
+
+impl PowerAtSpeed<'_> {
+    /// Electrical power at shaft torque `t`, W: the same number as [`Electric::motor_power_w`].
+    #[inline]
+    fn power(&self, shaft_torque_n_m: f64) -> f64 {
+        let t = shaft_torque_n_m / self.k;
+        if t.abs() < MOTOR_OFF_N_M {
+            0.0
         } else {
-            b = m;
+            self.map.eval_at(self.map.locate_y(self.at_speed, t))
         }
     }
-    a
+
+    /// Power at torque breakpoint `j` at this speed (exactly the lookup at that torque).
+    #[inline]
+    fn node(&self, j: usize) -> f64 {
+        self.map.eval_on_column(self.at_speed, j)
+    }
+
+    /// Motor torque in interval `[y[j], y[j+1]]` where the power (linear there, `v0` → `v1`) is `p`.
+    /// A flat interval (`v0 == v1`) gives its end `flat` (0: lower, 1: upper).
+    #[inline]
+    fn solve_in(&self, j: usize, v0: f64, v1: f64, p: f64, flat: f64) -> f64 {
+        let y = self.map.y();
+        let s = if v1 != v0 {
+            ((p - v0) / (v1 - v0)).clamp(0.0, 1.0)
+        } else {
+            flat
+        };
+        y[j] + s * (y[j + 1] - y[j])
+    }
+
+    /// Index of the first torque breakpoint ≥ 0 (the map's torque axis contains zero).
+    fn zero_index(&self) -> usize {
+        self.map.y().partition_point(|&t| t < 0.0)
+    }
+
+    /// Largest shaft torque in `[0, t_hi]` whose power with `other` on the bus is ≤ the discharge limit
+    /// `p_dis` (headroom `p_dis − other` > 0), given that `t_hi` exceeds it.
+    fn motoring_limit(&self, t_hi: f64, other: f64, p_dis: f64) -> f64 {
+        let avail = p_dis - other;
+        let y = self.map.y();
+        let tau_hi = t_hi / self.k;
+        let mut j = self.zero_index();
+        let mut v0 = self.node(j);
+        let mut tau = 0.0;
+        // The power just above zero torque is the zero-torque column's; if that alone is too much, only
+        // the inverter off (0 N·m) fits.
+        if v0 <= avail {
+            tau = tau_hi;
+            while j + 1 < y.len() {
+                let v1 = self.node(j + 1);
+                if v1 > avail || y[j + 1] >= tau_hi {
+                    tau = self
+                        .solve_in(j, v0, v1, avail, 1.0)
+                        .clamp(y[j].max(0.0), tau_hi);
+                    break;
+                }
+                j += 1;
+                v0 = v1;
+            }
+        }
+        // Round-off in the solve may land a hair beyond the headroom: step back towards zero until the
+        // bus demand the battery will see (this lookup plus the other loads) is within its limit.
+        let mut t = self.k * tau;
+        let mut step = f64::EPSILON * t.abs();
+        while t > 0.0 && self.power(t) + other > p_dis {
+            t = (t - step).max(0.0);
+            step *= 2.0;
+        }
+        t
+    }
+
+    /// Most negative shaft torque in `[t_lo, 0]` whose power with `other` on the bus is ≥ the charge
+    /// limit `p_chg` (headroom `p_chg − other` < 0), given that `t_lo` exceeds it.
+    fn generating_limit(&self, t_lo: f64, other: f64, p_chg: f64) -> f64 {
+        let avail_chg = p_chg - other;
+        let y = self.map.y();
+        let tau_lo = t_lo / self.k;
+        // Walk down from the interval just below zero torque.
+        let mut j = self.zero_index();
+        let mut v1 = self.node(j);
+        let mut tau = 0.0;
+        if v1 >= avail_chg {
+            tau = tau_lo;
+            while j > 0 {
+                let v0 = self.node(j - 1);
+                if v0 < avail_chg || y[j - 1] <= tau_lo {
+                    tau = self
+                        .solve_in(j - 1, v0, v1, avail_chg, 0.0)
+                        .clamp(tau_lo, y[j].min(0.0));
+                    break;
+                }
+                j -= 1;
+                v1 = v0;
+            }
+        }
+        let mut t = self.k * tau;
+        let mut step = f64::EPSILON * t.abs();
+        while t < 0.0 && self.power(t) + other < p_chg {
+            t = (t + step).min(0.0);
+            step *= 2.0;
+        }
+        t
+    }
 }
 
 #[cfg(test)]
@@ -315,6 +494,179 @@ mod tests {
             .pack(14, 1.0)
             .unwrap();
         Electric::new(m, b, 1.7368, 20.0, soc, 0.0, 700.0)
+    }
+
+    /// Largest `x` in `[lo, hi]` with `ok(x)`, given `ok(lo)` (bisection, 48 halvings): the method the
+    /// exact solve replaced, kept as the reference.
+    fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
+        let (mut a, mut b) = (lo, hi);
+        for _ in 0..48 {
+            let m = 0.5 * (a + b);
+            if ok(m) {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        a
+    }
+
+    /// The motor limits as they were computed before the exact solve: by bisection on the lookup.
+    fn limits_by_bisection(e: &Electric, w_shaft: f64, other: f64, dt: f64) -> (f64, f64) {
+        let k = e.coupler_ratio();
+        let w_in = w_shaft.max(0.0);
+        let (p_dis, p_chg) = e.battery_limits_over_w(dt);
+        let t_hi = e.motor().torque_max_n_m(k * w_in) * k;
+        let t_lo = e.motor().torque_min_n_m(k * w_in) * k;
+        let power = |t: f64| e.motor_power_w(w_in, t);
+        let avail = p_dis - other;
+        let t_max = if avail <= 0.0 || t_hi <= 0.0 {
+            0.0
+        } else if power(t_hi) <= avail {
+            t_hi
+        } else {
+            bisect(0.0, t_hi, |t| power(t) <= avail)
+        };
+        let avail_chg = p_chg - other;
+        let t_min = if avail_chg >= 0.0 || t_lo >= 0.0 {
+            0.0
+        } else {
+            let p_lo = power(t_lo);
+            if p_lo >= 0.0 {
+                0.0
+            } else if p_lo >= avail_chg {
+                t_lo
+            } else {
+                -bisect(0.0, -t_lo, |t| power(-t) >= avail_chg)
+            }
+        };
+        (t_max, t_min)
+    }
+
+    #[test]
+    fn exact_motor_limits_agree_with_the_bisection_and_stay_within_the_battery() {
+        // Speeds: every motor-map breakpoint (cell edges), midpoints, zero, the map's maximum and beyond;
+        // loads from none to more than the battery gives; SOCs where the discharge limit, the charge
+        // limit (and at full charge only the accessories) bind.
+        let base = electric(0.65);
+        let k = base.coupler_ratio();
+        let axis = base.motor().speed_axis_rad_per_s().to_vec();
+        let mut speeds: Vec<f64> = axis.iter().map(|w| w / k).collect();
+        speeds.extend(axis.windows(2).map(|w| 0.5 * (w[0] + w[1]) / k));
+        speeds.extend(axis.windows(2).map(|w| (0.9 * w[0] + 0.1 * w[1]) / k));
+        speeds.extend([0.0, 1e-6, 0.5, 3.0, 1.2 * axis[axis.len() - 1] / k]);
+        let mut n_solved = 0;
+        for (soc, dt) in [
+            (0.0, 1e-3),
+            (1e-9, 1e-3),
+            (0.02, 1.0),
+            (0.3, 1e-3),
+            (0.65, 1.0),
+            (0.97, 1e-3),
+            (0.999_999, 1.0),
+            (1.0 - 1e-9, 1e-3),
+            (1.0, 1e-3),
+        ] {
+            let e = electric(soc);
+            let (p_dis, p_chg) = e.battery_limits_over_w(dt);
+            let mut loads = vec![-20_000.0, -5000.0, -700.0, 0.0, 300.0, 700.0, 3000.0];
+            for f in [0.1, 0.5, 0.9, 0.99, 1.0, 1.01] {
+                loads.push(f * p_dis);
+                loads.push(f * p_chg);
+            }
+            for &w in &speeds {
+                for &other in &loads {
+                    let (hi, lo) = e.motor_limits_at_shaft(w, other, dt);
+                    let (hi_b, lo_b) = limits_by_bisection(&e, w, other, dt);
+                    // The bisection stops 2^-48 of the range short, and below 1e-9 N·m (inverter off)
+                    // it still counts a torque as free: agreement to 1e-8 N·m.
+                    assert!(
+                        (hi - hi_b).abs() <= 1e-8,
+                        "soc {soc} w {w} load {other}: {hi} vs {hi_b}"
+                    );
+                    assert!(
+                        (lo - lo_b).abs() <= 1e-8,
+                        "soc {soc} w {w} load {other}: {lo} vs {lo_b}"
+                    );
+                    // Never beyond the battery's headroom (exactly, by the lookup itself).
+                    // Where the battery binds, the bus demand (motor + other loads, as the battery sees
+                    // it) is within its limits exactly.
+                    let t_hi = k * e.motor().torque_max_n_m(k * w.max(0.0));
+                    let t_lo = k * e.motor().torque_min_n_m(k * w.max(0.0));
+                    if hi > 0.0 && hi < t_hi {
+                        assert!(e.motor_power_w(w, hi) + other <= p_dis);
+                    }
+                    if lo < 0.0 && lo > t_lo {
+                        assert!(e.motor_power_w(w, lo) + other >= p_chg);
+                    }
+                    n_solved +=
+                        usize::from(hi > 1e-6 && hi < t_hi) + usize::from(lo < -1e-6 && lo > t_lo);
+                }
+            }
+        }
+        // The battery did bind in many of the cases (the solve is exercised, not only the motor curves).
+        assert!(n_solved > 100, "{n_solved}");
+    }
+
+    #[test]
+    fn located_speed_gives_the_same_power_and_limits() {
+        let e = electric(0.9);
+        for w in [0.0, 1.0, 60.0, 200.0, 602.9, 2000.0] {
+            let s = e.motor_speed(w);
+            assert_eq!(
+                e.motor_limits_at(&s, 700.0, 1e-3),
+                e.motor_limits_at_shaft(w, 700.0, 1e-3)
+            );
+            for t in [-400.0, -100.0, -1e-12, 0.0, 3.0, 47.1, 300.0] {
+                assert_eq!(
+                    e.motor_power_at(&s, t).to_bits(),
+                    e.motor_power_w(w, t).to_bits(),
+                    "{w} {t}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn a_charging_step_just_below_full_stops_at_full_and_refuses_the_rest() {
+        // Regression: the 10 h run ended at SOC 1 + 7.8e-10, the whole last charging step accepted.
+        for (soc0, demand) in [
+            (1.0 - 1e-9, -5000.0),
+            (1.0 - 3e-8, -1e9),
+            (1.0 - 1e-15, -10.0),
+        ] {
+            let mut e = electric(soc0);
+            let (_, p_chg) = e.battery_limits_w();
+            // The motor is told: it generates no more than the pack can still take (with the accessories).
+            let (_, p_full) = e.battery_limits_over_w(1e-3);
+            assert!(p_full > p_chg && p_full < 0.0);
+            let (_, lo) = e.motor_limits_at_shaft(300.0, 700.0, 1e-3);
+            assert!(lo < 0.0 && e.motor_power_w(300.0, lo) + 700.0 >= p_full);
+            let s = e.battery_step(1e-3, demand);
+            assert_eq!(e.soc(), 1.0, "{soc0}");
+            // Only the charge that fills the pack: I = −(1 − SOC₀) Q / (η dt), at the R-int terminal power.
+            let want_i = -(1.0 - soc0) * e.capacity_a_s() / (0.9 * 1e-3);
+            assert!(
+                (s.current_a - want_i).abs() <= 1e-9 * want_i.abs(),
+                "{soc0}"
+            );
+            assert!(s.terminal_w > demand.max(p_chg));
+            // Bus balance: accepted + refused = demand; cell balance: chemical = terminal + loss.
+            assert!((s.terminal_w - s.refused_w - demand).abs() <= 1e-9 * demand.abs());
+            assert!((s.chemical_w - s.terminal_w - s.loss_w).abs() <= 1e-9);
+            assert!(s.loss_w >= 0.0);
+            // Chemical energy in = V_oc × charge stored.
+            let stored_j = (1.0 - soc0) * e.capacity_a_s() * e.voc_v(soc0);
+            assert!((-s.chemical_w * 1e-3 - stored_j).abs() <= 1e-6 * stored_j.max(1e-9));
+            // Full: nothing more goes in.
+            let s = e.battery_step(1e-3, demand);
+            assert_eq!((e.soc(), s.terminal_w, s.current_a), (1.0, 0.0, 0.0));
+        }
+        // The same at empty.
+        let mut e = electric(1e-9);
+        let s = e.battery_step(1e-3, 5000.0);
+        assert!((0.0..1e-18).contains(&e.soc()), "{}", e.soc());
+        assert!(s.unmet_w > 0.0 && (s.terminal_w + s.unmet_w - 5000.0).abs() < 1e-9);
     }
 
     #[test]
@@ -355,15 +707,15 @@ mod tests {
     fn motor_limits_respect_the_battery_and_do_not_regenerate_at_standstill() {
         let e = electric(0.65);
         let k = 1.7368;
-        let (hi, lo) = e.motor_limits_at_shaft(200.0, 700.0);
+        let (hi, lo) = e.motor_limits_at_shaft(200.0, 700.0, 1e-3);
         assert!((hi - k * e.motor().torque_max_n_m(k * 200.0)).abs() < 1e-9);
         assert!((lo - k * e.motor().torque_min_n_m(k * 200.0)).abs() < 1e-9);
         // A large other load leaves less for the motor.
         let (dis, _) = e.battery_limits_w();
-        let (hi2, _) = e.motor_limits_at_shaft(200.0, dis - 2000.0);
+        let (hi2, _) = e.motor_limits_at_shaft(200.0, dis - 2000.0, 1e-3);
         assert!(hi2 < hi);
         assert!(e.motor_power_w(200.0, hi2) <= 2000.0 + 1e-6);
-        let (_, lo0) = e.motor_limits_at_shaft(0.0, 700.0);
+        let (_, lo0) = e.motor_limits_at_shaft(0.0, 700.0, 1e-3);
         assert_eq!(lo0, 0.0);
         assert_eq!(e.motor_power_w(100.0, 0.0), 0.0);
     }
