@@ -379,7 +379,7 @@ impl Variable {
         &self.sets
     }
 
-    #[inline]
+    #[cfg(test)]
     fn clamp(&self, x: f64) -> f64 {
         x.clamp(self.universe[0], self.universe[1])
     }
@@ -415,6 +415,12 @@ pub struct FuzzySystem {
     output: Variable,
     rules: Rules,
     rule_count: usize,
+    /// Per input, the sets that can be "on" at a value (built from `inputs` and `rules`).
+    index: Vec<InputIndex>,
+    /// The output sets' corners with their edge slopes (built from `output`).
+    shapes: Vec<OutputShape>,
+    /// At most [`FEW`] distinct output sets can fire at once.
+    few_fired: bool,
 }
 
 impl TryFrom<RawFuzzySystem> for FuzzySystem {
@@ -473,6 +479,19 @@ impl FuzzySystem {
                 ))
             }
         };
+        let index: Vec<InputIndex> = inputs
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let stride = match &rules {
+                    Rules::Table { strides, .. } => strides[i],
+                    Rules::List(_) => 0,
+                };
+                InputIndex::new(v, stride)
+            })
+            .collect();
+        let shapes = output.sets.iter().map(OutputShape::new).collect();
+        let few_fired = most_fired(&index, &rules, n_out) <= FEW;
         Ok(Self {
             info,
             aggregation: raw.aggregation,
@@ -480,6 +499,9 @@ impl FuzzySystem {
             output,
             rules,
             rule_count,
+            index,
+            shapes,
+            few_fired,
         })
     }
 
@@ -560,18 +582,17 @@ impl FuzzySystem {
     /// holds a NaN, and the midpoint of the output universe if no rule fires (impossible with a full rule
     /// table, since the input sets cover their universes). Never allocates.
     pub fn eval(&self, inputs: &[f64]) -> f64 {
-        match self.infer(inputs) {
-            Outcome::Value(v) => v,
-            Outcome::NoRuleFired => 0.5 * (self.output.universe[0] + self.output.universe[1]),
-            Outcome::BadInput => f64::NAN,
-        }
+        self.crisp(self.infer(inputs))
     }
 
     /// [`FuzzySystem::eval`] for a two-input system, without building a slice: `eval2(x0, x1)` is
     /// `eval(&[x0, x1])` (NaN for a system with another number of inputs). Never allocates.
     #[inline]
     pub fn eval2(&self, x0: f64, x1: f64) -> f64 {
-        self.eval(&[x0, x1])
+        if self.index.len() != 2 {
+            return f64::NAN;
+        }
+        self.crisp(self.infer_n(&[x0, x1]))
     }
 
     /// Like [`FuzzySystem::eval`], but `None` where `eval` would return NaN or the no-rule fallback.
@@ -582,7 +603,565 @@ impl FuzzySystem {
         }
     }
 
+    #[inline]
+    fn crisp(&self, outcome: Outcome) -> f64 {
+        match outcome {
+            Outcome::Value(v) => v,
+            Outcome::NoRuleFired => 0.5 * (self.output.universe[0] + self.output.universe[1]),
+            Outcome::BadInput => f64::NAN,
+        }
+    }
+
+    /// [`FuzzySystem::infer_n`] for a slice (dispatch on its length, which must be the input count).
     fn infer(&self, inputs: &[f64]) -> Outcome {
+        if inputs.len() != self.index.len() {
+            return Outcome::BadInput;
+        }
+        macro_rules! dispatch {
+            ($($n:literal)*) => {
+                match inputs.len() {
+                    $($n => self.infer_n::<$n>(inputs.try_into().expect("length checked")),)*
+                    _ => Outcome::BadInput,
+                }
+            };
+        }
+        const _: () = assert!(MAX_INPUTS == 8, "extend the dispatch below");
+        dispatch!(2 3 4 5 6 7 8)
+    }
+
+    /// The inference for `N` inputs (`N` = the system's input count).
+    ///
+    /// Fuzzification looks each input up in its [`InputIndex`] (a binary search over the sorted set
+    /// corners), which yields exactly the sets with μ > 0 there, usually two. Only combinations of those can
+    /// fire; for a rule table they are visited in the order of the table's cells (last input fastest, set
+    /// indices ascending), for a rule list the list is scanned.
+    #[inline]
+    fn infer_n<const N: usize>(&self, inputs: &[f64; N]) -> Outcome {
+        let mut x = [0.0f64; N];
+        let mut on: [&[Term]; N] = [&[]; N];
+        for i in 0..N {
+            if inputs[i].is_nan() {
+                return Outcome::BadInput;
+            }
+            let index = &self.index[i];
+            x[i] = inputs[i].clamp(index.lo, index.hi);
+            on[i] = index.on(x[i]);
+            if on[i].is_empty() {
+                // Cannot happen: the sets cover the universe (checked at construction).
+                return Outcome::NoRuleFired;
+            }
+        }
+        if self.few_fired {
+            self.fire::<N, FEW, { 4 * FEW }>(&x, &on)
+        } else {
+            self.fire::<N, MAX_SETS, { 4 * MAX_SETS }>(&x, &on)
+        }
+    }
+
+    /// Rules and defuzzification, with room for `C` distinct fired output sets (`E` = 4·`C`).
+    #[inline]
+    fn fire<const N: usize, const C: usize, const E: usize>(
+        &self,
+        x: &[f64; N],
+        on: &[&[Term]; N],
+    ) -> Outcome {
+        let mut fired = Fired::<C>::new(self.aggregation);
+        let sets = &self.output.sets;
+        match &self.rules {
+            Rules::Table { cells, .. } if N == 2 => {
+                for t0 in on[0] {
+                    let m0 = t0.mu(x[0]);
+                    for t1 in on[1] {
+                        let w = m0.min(t1.mu(x[1]));
+                        if let Some(&out) = cells.get((t0.offset + t1.offset) as usize) {
+                            if out != 0 {
+                                fired.fire(sets, out - 1, w);
+                            }
+                        }
+                    }
+                }
+            }
+            Rules::Table { cells, .. } => {
+                // Odometer over the combinations of "on" sets, with the running premise (min) and cell
+                // offset of each prefix: premise[i] = min of the memberships of inputs 0..=i.
+                let mut pos = [0usize; N];
+                let mut premise = [0.0f64; N];
+                let mut offset = [0u32; N];
+                let mut from = 0;
+                'combinations: loop {
+                    for i in from..N {
+                        let t = &on[i][pos[i]];
+                        let m = t.mu(x[i]);
+                        let (w0, o0) = if i == 0 {
+                            (f64::INFINITY, 0)
+                        } else {
+                            (premise[i - 1], offset[i - 1])
+                        };
+                        premise[i] = w0.min(m);
+                        offset[i] = o0 + t.offset;
+                    }
+                    if let Some(&out) = cells.get(offset[N - 1] as usize) {
+                        if out != 0 {
+                            fired.fire(sets, out - 1, premise[N - 1]);
+                        }
+                    }
+                    let mut i = N;
+                    loop {
+                        if i == 0 {
+                            break 'combinations;
+                        }
+                        i -= 1;
+                        pos[i] += 1;
+                        if pos[i] < on[i].len() {
+                            break;
+                        }
+                        pos[i] = 0;
+                    }
+                    from = i;
+                }
+            }
+            Rules::List(list) => {
+                let mut mu = [[0.0f64; MAX_SETS]; N];
+                for i in 0..N {
+                    for t in on[i] {
+                        mu[i][t.set as usize] = t.mu(x[i]);
+                    }
+                }
+                for r in list {
+                    let mut w = f64::INFINITY;
+                    for (&k, m) in r.when[..N].iter().zip(&mu) {
+                        if k != 0 {
+                            w = w.min(m[k as usize - 1]);
+                        }
+                    }
+                    fired.fire(sets, r.then, w);
+                }
+            }
+        }
+        fired.centroid::<E>(sets, &self.shapes)
+    }
+}
+
+/// Room for fired output sets on the fast path: systems that cannot fire more distinct output sets than
+/// this at once (the ADVISOR rule bases: two sets per input are on, so at most 4 rules fire) use buffers
+/// of this size, others [`MAX_SETS`].
+const FEW: usize = 4;
+
+/// Most distinct output sets that can fire at once: the output set count, the product of the inputs'
+/// largest on-set counts (rule table), the rule count (rule list).
+fn most_fired(index: &[InputIndex], rules: &Rules, n_out: usize) -> usize {
+    let combinations = match rules {
+        Rules::Table { .. } => index
+            .iter()
+            .map(InputIndex::most_on)
+            .fold(1usize, usize::saturating_mul),
+        Rules::List(list) => list.len(),
+    };
+    combinations.min(n_out)
+}
+
+enum Outcome {
+    Value(f64),
+    NoRuleFired,
+    BadInput,
+}
+
+// ------------------------------------------------------------------------------------------------
+// Precomputed lookup
+
+/// Where the sets of one input are "on" (μ > 0), built once by [`FuzzySystem::new`].
+///
+/// The universe edges and all set corners, sorted and without repeats, cut the universe into cells:
+/// cell `2j` is the point `breaks[j]`, cell `2j + 1` the open interval `(breaks[j], breaks[j + 1])`. On an
+/// open cell every set is either 0 throughout or one straight piece that is > 0 throughout (its corners
+/// are not inside the cell), so each cell stores the sets that are on there, with their line.
+#[derive(Debug, Clone, PartialEq)]
+struct InputIndex {
+    lo: f64,
+    hi: f64,
+    breaks: Vec<f64>,
+    /// The terms of cell `c` are `terms[first[c]..first[c + 1]]`.
+    first: Vec<u32>,
+    terms: Vec<Term>,
+}
+
+/// A set that is on in a cell, with its membership there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Term {
+    /// μ(x) = level + slope·(x − at) on the cell.
+    level: f64,
+    slope: f64,
+    at: f64,
+    /// The set's index in its variable, times the input's rule-table stride (0 for a rule list).
+    offset: u32,
+    /// The set's index in its variable.
+    set: u8,
+}
+
+impl Term {
+    #[inline]
+    fn mu(&self, x: f64) -> f64 {
+        self.level + self.slope * (x - self.at)
+    }
+}
+
+impl InputIndex {
+    fn new(var: &Variable, stride: usize) -> Self {
+        let [lo, hi] = var.universe;
+        let mut breaks = vec![lo, hi];
+        breaks.extend(var.sets.iter().flat_map(|s| s.corners));
+        breaks.sort_unstable_by(f64::total_cmp);
+        breaks.dedup();
+        let mut first = vec![0u32];
+        let mut terms = Vec::new();
+        for (j, &x) in breaks.iter().enumerate() {
+            let term = |k: usize, level, slope, at| Term {
+                level,
+                slope,
+                at,
+                offset: (k * stride) as u32,
+                set: k as u8,
+            };
+            // The point: its exact membership, as a constant.
+            for (k, s) in var.sets.iter().enumerate() {
+                let m = s.membership(x);
+                if m > 0.0 {
+                    terms.push(term(k, m, 0.0, 0.0));
+                }
+            }
+            first.push(terms.len() as u32);
+            // The open interval to the next break.
+            let Some(&r) = breaks.get(j + 1) else {
+                break;
+            };
+            let mid = 0.5 * (x + r);
+            for (k, s) in var.sets.iter().enumerate() {
+                let [a, b, c, d] = s.corners;
+                if mid <= a || mid >= d {
+                    continue;
+                }
+                terms.push(if mid < b {
+                    term(k, 0.0, 1.0 / (b - a), a)
+                } else if mid > c {
+                    term(k, 0.0, -1.0 / (d - c), d)
+                } else {
+                    term(k, 1.0, 0.0, 0.0)
+                });
+            }
+            first.push(terms.len() as u32);
+        }
+        Self {
+            lo,
+            hi,
+            breaks,
+            first,
+            terms,
+        }
+    }
+
+    /// The sets that are on at `x` (clamped into the universe).
+    #[inline]
+    fn on(&self, x: f64) -> &[Term] {
+        // First break ≥ x; x ≤ hi = the last break, and x = lo if k = 0.
+        let k = self.breaks.partition_point(|&b| b < x);
+        let cell = if self.breaks.get(k) == Some(&x) {
+            2 * k
+        } else {
+            (2 * k).saturating_sub(1)
+        };
+        match (self.first.get(cell), self.first.get(cell + 1)) {
+            (Some(&s), Some(&e)) => &self.terms[s as usize..e as usize],
+            _ => &[],
+        }
+    }
+
+    /// The most sets on in one cell.
+    fn most_on(&self) -> usize {
+        self.first
+            .windows(2)
+            .map(|w| (w[1] - w[0]) as usize)
+            .max()
+            .unwrap_or(0)
+    }
+}
+
+/// An output set's corners and the slopes of its edges (1/(b − a) and 1/(d − c); unused when an edge is
+/// vertical).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OutputShape {
+    corners: [f64; 4],
+    rise_slope: f64,
+    fall_slope: f64,
+}
+
+impl OutputShape {
+    fn new(set: &FuzzySet) -> Self {
+        let [a, b, c, d] = set.corners;
+        Self {
+            corners: set.corners,
+            rise_slope: 1.0 / (b - a),
+            fall_slope: 1.0 / (d - c),
+        }
+    }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Aggregation and exact defuzzification
+
+/// Collects the fired rules: the distinct output sets fired with their strongest firing (max, up to `C`
+/// of them, in the order they first fired), or running area and moment (sum, in firing order).
+struct Fired<const C: usize> {
+    aggregation: Aggregation,
+    pieces: [(u8, f64); C],
+    n: usize,
+    area: f64,
+    moment: f64,
+}
+
+impl<const C: usize> Fired<C> {
+    #[inline]
+    fn new(aggregation: Aggregation) -> Self {
+        Self {
+            aggregation,
+            pieces: [(0, 0.0); C],
+            n: 0,
+            area: 0.0,
+            moment: 0.0,
+        }
+    }
+
+    #[inline(always)]
+    fn fire(&mut self, sets: &[FuzzySet], out: u8, w: f64) {
+        if !(w > 0.0) {
+            return;
+        }
+        match self.aggregation {
+            Aggregation::Max => {
+                for (k, h) in &mut self.pieces[..self.n] {
+                    if *k == out {
+                        *h = h.max(w);
+                        return;
+                    }
+                }
+                // C is at least the most distinct output sets the system can fire (`most_fired`).
+                self.pieces[self.n] = (out, w);
+                self.n += 1;
+            }
+            Aggregation::Sum => {
+                let (a, m) = clipped_moments(&sets[out as usize].corners, w);
+                self.area += a;
+                self.moment += m;
+            }
+        }
+    }
+
+    #[inline]
+    fn centroid<const E: usize>(&self, sets: &[FuzzySet], shapes: &[OutputShape]) -> Outcome {
+        let (area, moment) = match self.aggregation {
+            Aggregation::Sum => (self.area, self.moment),
+            Aggregation::Max => match self.pieces[..self.n] {
+                [] => return Outcome::NoRuleFired,
+                [(k, h)] => clipped_moments(&sets[k as usize].corners, h),
+                ref pieces => envelope::<C, E>(shapes, pieces),
+            },
+        };
+        if area > 0.0 && area.is_finite() && moment.is_finite() {
+            Outcome::Value(moment / area)
+        } else {
+            Outcome::NoRuleFired
+        }
+    }
+}
+
+/// Area and first moment ∫x·y dx of the straight segment from `(x0, y0)` to `(x1, y1)` down to y = 0.
+#[inline]
+fn segment_moments(x0: f64, y0: f64, x1: f64, y1: f64) -> (f64, f64) {
+    let w = x1 - x0;
+    (
+        0.5 * w * (y0 + y1),
+        w * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0,
+    )
+}
+
+/// Corners `[a, b', c', d]` of a trapezoid clipped at height `h` (μ = h on `[b', c']`).
+#[inline]
+fn clipped_corners(k: &[f64; 4], h: f64) -> [f64; 4] {
+    let [a, b, c, d] = *k;
+    [a, a + h * (b - a), d - h * (d - c), d]
+}
+
+/// Area and first moment of one trapezoid clipped at height `h`, in closed form.
+#[inline]
+fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
+    let [a, b, c, d] = clipped_corners(k, h);
+    let (a1, m1) = segment_moments(a, 0.0, b, h);
+    let (a2, m2) = segment_moments(b, h, c, h);
+    let (a3, m3) = segment_moments(c, h, d, 0.0);
+    (a1 + a2 + a3, m1 + m2 + m3)
+}
+
+/// Area and first moment of the upper envelope max_k min(h_k, μ_k(x)) of the clipped output sets
+/// `pieces` = (set k, h_k), at most `P` of them (`E` = 4·`P`), exactly.
+///
+/// The corners of the clipped pieces, sorted, cut the axis into stretches on which every piece is one
+/// straight line (or zero): which one follows from how many of the piece's corners lie at or left of the
+/// stretch. On a stretch the envelope of those lines is convex. If one line is highest at both ends it is
+/// the envelope; with two lines they cross once; otherwise the envelope is walked from the left: start
+/// with the highest line (the steeper one on a tie); the next line to take over is, among the steeper
+/// ones, the one that crosses the current line first. Each linear stretch of the envelope is integrated in
+/// closed form (as in [`segment_moments`]).
+fn envelope<const P: usize, const E: usize>(
+    shapes: &[OutputShape],
+    pieces: &[(u8, f64)],
+) -> (f64, f64) {
+    debug_assert!(E == 4 * P && pieces.len() <= P);
+    let n = pieces.len().min(P);
+    // Per piece: clipped corners, height, edge slopes; the events are the corners, sorted (insertion
+    // sort on the way in; a piece's own corners come in order).
+    let mut clipped = [[0.0f64; 4]; P];
+    let mut height = [0.0f64; P];
+    let mut rise = [0.0f64; P];
+    let mut fall = [0.0f64; P];
+    let mut events = [(0.0f64, 0u8); E];
+    for (j, &(k, h)) in pieces[..n].iter().enumerate() {
+        let s = &shapes[k as usize];
+        clipped[j] = clipped_corners(&s.corners, h);
+        height[j] = h;
+        rise[j] = s.rise_slope;
+        fall[j] = s.fall_slope;
+        for (e, &x) in clipped[j].iter().enumerate() {
+            let mut i = 4 * j + e;
+            while i > 0 && events[i - 1].0 > x {
+                events[i] = events[i - 1];
+                i -= 1;
+            }
+            events[i] = (x, j as u8);
+        }
+    }
+    let events = &events[..4 * n];
+
+    // Σ w·(y0 + y1) and Σ w·(x0·(2·y0 + y1) + x1·(y0 + 2·y1)) over the envelope's linear pieces.
+    let (mut sa, mut sm) = (0.0, 0.0);
+    let mut add = |x0: f64, y0: f64, x1: f64, y1: f64| {
+        let w = x1 - x0;
+        sa += w * (y0 + y1);
+        sm += w * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1));
+    };
+    // The line of each piece on the current stretch, y = level + slope·(x − at), and which are nonzero.
+    let mut passed = [0u8; P];
+    let mut line = [(0.0f64, 0.0f64, 0.0f64); P];
+    let mut live = 0u32;
+    let mut e = 0;
+    while e < events.len() {
+        let l = events[e].0;
+        while let Some(&(x, j)) = events.get(e) {
+            if x != l {
+                break;
+            }
+            let j = j as usize;
+            passed[j] += 1;
+            let [a, _, _, d] = clipped[j];
+            match passed[j] {
+                1 => line[j] = (0.0, rise[j], a),
+                2 => line[j] = (height[j], 0.0, 0.0),
+                3 => line[j] = (0.0, -fall[j], d),
+                _ => {}
+            }
+            if passed[j] < 4 {
+                live |= 1 << j;
+            } else {
+                live &= !(1 << j);
+            }
+            e += 1;
+        }
+        let Some(&(r, _)) = events.get(e) else {
+            break;
+        };
+        if live == 0 {
+            continue;
+        }
+        // Values at both ends; the highest line at l (ties: the steeper) and at r (ties: the flatter).
+        let mut ends = [(0.0f64, 0.0f64, 0.0f64); P]; // (y at l, y at r, slope)
+        let mut n_live = 0;
+        let (mut top_l, mut top_r) = (0, 0);
+        let mut bits = live;
+        while bits != 0 {
+            let j = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            let (level, slope, at) = line[j];
+            let end = (level + slope * (l - at), level + slope * (r - at), slope);
+            if n_live > 0 {
+                let (tl, tr) = (ends[top_l], ends[top_r]);
+                if end.0 > tl.0 || (end.0 == tl.0 && slope > tl.2) {
+                    top_l = n_live;
+                }
+                if end.1 > tr.1 || (end.1 == tr.1 && slope < tr.2) {
+                    top_r = n_live;
+                }
+            }
+            ends[n_live] = end;
+            n_live += 1;
+        }
+        let (yl, yr) = (ends[top_l].0, ends[top_r].1);
+        if top_l == top_r {
+            add(l, yl, r, yr);
+            continue;
+        }
+        if n_live == 2 {
+            // Line top_l is above at l, line top_r above at r: they cross once inside.
+            let (dl, dr) = (ends[top_l].0 - ends[top_r].0, ends[top_l].1 - ends[top_r].1);
+            let xc = l + (r - l) * (dl / (dl - dr));
+            let yc = yl + ends[top_l].2 * (xc - l);
+            add(l, yl, xc, yc);
+            add(xc, yc, r, yr);
+            continue;
+        }
+        let lines = &ends[..n_live];
+        let width = r - l;
+        let mut cur = top_l;
+        let mut t = 0.0; // offset from l of the current position
+        loop {
+            let (yc, _, mc) = lines[cur];
+            let mut next: Option<(usize, f64)> = None;
+            for (j, &(y, _, m)) in lines.iter().enumerate() {
+                if m <= mc {
+                    continue;
+                }
+                // Where line j catches up with the current one.
+                let tx = (yc - y) / (m - mc);
+                if tx > t && tx < width {
+                    let better = match next {
+                        None => true,
+                        Some((nj, nt)) => tx < nt || (tx == nt && m > lines[nj].2),
+                    };
+                    if better {
+                        next = Some((j, tx));
+                    }
+                }
+            }
+            let t_end = next.map_or(width, |(_, tx)| tx);
+            add(l + t, yc + mc * t, l + t_end, yc + mc * t_end);
+            match next {
+                Some((j, tx)) => {
+                    cur = j;
+                    t = tx;
+                }
+                None => break,
+            }
+        }
+    }
+    (0.5 * sa, sm / 6.0)
+}
+
+// ------------------------------------------------------------------------------------------------
+// Reference implementation (tests only)
+
+/// The general algorithm the fast path replaced, kept as a second method to test it against: every set's
+/// membership, an odometer over the on sets, per-output strength over all sets, and an envelope sweep that
+/// classifies every piece on every stretch by the stretch's midpoint.
+#[cfg(test)]
+impl FuzzySystem {
+    fn infer_reference(&self, inputs: &[f64]) -> Outcome {
         let n = self.inputs.len();
         if inputs.len() != n {
             return Outcome::BadInput;
@@ -663,16 +1242,8 @@ impl FuzzySystem {
     }
 }
 
-enum Outcome {
-    Value(f64),
-    NoRuleFired,
-    BadInput,
-}
-
-// ------------------------------------------------------------------------------------------------
-// Aggregation and exact defuzzification
-
 /// Collects the fired rules: per output set the strongest firing (max), or running area and moment (sum).
+#[cfg(test)]
 struct Accumulator {
     aggregation: Aggregation,
     strength: [f64; MAX_SETS],
@@ -680,6 +1251,7 @@ struct Accumulator {
     moment: f64,
 }
 
+#[cfg(test)]
 impl Accumulator {
     fn new(aggregation: Aggregation) -> Self {
         Self {
@@ -731,32 +1303,6 @@ impl Accumulator {
     }
 }
 
-/// Area and first moment ∫x·y dx of the straight segment from `(x0, y0)` to `(x1, y1)` down to y = 0.
-#[inline]
-fn segment_moments(x0: f64, y0: f64, x1: f64, y1: f64) -> (f64, f64) {
-    let w = x1 - x0;
-    (
-        0.5 * w * (y0 + y1),
-        w * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0,
-    )
-}
-
-/// Corners `[a, b', c', d]` of a trapezoid clipped at height `h` (μ = h on `[b', c']`).
-#[inline]
-fn clipped_corners(k: &[f64; 4], h: f64) -> [f64; 4] {
-    let [a, b, c, d] = *k;
-    [a, a + h * (b - a), d - h * (d - c), d]
-}
-
-/// Area and first moment of one trapezoid clipped at height `h`, in closed form.
-fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
-    let [a, b, c, d] = clipped_corners(k, h);
-    let (a1, m1) = segment_moments(a, 0.0, b, h);
-    let (a2, m2) = segment_moments(b, h, c, h);
-    let (a3, m3) = segment_moments(c, h, d, 0.0);
-    (a1 + a2 + a3, m1 + m2 + m3)
-}
-
 /// Area and first moment of the upper envelope max_k min(h_k, μ_k(x)) of clipped trapezoids, exactly.
 ///
 /// The corners of the clipped pieces cut the axis into stretches on which every piece is one straight line
@@ -764,6 +1310,7 @@ fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
 /// with the highest line (the steeper one on a tie); the next line to take over is, among the steeper
 /// ones, the one that crosses the current line first. Each linear stretch of the envelope is integrated in
 /// closed form ([`segment_moments`]).
+#[cfg(test)]
 fn envelope_moments(pieces: &[([f64; 4], f64)]) -> (f64, f64) {
     let mut clipped = [[0.0f64; 4]; MAX_SETS];
     let mut bp = [0.0f64; 4 * MAX_SETS];
@@ -1328,6 +1875,356 @@ mod tests {
                 "{name}: {rows} rows, max |rust - skfuzzy| = {worst:.3e} (tolerance {tol:.1e})"
             );
         }
+    }
+
+    // --------------------------------------------------------------------------------------------
+    // Fast path against the reference implementation
+
+    /// Absolute tolerance on the crisp output (output universes are O(10) wide).
+    const FAST_TOL: f64 = 1e-12;
+
+    /// |fast − reference| at `x`; both must agree on whether there is a value at all.
+    fn fast_vs_reference(sys: &FuzzySystem, x: &[f64]) -> f64 {
+        match (sys.infer(x), sys.infer_reference(x)) {
+            (Outcome::Value(a), Outcome::Value(b)) => {
+                let d = (a - b).abs();
+                assert!(d <= FAST_TOL, "{x:?}: fast {a}, reference {b}");
+                if x.len() == 2 {
+                    assert_eq!(sys.eval2(x[0], x[1]).to_bits(), a.to_bits(), "eval2 {x:?}");
+                }
+                d
+            }
+            (Outcome::NoRuleFired, Outcome::NoRuleFired)
+            | (Outcome::BadInput, Outcome::BadInput) => 0.0,
+            _ => panic!("{x:?}: fast and reference disagree on whether a rule fired"),
+        }
+    }
+
+    /// The neighbours of `x` one ulp away (x ≠ 0).
+    fn ulp_neighbours(x: f64) -> [f64; 2] {
+        let b = x.to_bits();
+        [f64::from_bits(b - 1), f64::from_bits(b + 1)]
+    }
+
+    /// Probe values for one input: a grid (with every integer and half integer exactly on it), the
+    /// universe edges and beyond, every set corner and its ulp neighbours.
+    fn probes(v: &Variable, grid: usize) -> Vec<f64> {
+        let [lo, hi] = v.universe();
+        let w = hi - lo;
+        let mut p: Vec<f64> = (0..=grid)
+            .map(|i| lo - 0.05 * w + 1.1 * w * i as f64 / grid as f64)
+            .collect();
+        p.extend([lo, hi, f64::NEG_INFINITY, f64::INFINITY, lo - 1.0, hi + 1.0]);
+        for s in v.sets() {
+            for c in s.corners() {
+                p.push(c);
+                if c != 0.0 {
+                    p.extend(ulp_neighbours(c));
+                }
+            }
+        }
+        p
+    }
+
+    #[test]
+    fn fast_path_equals_reference_on_builtins() {
+        for (name, text) in builtin_rule_bases() {
+            for aggregation in [Aggregation::Max, Aggregation::Sum] {
+                let mut raw: RawFuzzySystem = serde_yaml::from_str(text).unwrap();
+                raw.aggregation = aggregation;
+                let sys = FuzzySystem::new(raw).unwrap();
+                // 220 steps over [0.5, 11.5]: every integer (set corner) and half integer exactly.
+                let grid: Vec<f64> = (0..=220).map(|i| (10 + i) as f64 / 20.0).collect();
+                let (p0, p1) = (probes(&sys.inputs()[0], 0), probes(&sys.inputs()[1], 0));
+                let (mut worst, mut count) = (0.0f64, 0);
+                for (xs, ys) in [(&grid, &grid), (&p0, &p1), (&grid, &p1), (&p0, &grid)] {
+                    for &x in xs.iter() {
+                        for &y in ys.iter() {
+                            worst = worst.max(fast_vs_reference(&sys, &[x, y]));
+                            count += 1;
+                        }
+                    }
+                }
+                let mut rng = Rng(0xfa57_0000 + count as u64);
+                for _ in 0..20_000 {
+                    let x = [rng.range(0.5, 11.5), rng.range(0.5, 11.5)];
+                    worst = worst.max(fast_vs_reference(&sys, &x));
+                    count += 1;
+                }
+                assert!(sys.eval2(f64::NAN, 3.0).is_nan() && sys.eval2(3.0, f64::NAN).is_nan());
+                eprintln!("{name} ({aggregation:?}): {count} points, max |fast - reference| = {worst:.2e}");
+            }
+        }
+    }
+
+    /// A random input variable over [lo, hi] whose sets cover it: set k spans (p_{k-1}, p_{k+1}) of a
+    /// random partition (the first and last with a vertical outer edge), with random tops, vertical edges
+    /// and triangles, plus `extra` random trapezoids anywhere.
+    fn random_input(rng: &mut Rng, name: &str, n_sets: usize, extra: usize) -> RawVariable {
+        let (lo, hi) = (rng.range(-5.0, 5.0), 0.0);
+        let hi = lo + rng.range(0.5, 20.0) + hi;
+        let mut p: Vec<f64> = (0..n_sets).map(|_| rng.range(lo, hi)).collect();
+        p.push(lo);
+        p.push(hi);
+        p.sort_by(f64::total_cmp);
+        p.dedup();
+        let mut sets = Vec::new();
+        for k in 1..p.len() - 1 {
+            let (a, d) = (p[k - 1], p[k + 1]);
+            let mut bc = [rng.range(a, d), rng.range(a, d)];
+            bc.sort_by(f64::total_cmp);
+            let [mut b, mut c] = bc;
+            match (rng.next() * 5.0) as u32 {
+                0 => b = a,
+                1 => c = d,
+                2 => c = b,
+                _ => {}
+            }
+            if k == 1 {
+                b = a;
+            }
+            if k == p.len() - 2 {
+                c = d;
+            }
+            sets.push(if b == c {
+                set(Shape::Triangle, &[a, b, d])
+            } else {
+                set(Shape::Trapezoid, &[a, b, c, d])
+            });
+        }
+        for _ in 0..extra {
+            let mut k = [0.0; 4];
+            for v in &mut k {
+                *v = rng.range(lo, hi);
+            }
+            k.sort_by(f64::total_cmp);
+            sets.push(set(Shape::Trapezoid, &k));
+        }
+        var(name, lo, hi, sets)
+    }
+
+    /// Random output sets: trapezoids, triangles, vertical edges, shoulders, over [0, 10].
+    fn random_output(rng: &mut Rng, n_sets: usize) -> RawVariable {
+        let sets = (0..n_sets)
+            .map(|_| {
+                let mut k = [0.0; 4];
+                for v in &mut k {
+                    *v = (rng.range(0.0, 10.0) * 8.0).round() / 8.0; // shared corners are likely
+                }
+                k.sort_by(f64::total_cmp);
+                if k[3] == k[0] {
+                    k[3] = k[0] + 0.5;
+                }
+                match (rng.next() * 6.0) as u32 {
+                    0 => set(Shape::Triangle, &[k[0], k[1], k[3]]),
+                    1 => set(Shape::LeftShoulder, &[k[2], k[3]]),
+                    2 => set(Shape::RightShoulder, &[k[0], k[1]]),
+                    3 => set(Shape::Trapezoid, &[k[0], k[0], k[3], k[3]]),
+                    _ => set(Shape::Trapezoid, &k),
+                }
+            })
+            .collect();
+        var("u", 0.0, 10.5, sets)
+    }
+
+    fn random_table(rng: &mut Rng, dims: &[usize], n_out: usize, zeros: f64) -> RuleTable {
+        match dims.split_first() {
+            None => RuleTable::Cell(if rng.next() < zeros {
+                0
+            } else {
+                1 + (rng.next() * n_out as f64) as i64
+            }),
+            Some((&d, rest)) => RuleTable::Table(
+                (0..d)
+                    .map(|_| random_table(rng, rest, n_out, zeros))
+                    .collect(),
+            ),
+        }
+    }
+
+    #[test]
+    fn fast_path_equals_reference_on_random_systems() {
+        let mut rng = Rng(0x0dd_5eed);
+        let (mut worst, mut count, mut systems) = (0.0f64, 0, 0);
+        let mut max_fired = 0;
+        for case in 0..300 {
+            let n_in = 2 + case % 3;
+            let inputs: Vec<RawVariable> = (0..n_in)
+                .map(|i| {
+                    let n = 1 + (rng.next() * 6.0) as usize;
+                    let extra = (rng.next() * 3.0) as usize;
+                    random_input(&mut rng, &format!("x{i}"), n, extra)
+                })
+                .collect();
+            let n_out = 1 + (rng.next() * 12.0) as usize;
+            let output = random_output(&mut rng, n_out);
+            let dims: Vec<usize> = inputs.iter().map(|v| v.sets.len()).collect();
+            let zeros = [0.0, 0.2, 0.7][case % 3];
+            let mut r = raw(inputs, output, random_table(&mut rng, &dims, n_out, zeros));
+            if case % 4 == 3 {
+                // The same premises as a rule list, plus wildcard rules.
+                let table = r.rules.take().unwrap();
+                let mut list = Vec::new();
+                let mut cells = Vec::new();
+                fn flat(t: &RuleTable, out: &mut Vec<i64>) {
+                    match t {
+                        RuleTable::Cell(v) => out.push(*v),
+                        RuleTable::Table(rows) => rows.iter().for_each(|t| flat(t, out)),
+                    }
+                }
+                flat(&table, &mut cells);
+                for (c, &v) in cells.iter().enumerate() {
+                    if v == 0 {
+                        continue;
+                    }
+                    let mut when = vec![0u32; n_in];
+                    let mut rest = c;
+                    for i in (0..n_in).rev() {
+                        when[i] = (rest % dims[i]) as u32 + 1;
+                        rest /= dims[i];
+                    }
+                    list.push(RawRule {
+                        when,
+                        then: v as u32,
+                    });
+                }
+                for _ in 0..3 {
+                    let mut when: Vec<u32> = dims
+                        .iter()
+                        .map(|&d| (rng.next() * (d + 1) as f64) as u32)
+                        .collect();
+                    when[0] = when[0].max(1);
+                    list.push(RawRule {
+                        when,
+                        then: 1 + (rng.next() * n_out as f64) as u32,
+                    });
+                }
+                r.rule_list = Some(list);
+            }
+            if case % 2 == 1 {
+                r.aggregation = Aggregation::Sum;
+            }
+            let Ok(sys) = FuzzySystem::new(r) else {
+                continue; // e.g. an all-zero table
+            };
+            systems += 1;
+            let probe: Vec<Vec<f64>> = sys.inputs().iter().map(|v| probes(v, 12)).collect();
+            for _ in 0..400 {
+                // Mostly corners and grid points (exact breakpoints), some uniform.
+                let x: Vec<f64> = probe
+                    .iter()
+                    .zip(sys.inputs())
+                    .map(|(p, v)| {
+                        if rng.next() < 0.7 {
+                            p[(rng.next() * p.len() as f64) as usize]
+                        } else {
+                            let [lo, hi] = v.universe();
+                            rng.range(lo, hi)
+                        }
+                    })
+                    .collect();
+                max_fired = max_fired.max(distinct_fired(&sys, &x));
+                worst = worst.max(fast_vs_reference(&sys, &x));
+                count += 1;
+            }
+        }
+        assert!(systems >= 200, "only {systems} systems built");
+        assert!(
+            max_fired > 4,
+            "the envelope for more than 4 pieces was not exercised"
+        );
+        eprintln!(
+            "{systems} random systems, {count} points, up to {max_fired} output sets fired, \
+             max |fast - reference| = {worst:.2e}"
+        );
+    }
+
+    /// How many distinct output sets fire at `x` (reference fuzzification).
+    fn distinct_fired(sys: &FuzzySystem, x: &[f64]) -> usize {
+        let mut seen = [false; MAX_SETS];
+        let n = sys.inputs().len();
+        let mu =
+            |i: usize, k: usize| sys.inputs()[i].sets()[k].membership(sys.inputs()[i].clamp(x[i]));
+        match &sys.rules {
+            Rules::Table { strides, cells } => {
+                for (c, &out) in cells.iter().enumerate() {
+                    if out == 0 {
+                        continue;
+                    }
+                    let mut rest = c;
+                    let mut w = f64::INFINITY;
+                    for i in 0..n {
+                        w = w.min(mu(i, rest / strides[i]));
+                        rest %= strides[i];
+                    }
+                    if w > 0.0 {
+                        seen[out as usize - 1] = true;
+                    }
+                }
+            }
+            Rules::List(list) => {
+                for r in list {
+                    let w = (0..n)
+                        .filter(|&i| r.when[i] != 0)
+                        .map(|i| mu(i, r.when[i] as usize - 1))
+                        .fold(f64::INFINITY, f64::min);
+                    if w > 0.0 {
+                        seen[r.then as usize] = true;
+                    }
+                }
+            }
+        }
+        seen.iter().filter(|&&s| s).count()
+    }
+
+    #[test]
+    fn fast_envelope_equals_reference_envelope() {
+        let mut rng = Rng(0xe_7e10_9e);
+        let mut worst = 0.0f64;
+        for case in 0..2000 {
+            let n = 1 + case % MAX_SETS.min(12);
+            let out = random_output(&mut rng, n);
+            let shapes: Vec<OutputShape> = out
+                .sets
+                .into_iter()
+                .map(|s| OutputShape::new(&fuzzy_set(s, 0.0, 10.5).unwrap()))
+                .collect();
+            let mut fired = Vec::new();
+            let mut pieces = Vec::new();
+            for (k, s) in shapes.iter().enumerate() {
+                if rng.next() < 0.8 {
+                    let h = if rng.next() < 0.2 {
+                        1.0
+                    } else {
+                        rng.range(1e-3, 1.0)
+                    };
+                    fired.push((k as u8, h));
+                    pieces.push((s.corners, h));
+                }
+            }
+            if pieces.is_empty() {
+                continue;
+            }
+            let (ra, rm) = envelope_moments(&pieces);
+            let (fa, fm) = if pieces.len() <= FEW {
+                envelope::<FEW, { 4 * FEW }>(&shapes, &fired)
+            } else {
+                envelope::<MAX_SETS, { 4 * MAX_SETS }>(&shapes, &fired)
+            };
+            assert!(
+                close(fa, ra, 1e-12 * ra.max(1.0)),
+                "case {case}: area {fa} vs {ra}"
+            );
+            let d = (fm / fa - rm / ra).abs();
+            assert!(
+                d <= FAST_TOL,
+                "case {case}: centroid {} vs {}",
+                fm / fa,
+                rm / ra
+            );
+            worst = worst.max(d);
+        }
+        eprintln!("max |fast - reference| envelope centroid = {worst:.2e}");
     }
 
     // --------------------------------------------------------------------------------------------
