@@ -885,11 +885,14 @@ impl InputIndex {
     }
 }
 
-/// An output set's corners and the slopes of its edges (1/(b − a) and 1/(d − c); unused when an edge is
+/// An output set's corners, the widths of its edges (`rise` = b − a, `fall` = d − c: at height y the set's
+/// region spans `[a + y·rise, d − y·fall]`) and their slopes (1/rise and 1/fall; unused when an edge is
 /// vertical).
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct OutputShape {
     corners: [f64; 4],
+    rise: f64,
+    fall: f64,
     rise_slope: f64,
     fall_slope: f64,
 }
@@ -899,6 +902,8 @@ impl OutputShape {
         let [a, b, c, d] = set.corners;
         Self {
             corners: set.corners,
+            rise: b - a,
+            fall: d - c,
             rise_slope: 1.0 / (b - a),
             fall_slope: 1.0 / (d - c),
         }
@@ -962,6 +967,8 @@ impl<const C: usize> Fired<C> {
             Aggregation::Max => match self.pieces[..self.n] {
                 [] => return Outcome::NoRuleFired,
                 [(k, h)] => clipped_moments(&sets[k as usize].corners, h),
+                [p, q] => union2(shapes, p, q),
+                [p, q, r] => union3(shapes, p, q, r),
                 ref pieces => envelope::<C, E>(shapes, pieces),
             },
         };
@@ -998,6 +1005,117 @@ fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
     let (a2, m2) = segment_moments(b, h, c, h);
     let (a3, m3) = segment_moments(c, h, d, 0.0);
     (a1 + a2 + a3, m1 + m2 + m3)
+}
+
+/// [`envelope`] of two clipped sets (set, height), by inclusion–exclusion: the region under the envelope
+/// is the union of the regions under the two pieces, so its area and moment are those of the pieces minus
+/// those of their intersection ([`intersection_moments`]).
+#[inline]
+fn union2(shapes: &[OutputShape], p: (u8, f64), q: (u8, f64)) -> (f64, f64) {
+    let (sp, sq) = (&shapes[p.0 as usize], &shapes[q.0 as usize]);
+    let (a1, m1) = clipped_moments(&sp.corners, p.1);
+    let (a2, m2) = clipped_moments(&sq.corners, q.1);
+    let (a12, m12) = intersection_moments(&[sp, sq], p.1.min(q.1));
+    (a1 + a2 - a12, m1 + m2 - m12)
+}
+
+/// [`envelope`] of three clipped sets, by inclusion–exclusion (see [`union2`]).
+fn union3(shapes: &[OutputShape], p: (u8, f64), q: (u8, f64), r: (u8, f64)) -> (f64, f64) {
+    let (sp, sq, sr) = (
+        &shapes[p.0 as usize],
+        &shapes[q.0 as usize],
+        &shapes[r.0 as usize],
+    );
+    let (mut area, mut moment) = (0.0, 0.0);
+    for (s, h) in [(sp, p.1), (sq, q.1), (sr, r.1)] {
+        let (a, m) = clipped_moments(&s.corners, h);
+        area += a;
+        moment += m;
+    }
+    for (s, t, h) in [
+        (sp, sq, p.1.min(q.1)),
+        (sp, sr, p.1.min(r.1)),
+        (sq, sr, q.1.min(r.1)),
+    ] {
+        let (a, m) = intersection_moments(&[s, t], h);
+        area -= a;
+        moment -= m;
+    }
+    let (a, m) = intersection_moments(&[sp, sq, sr], p.1.min(q.1).min(r.1));
+    (area + a, moment + m)
+}
+
+/// Area and first moment of the intersection of the regions under the sets `s` (2 or 3 of them) clipped
+/// at `h` (the least of their heights), exactly.
+///
+/// At height y < h the slice of the intersection is `[L(y), U(y)]`, L = max of the sets' `a + y·rise`, U =
+/// min of their `d − y·fall`. Between the heights where two of those lines cross, L and U are linear in
+/// y, so the slice length U − L is linear (integrated by the trapezoid rule, exactly) and the moment
+/// density (U² − L²)/2 quadratic (Simpson's rule, exactly). U − L does not increase with y: the
+/// intersection ends where it reaches 0.
+#[inline]
+fn intersection_moments(s: &[&OutputShape], h: f64) -> (f64, f64) {
+    debug_assert!((2..=3).contains(&s.len()));
+    let ends = |y: f64| {
+        let (mut l, mut u) = (f64::NEG_INFINITY, f64::INFINITY);
+        for t in s {
+            l = l.max(t.corners[0] + y * t.rise);
+            u = u.min(t.corners[3] - y * t.fall);
+        }
+        (l, u)
+    };
+    let (mut l0, mut u0) = ends(0.0);
+    if u0 <= l0 {
+        return (0.0, 0.0);
+    }
+    // Heights in (0, h) where two of the L lines or two of the U lines cross, sorted, then h.
+    let mut ys = [0.0f64; 7];
+    let mut n = 0;
+    for i in 0..s.len() {
+        for j in i + 1..s.len() {
+            let (p, q) = (s[i], s[j]);
+            for y in [
+                (q.corners[0] - p.corners[0]) / (p.rise - q.rise),
+                (q.corners[3] - p.corners[3]) / (q.fall - p.fall),
+            ] {
+                // NaN and ±∞ (parallel lines) fail the test.
+                if y > 0.0 && y < h {
+                    let mut k = n;
+                    while k > 0 && ys[k - 1] > y {
+                        ys[k] = ys[k - 1];
+                        k -= 1;
+                    }
+                    ys[k] = y;
+                    n += 1;
+                }
+            }
+        }
+    }
+    ys[n] = h;
+    let (mut area, mut moment) = (0.0, 0.0);
+    let mut y0 = 0.0;
+    for &y in &ys[..=n] {
+        let (mut l1, mut u1) = ends(y);
+        let mut y1 = y;
+        let empty = u1 <= l1;
+        if empty {
+            // The slice closes inside: where U − L, linear here, is 0.
+            let t = (u0 - l0) / ((u0 - l0) - (u1 - l1));
+            y1 = y0 + t * (y - y0);
+            l1 = l0 + t * (l1 - l0);
+            u1 = l1;
+        }
+        let dy = y1 - y0;
+        let (lm, um) = (0.5 * (l0 + l1), 0.5 * (u0 + u1));
+        area += 0.5 * dy * ((u0 - l0) + (u1 - l1));
+        moment +=
+            dy / 12.0 * ((u0 * u0 - l0 * l0) + 4.0 * (um * um - lm * lm) + (u1 * u1 - l1 * l1));
+        if empty {
+            break;
+        }
+        (y0, l0, u0) = (y1, l1, u1);
+    }
+    (area, moment)
 }
 
 /// Area and first moment of the upper envelope max_k min(h_k, μ_k(x)) of the clipped output sets
@@ -2182,7 +2300,7 @@ mod tests {
         let mut rng = Rng(0xe_7e10_9e);
         let mut worst = 0.0f64;
         for case in 0..2000 {
-            let n = 1 + case % MAX_SETS.min(12);
+            let n = [2, 3, 4, 1 + case % 12][case % 4];
             let out = random_output(&mut rng, n);
             let shapes: Vec<OutputShape> = out
                 .sets
@@ -2206,23 +2324,33 @@ mod tests {
                 continue;
             }
             let (ra, rm) = envelope_moments(&pieces);
-            let (fa, fm) = if pieces.len() <= FEW {
+            let sweep = if pieces.len() <= FEW {
                 envelope::<FEW, { 4 * FEW }>(&shapes, &fired)
             } else {
                 envelope::<MAX_SETS, { 4 * MAX_SETS }>(&shapes, &fired)
             };
-            assert!(
-                close(fa, ra, 1e-12 * ra.max(1.0)),
-                "case {case}: area {fa} vs {ra}"
-            );
-            let d = (fm / fa - rm / ra).abs();
-            assert!(
-                d <= FAST_TOL,
-                "case {case}: centroid {} vs {}",
-                fm / fa,
-                rm / ra
-            );
-            worst = worst.max(d);
+            let union = match fired[..] {
+                [p, q] => Some(union2(&shapes, p, q)),
+                [p, q, r] => Some(union3(&shapes, p, q, r)),
+                _ => None,
+            };
+            for (method, (fa, fm)) in [("sweep", Some(sweep)), ("union", union)]
+                .into_iter()
+                .filter_map(|(m, v)| v.map(|v| (m, v)))
+            {
+                assert!(
+                    close(fa, ra, 1e-12 * ra.max(1.0)),
+                    "case {case} {method}: area {fa} vs {ra}"
+                );
+                let d = (fm / fa - rm / ra).abs();
+                assert!(
+                    d <= FAST_TOL,
+                    "case {case} {method}: centroid {} vs {}",
+                    fm / fa,
+                    rm / ra
+                );
+                worst = worst.max(d);
+            }
         }
         eprintln!("max |fast - reference| envelope centroid = {worst:.2e}");
     }
