@@ -666,7 +666,6 @@ impl FuzzySystem {
         on: &[&[Term]; N],
     ) -> Outcome {
         let mut fired = Fired::<C>::new(self.aggregation);
-        let sets = &self.output.sets;
         match &self.rules {
             Rules::Table { cells, .. } if N == 2 => {
                 for t0 in on[0] {
@@ -675,7 +674,7 @@ impl FuzzySystem {
                         let w = m0.min(t1.mu(x[1]));
                         if let Some(&out) = cells.get((t0.offset + t1.offset) as usize) {
                             if out != 0 {
-                                fired.fire(sets, out - 1, w);
+                                fired.fire(&self.shapes, out - 1, w);
                             }
                         }
                     }
@@ -702,7 +701,7 @@ impl FuzzySystem {
                     }
                     if let Some(&out) = cells.get(offset[N - 1] as usize) {
                         if out != 0 {
-                            fired.fire(sets, out - 1, premise[N - 1]);
+                            fired.fire(&self.shapes, out - 1, premise[N - 1]);
                         }
                     }
                     let mut i = N;
@@ -734,11 +733,11 @@ impl FuzzySystem {
                             w = w.min(m[k as usize - 1]);
                         }
                     }
-                    fired.fire(sets, r.then, w);
+                    fired.fire(&self.shapes, r.then, w);
                 }
             }
         }
-        fired.centroid::<E>(sets, &self.shapes)
+        fired.centroid::<E>(&self.shapes)
     }
 }
 
@@ -775,11 +774,18 @@ enum Outcome {
 /// cell `2j` is the point `breaks[j]`, cell `2j + 1` the open interval `(breaks[j], breaks[j + 1])`. On an
 /// open cell every set is either 0 throughout or one straight piece that is > 0 throughout (its corners
 /// are not inside the cell), so each cell stores the sets that are on there, with their line.
+///
+/// The break at or after `x` is found from a bucket table: `bucket[g]` is the first break at or after the
+/// left end of the g-th of equal buckets over the universe, corrected by stepping over the breaks between
+/// (none when the breaks are evenly spaced, as in the ADVISOR rule bases).
 #[derive(Debug, Clone, PartialEq)]
 struct InputIndex {
     lo: f64,
     hi: f64,
     breaks: Vec<f64>,
+    /// Buckets per unit of x.
+    buckets_per_x: f64,
+    bucket: Vec<u32>,
     /// The terms of cell `c` are `terms[first[c]..first[c + 1]]`.
     first: Vec<u32>,
     terms: Vec<Term>,
@@ -850,10 +856,17 @@ impl InputIndex {
             }
             first.push(terms.len() as u32);
         }
+        let n_buckets = (4 * breaks.len()).min(4096);
+        let buckets_per_x = n_buckets as f64 / (hi - lo);
+        let bucket = (0..n_buckets)
+            .map(|g| breaks.partition_point(|&b| b < lo + g as f64 / buckets_per_x) as u32)
+            .collect();
         Self {
             lo,
             hi,
             breaks,
+            buckets_per_x,
+            bucket,
             first,
             terms,
         }
@@ -862,8 +875,20 @@ impl InputIndex {
     /// The sets that are on at `x` (clamped into the universe).
     #[inline]
     fn on(&self, x: f64) -> &[Term] {
-        // First break ≥ x; x ≤ hi = the last break, and x = lo if k = 0.
-        let k = self.breaks.partition_point(|&b| b < x);
+        // k = the first break ≥ x; x ≤ hi = the last break, and x = lo if k = 0. The bucket's guess is
+        // corrected both ways, so rounding in the bucket arithmetic cannot make it wrong.
+        let g = ((x - self.lo) * self.buckets_per_x) as usize; // ≥ 0 (saturating cast)
+        let mut k = self
+            .bucket
+            .get(g)
+            .or(self.bucket.last())
+            .map_or(0, |&k| k as usize);
+        while k > 0 && self.breaks.get(k - 1).is_some_and(|&b| b >= x) {
+            k -= 1;
+        }
+        while self.breaks.get(k).is_some_and(|&b| b < x) {
+            k += 1;
+        }
         let cell = if self.breaks.get(k) == Some(&x) {
             2 * k
         } else {
@@ -888,6 +913,9 @@ impl InputIndex {
 /// An output set's corners, the widths of its edges (`rise` = b − a, `fall` = d − c: at height y the set's
 /// region spans `[a + y·rise, d − y·fall]`) and their slopes (1/rise and 1/fall; unused when an edge is
 /// vertical).
+///
+/// Clipped at h, the set's area is `h·(area1 + h·area2)` and its moment `h·(moment1 + h·(moment2 +
+/// h·moment3))`: ∫₀ʰ (U − L) dy and ∫₀ʰ (U² − L²)/2 dy with L = a + y·rise, U = d − y·fall.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct OutputShape {
     corners: [f64; 4],
@@ -895,18 +923,38 @@ struct OutputShape {
     fall: f64,
     rise_slope: f64,
     fall_slope: f64,
+    area1: f64,
+    area2: f64,
+    moment1: f64,
+    moment2: f64,
+    moment3: f64,
 }
 
 impl OutputShape {
     fn new(set: &FuzzySet) -> Self {
         let [a, b, c, d] = set.corners;
+        let (rise, fall) = (b - a, d - c);
         Self {
             corners: set.corners,
-            rise: b - a,
-            fall: d - c,
-            rise_slope: 1.0 / (b - a),
-            fall_slope: 1.0 / (d - c),
+            rise,
+            fall,
+            rise_slope: 1.0 / rise,
+            fall_slope: 1.0 / fall,
+            area1: d - a,
+            area2: -0.5 * (rise + fall),
+            moment1: 0.5 * (d * d - a * a),
+            moment2: -0.5 * (d * fall + a * rise),
+            moment3: (fall * fall - rise * rise) / 6.0,
         }
+    }
+
+    /// Area and first moment of the set clipped at `h`, in closed form.
+    #[inline]
+    fn clipped_moments(&self, h: f64) -> (f64, f64) {
+        (
+            h * (self.area1 + h * self.area2),
+            h * (self.moment1 + h * (self.moment2 + h * self.moment3)),
+        )
     }
 }
 
@@ -936,7 +984,7 @@ impl<const C: usize> Fired<C> {
     }
 
     #[inline(always)]
-    fn fire(&mut self, sets: &[FuzzySet], out: u8, w: f64) {
+    fn fire(&mut self, shapes: &[OutputShape], out: u8, w: f64) {
         if !(w > 0.0) {
             return;
         }
@@ -953,7 +1001,7 @@ impl<const C: usize> Fired<C> {
                 self.n += 1;
             }
             Aggregation::Sum => {
-                let (a, m) = clipped_moments(&sets[out as usize].corners, w);
+                let (a, m) = shapes[out as usize].clipped_moments(w);
                 self.area += a;
                 self.moment += m;
             }
@@ -961,12 +1009,12 @@ impl<const C: usize> Fired<C> {
     }
 
     #[inline]
-    fn centroid<const E: usize>(&self, sets: &[FuzzySet], shapes: &[OutputShape]) -> Outcome {
+    fn centroid<const E: usize>(&self, shapes: &[OutputShape]) -> Outcome {
         let (area, moment) = match self.aggregation {
             Aggregation::Sum => (self.area, self.moment),
             Aggregation::Max => match self.pieces[..self.n] {
                 [] => return Outcome::NoRuleFired,
-                [(k, h)] => clipped_moments(&sets[k as usize].corners, h),
+                [(k, h)] => shapes[k as usize].clipped_moments(h),
                 [p, q] => union2(shapes, p, q),
                 [p, q, r] => union3(shapes, p, q, r),
                 ref pieces => envelope::<C, E>(shapes, pieces),
@@ -981,7 +1029,7 @@ impl<const C: usize> Fired<C> {
 }
 
 /// Area and first moment ∫x·y dx of the straight segment from `(x0, y0)` to `(x1, y1)` down to y = 0.
-#[inline]
+#[cfg(test)]
 fn segment_moments(x0: f64, y0: f64, x1: f64, y1: f64) -> (f64, f64) {
     let w = x1 - x0;
     (
@@ -997,8 +1045,9 @@ fn clipped_corners(k: &[f64; 4], h: f64) -> [f64; 4] {
     [a, a + h * (b - a), d - h * (d - c), d]
 }
 
-/// Area and first moment of one trapezoid clipped at height `h`, in closed form.
-#[inline]
+/// Area and first moment of one trapezoid clipped at height `h`, in closed form (the reference's form of
+/// [`OutputShape::clipped_moments`]).
+#[cfg(test)]
 fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
     let [a, b, c, d] = clipped_corners(k, h);
     let (a1, m1) = segment_moments(a, 0.0, b, h);
@@ -1013,9 +1062,9 @@ fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
 #[inline]
 fn union2(shapes: &[OutputShape], p: (u8, f64), q: (u8, f64)) -> (f64, f64) {
     let (sp, sq) = (&shapes[p.0 as usize], &shapes[q.0 as usize]);
-    let (a1, m1) = clipped_moments(&sp.corners, p.1);
-    let (a2, m2) = clipped_moments(&sq.corners, q.1);
-    let (a12, m12) = intersection_moments(&[sp, sq], p.1.min(q.1));
+    let (a1, m1) = sp.clipped_moments(p.1);
+    let (a2, m2) = sq.clipped_moments(q.1);
+    let (a12, m12) = intersection_moments([sp, sq], p.1.min(q.1));
     (a1 + a2 - a12, m1 + m2 - m12)
 }
 
@@ -1028,7 +1077,7 @@ fn union3(shapes: &[OutputShape], p: (u8, f64), q: (u8, f64), r: (u8, f64)) -> (
     );
     let (mut area, mut moment) = (0.0, 0.0);
     for (s, h) in [(sp, p.1), (sq, q.1), (sr, r.1)] {
-        let (a, m) = clipped_moments(&s.corners, h);
+        let (a, m) = s.clipped_moments(h);
         area += a;
         moment += m;
     }
@@ -1037,11 +1086,11 @@ fn union3(shapes: &[OutputShape], p: (u8, f64), q: (u8, f64), r: (u8, f64)) -> (
         (sp, sr, p.1.min(r.1)),
         (sq, sr, q.1.min(r.1)),
     ] {
-        let (a, m) = intersection_moments(&[s, t], h);
+        let (a, m) = intersection_moments([s, t], h);
         area -= a;
         moment -= m;
     }
-    let (a, m) = intersection_moments(&[sp, sq, sr], p.1.min(q.1).min(r.1));
+    let (a, m) = intersection_moments([sp, sq, sr], p.1.min(q.1).min(r.1));
     (area + a, moment + m)
 }
 
@@ -1054,11 +1103,14 @@ fn union3(shapes: &[OutputShape], p: (u8, f64), q: (u8, f64), r: (u8, f64)) -> (
 /// density (U² − L²)/2 quadratic (Simpson's rule, exactly). U − L does not increase with y: the
 /// intersection ends where it reaches 0.
 #[inline]
-fn intersection_moments(s: &[&OutputShape], h: f64) -> (f64, f64) {
-    debug_assert!((2..=3).contains(&s.len()));
+fn intersection_moments<const K: usize>(s: [&OutputShape; K], h: f64) -> (f64, f64) {
+    const { assert!(K == 2 || K == 3) };
     let ends = |y: f64| {
-        let (mut l, mut u) = (f64::NEG_INFINITY, f64::INFINITY);
-        for t in s {
+        let (mut l, mut u) = (
+            s[0].corners[0] + y * s[0].rise,
+            s[0].corners[3] - y * s[0].fall,
+        );
+        for t in &s[1..] {
             l = l.max(t.corners[0] + y * t.rise);
             u = u.min(t.corners[3] - y * t.fall);
         }
@@ -1071,8 +1123,8 @@ fn intersection_moments(s: &[&OutputShape], h: f64) -> (f64, f64) {
     // Heights in (0, h) where two of the L lines or two of the U lines cross, sorted, then h.
     let mut ys = [0.0f64; 7];
     let mut n = 0;
-    for i in 0..s.len() {
-        for j in i + 1..s.len() {
+    for i in 0..K {
+        for j in i + 1..K {
             let (p, q) = (s[i], s[j]);
             for y in [
                 (q.corners[0] - p.corners[0]) / (p.rise - q.rise),
