@@ -421,6 +421,8 @@ pub struct FuzzySystem {
     shapes: Vec<OutputShape>,
     /// At most [`FEW`] distinct output sets can fire at once.
     few_fired: bool,
+    /// Pairwise intersections of the output sets (built from `shapes`; `None` for many output sets).
+    pairs: Option<PairTables>,
 }
 
 impl TryFrom<RawFuzzySystem> for FuzzySystem {
@@ -490,7 +492,8 @@ impl FuzzySystem {
                 InputIndex::new(v, stride)
             })
             .collect();
-        let shapes = output.sets.iter().map(OutputShape::new).collect();
+        let shapes: Vec<OutputShape> = output.sets.iter().map(OutputShape::new).collect();
+        let pairs = PairTables::new(&shapes);
         let few_fired = most_fired(&index, &rules, n_out) <= FEW;
         Ok(Self {
             info,
@@ -502,6 +505,7 @@ impl FuzzySystem {
             index,
             shapes,
             few_fired,
+            pairs,
         })
     }
 
@@ -737,7 +741,7 @@ impl FuzzySystem {
                 }
             }
         }
-        fired.centroid::<E>(&self.shapes)
+        fired.centroid::<E>(&self.shapes, self.pairs.as_ref())
     }
 }
 
@@ -1009,13 +1013,17 @@ impl<const C: usize> Fired<C> {
     }
 
     #[inline]
-    fn centroid<const E: usize>(&self, shapes: &[OutputShape]) -> Outcome {
+    fn centroid<const E: usize>(
+        &self,
+        shapes: &[OutputShape],
+        pairs: Option<&PairTables>,
+    ) -> Outcome {
         let (area, moment) = match self.aggregation {
             Aggregation::Sum => (self.area, self.moment),
             Aggregation::Max => match self.pieces[..self.n] {
                 [] => return Outcome::NoRuleFired,
                 [(k, h)] => shapes[k as usize].clipped_moments(h),
-                [p, q] => union2(shapes, p, q),
+                [p, q] => union2(shapes, pairs, p, q),
                 [p, q, r] => union3(shapes, p, q, r),
                 ref pieces => envelope::<C, E>(shapes, pieces),
             },
@@ -1056,15 +1064,177 @@ fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
     (a1 + a2 + a3, m1 + m2 + m3)
 }
 
+/// Output systems with at most this many sets get [`PairTables`] (at most 120 pairs).
+const MAX_TABULATED_SETS: usize = 16;
+
+/// The area and moment of the intersection of two output sets' regions clipped at H, as functions of H
+/// in [0, 1], tabulated at construction for every pair (see [`intersection_moments`] for the geometry).
+///
+/// On each segment of H between the heights where the two sets' rising (or falling) edges cross, or where
+/// the intersection closes, the slice `[L, U]` has ends linear in H, so the cumulative area is quadratic
+/// and the cumulative moment cubic in H.
+#[derive(Debug, Clone, PartialEq)]
+struct PairTables {
+    n_sets: usize,
+    /// The segments of pair (p, q), p < q, are `segments[first[p·n + q]..first[p·n + q + 1]]`.
+    first: Vec<u32>,
+    segments: Vec<PairSegment>,
+}
+
+/// From height `y0` on (t = H − y0): L = l0 + l_slope·t, U = u0 + u_slope·t; area and moment up to y0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PairSegment {
+    y0: f64,
+    area0: f64,
+    moment0: f64,
+    l0: f64,
+    u0: f64,
+    l_slope: f64,
+    u_slope: f64,
+}
+
+impl PairSegment {
+    #[inline]
+    fn moments(&self, h: f64) -> (f64, f64) {
+        let t = h - self.y0;
+        let (l, u, dl, du) = (self.l0, self.u0, self.l_slope, self.u_slope);
+        let width = u - l;
+        (
+            self.area0 + t * (width + 0.5 * t * (du - dl)),
+            self.moment0
+                + 0.5
+                    * t
+                    * ((u * u - l * l) + t * ((u * du - l * dl) + t * (du * du - dl * dl) / 3.0)),
+        )
+    }
+}
+
+impl PairTables {
+    fn new(shapes: &[OutputShape]) -> Option<Self> {
+        let n = shapes.len();
+        if n > MAX_TABULATED_SETS {
+            return None;
+        }
+        let mut first = vec![0u32];
+        let mut segments = Vec::new();
+        for p in 0..n {
+            for q in 0..n {
+                if p < q {
+                    pair_segments(&shapes[p], &shapes[q], &mut segments);
+                }
+                first.push(segments.len() as u32);
+            }
+        }
+        Some(Self {
+            n_sets: n,
+            first,
+            segments,
+        })
+    }
+
+    /// Area and moment of the intersection of sets p ≠ q clipped at h ∈ (0, 1].
+    #[inline]
+    fn moments(&self, p: u8, q: u8, h: f64) -> (f64, f64) {
+        let (p, q) = (p.min(q) as usize, p.max(q) as usize);
+        let i = p * self.n_sets + q;
+        let (s, e) = (self.first[i] as usize, self.first[i + 1] as usize);
+        let segments = &self.segments[s..e];
+        // The last segment starting at or below h (the first starts at 0).
+        let k = segments[1..].iter().take_while(|g| g.y0 <= h).count();
+        segments[k].moments(h)
+    }
+}
+
+/// The segments of the intersection of sets p and q over heights [0, 1] (see [`PairTables`]).
+fn pair_segments(p: &OutputShape, q: &OutputShape, out: &mut Vec<PairSegment>) {
+    // Each end is the max (L) or min (U) of two lines in y; at a height, take the active line.
+    let lower = |y: f64| {
+        let (lp, lq) = (p.corners[0] + y * p.rise, q.corners[0] + y * q.rise);
+        if lp > lq || (lp == lq && p.rise >= q.rise) {
+            (lp, p.rise)
+        } else {
+            (lq, q.rise)
+        }
+    };
+    let upper = |y: f64| {
+        let (up, uq) = (p.corners[3] - y * p.fall, q.corners[3] - y * q.fall);
+        if up < uq || (up == uq && p.fall >= q.fall) {
+            (up, -p.fall)
+        } else {
+            (uq, -q.fall)
+        }
+    };
+    let mut ys = vec![0.0];
+    for y in [
+        (q.corners[0] - p.corners[0]) / (p.rise - q.rise),
+        (q.corners[3] - p.corners[3]) / (q.fall - p.fall),
+    ] {
+        if y > 0.0 && y < 1.0 {
+            ys.push(y);
+        }
+    }
+    ys.sort_by(f64::total_cmp);
+    ys.push(1.0);
+    let empty = |y0, area0, moment0| PairSegment {
+        y0,
+        area0,
+        moment0,
+        l0: 0.0,
+        u0: 0.0,
+        l_slope: 0.0,
+        u_slope: 0.0,
+    };
+    let (mut area, mut moment) = (0.0, 0.0);
+    for w in ys.windows(2) {
+        let (y0, y1) = (w[0], w[1]);
+        // Values at y0 and slopes of the lines active on (y0, y1).
+        let mid = 0.5 * (y0 + y1);
+        let (l0, u0) = (lower(y0).0, upper(y0).0);
+        if u0 <= l0 {
+            out.push(empty(y0, area, moment));
+            return;
+        }
+        let seg = PairSegment {
+            y0,
+            area0: area,
+            moment0: moment,
+            l0,
+            u0,
+            l_slope: lower(mid).1,
+            u_slope: upper(mid).1,
+        };
+        out.push(seg);
+        // Where the slice closes, if inside this segment: empty from there on.
+        let closing = seg.l_slope - seg.u_slope;
+        if closing > 0.0 && y0 + (u0 - l0) / closing < y1 {
+            let y = y0 + (u0 - l0) / closing;
+            let (a, m) = seg.moments(y);
+            out.push(empty(y, a, m));
+            return;
+        }
+        (area, moment) = seg.moments(y1);
+    }
+}
+
 /// [`envelope`] of two clipped sets (set, height), by inclusion–exclusion: the region under the envelope
 /// is the union of the regions under the two pieces, so its area and moment are those of the pieces minus
 /// those of their intersection ([`intersection_moments`]).
+/// The intersection comes from `pairs` if tabulated.
 #[inline]
-fn union2(shapes: &[OutputShape], p: (u8, f64), q: (u8, f64)) -> (f64, f64) {
+fn union2(
+    shapes: &[OutputShape],
+    pairs: Option<&PairTables>,
+    p: (u8, f64),
+    q: (u8, f64),
+) -> (f64, f64) {
     let (sp, sq) = (&shapes[p.0 as usize], &shapes[q.0 as usize]);
     let (a1, m1) = sp.clipped_moments(p.1);
     let (a2, m2) = sq.clipped_moments(q.1);
-    let (a12, m12) = intersection_moments([sp, sq], p.1.min(q.1));
+    let h = p.1.min(q.1);
+    let (a12, m12) = match pairs {
+        Some(t) => t.moments(p.0, q.0, h),
+        None => intersection_moments([sp, sq], h),
+    };
     (a1 + a2 - a12, m1 + m2 - m12)
 }
 
@@ -2381,14 +2551,23 @@ mod tests {
             } else {
                 envelope::<MAX_SETS, { 4 * MAX_SETS }>(&shapes, &fired)
             };
-            let union = match fired[..] {
-                [p, q] => Some(union2(&shapes, p, q)),
-                [p, q, r] => Some(union3(&shapes, p, q, r)),
-                _ => None,
+            let tables = PairTables::new(&shapes);
+            assert!(tables.is_some());
+            let (union, tabulated) = match fired[..] {
+                [p, q] => (
+                    Some(union2(&shapes, None, p, q)),
+                    Some(union2(&shapes, tables.as_ref(), p, q)),
+                ),
+                [p, q, r] => (Some(union3(&shapes, p, q, r)), None),
+                _ => (None, None),
             };
-            for (method, (fa, fm)) in [("sweep", Some(sweep)), ("union", union)]
-                .into_iter()
-                .filter_map(|(m, v)| v.map(|v| (m, v)))
+            for (method, (fa, fm)) in [
+                ("sweep", Some(sweep)),
+                ("union", union),
+                ("tabulated", tabulated),
+            ]
+            .into_iter()
+            .filter_map(|(m, v)| v.map(|v| (m, v)))
             {
                 assert!(
                     close(fa, ra, 1e-12 * ra.max(1.0)),
