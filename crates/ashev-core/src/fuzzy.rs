@@ -881,19 +881,17 @@ impl InputIndex {
     fn on(&self, x: f64) -> &[Term] {
         // k = the first break ≥ x; x ≤ hi = the last break, and x = lo if k = 0. The bucket's guess is
         // corrected both ways, so rounding in the bucket arithmetic cannot make it wrong.
-        let g = ((x - self.lo) * self.buckets_per_x) as usize; // ≥ 0 (saturating cast)
-        let mut k = self
-            .bucket
-            .get(g)
-            .or(self.bucket.last())
-            .map_or(0, |&k| k as usize);
-        while k > 0 && self.breaks.get(k - 1).is_some_and(|&b| b >= x) {
+        // (Through i32: a saturating f64 → i32 cast is much cheaper than f64 → usize.)
+        let g = (((x - self.lo) * self.buckets_per_x) as i32).max(0) as usize;
+        let breaks = &self.breaks[..];
+        let mut k = self.bucket[g.min(self.bucket.len() - 1)] as usize;
+        while k > 0 && breaks[k - 1] >= x {
             k -= 1;
         }
-        while self.breaks.get(k).is_some_and(|&b| b < x) {
+        while k + 1 < breaks.len() && breaks[k] < x {
             k += 1;
         }
-        let cell = if self.breaks.get(k) == Some(&x) {
+        let cell = if breaks[k] == x {
             2 * k
         } else {
             (2 * k).saturating_sub(1)
