@@ -21,6 +21,14 @@
 //!   left to right (the next line to take over is the steeper one that crosses first), and each linear
 //!   stretch contributes its area and first moment in closed form. With sum aggregation the centroid is
 //!   Σ moment_k / Σ area_k over the fired rules, each clipped trapezoid integrated in closed form.
+//! * **Evaluation cost** (what is precomputed by [`FuzzySystem::new`]): per input, the sorted set corners
+//!   cut the universe into cells, each with the sets that are on there (a bucket lookup finds the cell,
+//!   no scan of all sets); only combinations of on sets are visited, so only rules that can fire are
+//!   looked at. With max aggregation, one fired output set is integrated in closed form (a polynomial in
+//!   its clip height), two or three by inclusion–exclusion over the regions under the pieces (the
+//!   pairwise intersections of the output sets are tabulated as piecewise polynomials in the clip
+//!   height), more by the envelope sweep above. No heap allocation. The general algorithm this replaced
+//!   is kept in the tests as a reference and agrees to ~1e-14.
 //! * **No rule fires**: with input sets that cover their universes (checked) and a full rule table this
 //!   cannot happen. It can with a table holding `0` (no rule) or a rule list with gaps; then
 //!   [`FuzzySystem::eval`] returns the midpoint of the output universe and [`FuzzySystem::try_eval`] `None`.
@@ -987,7 +995,7 @@ impl<const C: usize> Fired<C> {
 
     #[inline(always)]
     fn fire(&mut self, shapes: &[OutputShape], out: u8, w: f64) {
-        if !(w > 0.0) {
+        if w <= 0.0 {
             return;
         }
         match self.aggregation {
@@ -2385,6 +2393,7 @@ mod tests {
         let mut rng = Rng(0x0dd_5eed);
         let (mut worst, mut count, mut systems) = (0.0f64, 0, 0);
         let mut max_fired = 0;
+        let mut few = [0usize; 2]; // systems with the large / the small fired-set buffers
         for case in 0..300 {
             let n_in = 2 + case % 3;
             let inputs: Vec<RawVariable> = (0..n_in)
@@ -2446,6 +2455,7 @@ mod tests {
                 continue; // e.g. an all-zero table
             };
             systems += 1;
+            few[sys.few_fired as usize] += 1;
             let probe: Vec<Vec<f64>> = sys.inputs().iter().map(|v| probes(v, 12)).collect();
             for _ in 0..400 {
                 // Mostly corners and grid points (exact breakpoints), some uniform.
@@ -2467,6 +2477,7 @@ mod tests {
             }
         }
         assert!(systems >= 200, "only {systems} systems built");
+        assert!(few[0] > 20 && few[1] > 20, "buffer sizes used: {few:?}");
         assert!(
             max_fired > 4,
             "the envelope for more than 4 pieces was not exercised"
@@ -2491,9 +2502,9 @@ mod tests {
                     }
                     let mut rest = c;
                     let mut w = f64::INFINITY;
-                    for i in 0..n {
-                        w = w.min(mu(i, rest / strides[i]));
-                        rest %= strides[i];
+                    for (i, &stride) in strides[..n].iter().enumerate() {
+                        w = w.min(mu(i, rest / stride));
+                        rest %= stride;
                     }
                     if w > 0.0 {
                         seen[out as usize - 1] = true;
@@ -2517,7 +2528,7 @@ mod tests {
 
     #[test]
     fn fast_envelope_equals_reference_envelope() {
-        let mut rng = Rng(0xe_7e10_9e);
+        let mut rng = Rng(0x0e7e_109e);
         let mut worst = 0.0f64;
         for case in 0..2000 {
             let n = [2, 3, 4, 1 + case % 12][case % 4];
