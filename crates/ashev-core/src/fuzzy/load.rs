@@ -1,0 +1,540 @@
+//! Loading and checking: the file form (raw twins), the built-in rule bases, validation of variables,
+//! sets and coverage, rule tables and rule lists, and YAML error reporting.
+
+use std::fmt;
+
+use serde::de::{self, Deserializer, SeqAccess, Visitor};
+use serde::{Deserialize, Serialize};
+
+use super::{Aggregation, FuzzySet, Rule, Rules, Variable, MAX_INPUTS, MAX_RULE_CELLS, MAX_SETS};
+use crate::error::{join_field, Error, Invalid};
+use crate::maps::Source;
+
+// ------------------------------------------------------------------------------------------------
+// Built-in rule bases
+
+pub(super) const BUILTIN_RULE_BASES: [(&str, &str); 3] = [
+    (
+        "fuzzy_efficiency",
+        include_str!("../../../../maps/controllers/fuzzy_efficiency.yaml"),
+    ),
+    (
+        "fuzzy_fuel",
+        include_str!("../../../../maps/controllers/fuzzy_fuel.yaml"),
+    ),
+    (
+        "fuzzy_emissions",
+        include_str!("../../../../maps/controllers/fuzzy_emissions.yaml"),
+    ),
+];
+
+/// The built-in rule bases as `(name, YAML text)` pairs: ADVISOR's fuzzy parallel-HEV controller in
+/// efficiency mode (`fuzzy_efficiency`), fuel-use mode (`fuzzy_fuel`) and emissions mode
+/// (`fuzzy_emissions`). Each text parses with [`FuzzySystem::from_yaml`](super::FuzzySystem::from_yaml);
+/// its `description` key is the one-line summary.
+pub fn builtin_rule_bases() -> &'static [(&'static str, &'static str)] {
+    &BUILTIN_RULE_BASES
+}
+
+/// The YAML text of a built-in rule base; `name` is matched ignoring ASCII case.
+pub fn builtin_rule_base(name: &str) -> Option<&'static str> {
+    BUILTIN_RULE_BASES
+        .iter()
+        .find(|(n, _)| n.eq_ignore_ascii_case(name))
+        .map(|(_, t)| *t)
+}
+
+/// The repository path of a built-in rule base (used as the file name in error messages).
+pub(super) fn builtin_file(name: &str) -> String {
+    format!("maps/controllers/{name}.yaml")
+}
+
+// ------------------------------------------------------------------------------------------------
+// File form (raw twins)
+
+/// The shape of a membership function as written in a file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shape {
+    /// `points: [a, b, c]`, `a ≤ b ≤ c`, `a < c`: 0 at `a`, 1 at `b`, 0 at `c`.
+    Triangle,
+    /// `points: [a, b, c, d]`, `a ≤ b ≤ c ≤ d`, `a < d`: 0 at `a`, 1 on `[b, c]`, 0 at `d`.
+    Trapezoid,
+    /// `points: [c, d]`, `c ≤ d`: 1 from the universe minimum up to `c`, 0 from `d` on (open to the left:
+    /// inputs below the universe are clamped, so the set saturates there).
+    LeftShoulder,
+    /// `points: [a, b]`, `a ≤ b`: 0 up to `a`, 1 from `b` to the universe maximum (open to the right).
+    RightShoulder,
+}
+
+impl Shape {
+    /// Number of `points` the shape takes.
+    pub fn point_count(self) -> usize {
+        match self {
+            Shape::Triangle => 3,
+            Shape::Trapezoid => 4,
+            Shape::LeftShoulder | Shape::RightShoulder => 2,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Shape::Triangle => "triangle",
+            Shape::Trapezoid => "trapezoid",
+            Shape::LeftShoulder => "left_shoulder",
+            Shape::RightShoulder => "right_shoulder",
+        }
+    }
+}
+
+/// A fuzzy set as written, not yet checked (raw twin of [`FuzzySet`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFuzzySet {
+    /// Label of the set (documentation only).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub name: String,
+    /// Membership function shape.
+    pub shape: Shape,
+    /// The shape's defining points, in the variable's units, non-decreasing (see [`Shape`]).
+    pub points: Vec<f64>,
+}
+
+/// An input or output variable as written, not yet checked (raw twin of [`Variable`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawVariable {
+    /// Variable name.
+    pub name: String,
+    /// What the variable means and how it is scaled (documentation only).
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// `[min, max]` of the variable's universe of discourse.
+    pub universe: [f64; 2],
+    /// The variable's fuzzy sets, referred to by 1-based index in the rules.
+    pub sets: Vec<RawFuzzySet>,
+}
+
+/// One rule of a `rule_list`, as written.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawRule {
+    /// One 1-based set index per input; 0 leaves that input out of the premise.
+    pub when: Vec<u32>,
+    /// The 1-based index of the output set the rule implies.
+    pub then: u32,
+}
+
+/// An N-dimensional rule table as written: nested lists (one level per input) of 1-based output-set
+/// indices, 0 meaning "no rule".
+///
+/// Deserialises from an integer (a cell) or a list of tables; a fractional number is refused with the
+/// path of the cell. Shape and index range are checked by [`FuzzySystem::new`](super::FuzzySystem::new).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(untagged)]
+pub enum RuleTable {
+    /// One cell: the output set index (1-based, 0 = no rule).
+    Cell(i64),
+    /// One level of the table: entry `k` is for set `k + 1` of this level's input.
+    Table(Vec<RuleTable>),
+}
+
+impl<'de> Deserialize<'de> for RuleTable {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        d.deserialize_any(RuleTableVisitor)
+    }
+}
+
+struct RuleTableVisitor;
+
+impl<'de> Visitor<'de> for RuleTableVisitor {
+    type Value = RuleTable;
+
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an output set index (integer, 0 = no rule) or a list of them")
+    }
+
+    fn visit_i64<E: de::Error>(self, v: i64) -> std::result::Result<RuleTable, E> {
+        Ok(RuleTable::Cell(v))
+    }
+
+    fn visit_u64<E: de::Error>(self, v: u64) -> std::result::Result<RuleTable, E> {
+        Ok(RuleTable::Cell(i64::try_from(v).unwrap_or(i64::MAX)))
+    }
+
+    fn visit_f64<E: de::Error>(self, v: f64) -> std::result::Result<RuleTable, E> {
+        if v.fract() == 0.0 && v.abs() < 1e15 {
+            Ok(RuleTable::Cell(v as i64))
+        } else {
+            Err(E::custom(format!(
+                "an output set index must be a whole number, got {v}"
+            )))
+        }
+    }
+
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> std::result::Result<RuleTable, A::Error> {
+        let mut v = Vec::with_capacity(seq.size_hint().unwrap_or(0).min(MAX_SETS));
+        while let Some(e) = seq.next_element()? {
+            v.push(e);
+        }
+        Ok(RuleTable::Table(v))
+    }
+}
+
+/// A fuzzy-system file as written, not yet checked (raw twin of [`FuzzySystem`](super::FuzzySystem)).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawFuzzySystem {
+    /// File format version, must be 1.
+    pub version: u32,
+    /// Name of the rule base.
+    pub name: String,
+    /// One-line description.
+    pub description: String,
+    /// Provenance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<Source>,
+    /// Licence notice of the data, verbatim.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub licence: Option<String>,
+    /// Notes on conversions and choices.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+    /// Aggregation of the clipped output sets (default max).
+    #[serde(default)]
+    pub aggregation: Aggregation,
+    /// Input variables, in the order [`FuzzySystem::eval`](super::FuzzySystem::eval) takes their values.
+    pub inputs: Vec<RawVariable>,
+    /// The output variable.
+    pub output: RawVariable,
+    /// Rules as an N-dimensional table (exclusive with `rule_list`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rules: Option<RuleTable>,
+    /// Rules as a list (exclusive with `rules`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rule_list: Option<Vec<RawRule>>,
+}
+
+// ------------------------------------------------------------------------------------------------
+// Checks
+
+pub(super) fn variable(
+    raw: RawVariable,
+    must_cover: bool,
+) -> std::result::Result<Variable, Invalid> {
+    if raw.name.trim().is_empty() {
+        return Err(Invalid::new("name", "must not be empty"));
+    }
+    let [lo, hi] = raw.universe;
+    if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+        return Err(Invalid::new(
+            "universe",
+            format!("must be [min, max] with finite min < max, got [{lo}, {hi}]"),
+        ));
+    }
+    let n = raw.sets.len();
+    if !(1..=MAX_SETS).contains(&n) {
+        return Err(Invalid::new(
+            "sets",
+            format!("must have 1 to {MAX_SETS} sets, got {n}"),
+        ));
+    }
+    let sets = raw
+        .sets
+        .into_iter()
+        .enumerate()
+        .map(|(k, s)| fuzzy_set(s, lo, hi).map_err(|e| e.within(&format!("sets[{k}]"))))
+        .collect::<std::result::Result<Vec<_>, _>>()?;
+    if must_cover {
+        check_cover(&sets, lo, hi)?;
+    }
+    Ok(Variable {
+        name: raw.name,
+        description: raw.description,
+        universe: raw.universe,
+        sets,
+    })
+}
+
+pub(super) fn fuzzy_set(
+    raw: RawFuzzySet,
+    lo: f64,
+    hi: f64,
+) -> std::result::Result<FuzzySet, Invalid> {
+    let p = &raw.points;
+    let want = raw.shape.point_count();
+    if p.len() != want {
+        return Err(Invalid::new(
+            "points",
+            format!(
+                "a {} takes {want} points, got {}",
+                raw.shape.name(),
+                p.len()
+            ),
+        ));
+    }
+    if let Some(v) = p.iter().find(|v| !v.is_finite()) {
+        return Err(Invalid::new("points", format!("must be finite, got {v}")));
+    }
+    if p.windows(2).any(|w| w[1] < w[0]) {
+        return Err(Invalid::new(
+            "points",
+            format!("must be non-decreasing, got {p:?}"),
+        ));
+    }
+    if let Some(v) = p.iter().find(|&&v| v < lo || v > hi) {
+        return Err(Invalid::new(
+            "points",
+            format!("must lie inside the universe [{lo}, {hi}], got {v} in {p:?}"),
+        ));
+    }
+    let corners = match raw.shape {
+        Shape::Triangle => [p[0], p[1], p[1], p[2]],
+        Shape::Trapezoid => [p[0], p[1], p[2], p[3]],
+        Shape::LeftShoulder => [lo, lo, p[0], p[1]],
+        Shape::RightShoulder => [p[0], p[1], hi, hi],
+    };
+    if corners[3] <= corners[0] {
+        return Err(Invalid::new(
+            "points",
+            format!("the set must have a support of positive width, got {p:?}"),
+        ));
+    }
+    Ok(FuzzySet {
+        name: raw.name,
+        shape: raw.shape,
+        corners,
+    })
+}
+
+/// Every point of `[lo, hi]` must have μ > 0 in some set. The uncovered part of the universe, if any, is a
+/// union of points and intervals whose ends are set corners or universe edges, so it suffices to test the
+/// corners, the edges and the midpoints between consecutive ones.
+fn check_cover(sets: &[FuzzySet], lo: f64, hi: f64) -> std::result::Result<(), Invalid> {
+    let mut corners: Vec<f64> = vec![lo, hi];
+    corners.extend(
+        sets.iter()
+            .flat_map(|s| s.corners)
+            .filter(|&x| x >= lo && x <= hi),
+    );
+    corners.sort_unstable_by(f64::total_cmp);
+    corners.dedup();
+    // The corners with the midpoints between them, in order.
+    let mut probes = Vec::with_capacity(2 * corners.len());
+    for (i, &x) in corners.iter().enumerate() {
+        probes.push(x);
+        if let Some(&next) = corners.get(i + 1) {
+            probes.push(0.5 * (x + next));
+        }
+    }
+    let covered = |x: f64| sets.iter().any(|s| s.membership(x) > 0.0);
+    let Some(first) = probes.iter().position(|&x| !covered(x)) else {
+        return Ok(());
+    };
+    // Report the gap: from its first uncovered probe to its last uncovered corner (or, if the last
+    // uncovered probe is a midpoint, the corner after it, where coverage resumes).
+    let last = probes[first..]
+        .iter()
+        .position(|&x| covered(x))
+        .map_or(probes.len() - 1, |k| first + k - 1);
+    let end = if last % 2 == 0 {
+        probes[last]
+    } else {
+        probes.get(last + 1).copied().unwrap_or(hi)
+    };
+    let extent = if first % 2 == 1 {
+        format!("between x = {} and x = {end}", probes[first - 1])
+    } else if last > first {
+        format!("at x = {} (the gap extends to x = {end})", probes[first])
+    } else {
+        format!("at x = {}", probes[first])
+    };
+    Err(Invalid::new(
+        "sets",
+        format!(
+            "do not cover the universe [{lo}, {hi}]: no set has membership > 0 {extent} \
+             (every point of an input universe must belong to some set)"
+        ),
+    ))
+}
+
+pub(super) fn rule_table(
+    table: &RuleTable,
+    inputs: &[Variable],
+    n_out: usize,
+) -> std::result::Result<(Rules, usize), Invalid> {
+    let n = inputs.len();
+    let mut strides = [0usize; MAX_INPUTS];
+    let mut size = 1usize;
+    for i in (0..n).rev() {
+        strides[i] = size;
+        size = size
+            .checked_mul(inputs[i].sets.len())
+            .filter(|&s| s <= MAX_RULE_CELLS)
+            .ok_or_else(|| {
+                Invalid::new(
+                    "rules",
+                    format!("the table would have more than {MAX_RULE_CELLS} cells"),
+                )
+            })?;
+    }
+    let mut cells = Vec::with_capacity(size);
+    flatten_table(table, inputs, n_out, 0, "rules", &mut cells)?;
+    let count = cells.iter().filter(|&&c| c != 0).count();
+    if count == 0 {
+        return Err(Invalid::new(
+            "rules",
+            "has no rule (every entry is 0 = no rule)",
+        ));
+    }
+    Ok((Rules::Table { strides, cells }, count))
+}
+
+fn flatten_table(
+    t: &RuleTable,
+    inputs: &[Variable],
+    n_out: usize,
+    depth: usize,
+    field: &str,
+    cells: &mut Vec<u8>,
+) -> std::result::Result<(), Invalid> {
+    let n = inputs.len();
+    match t {
+        RuleTable::Cell(v) if depth == n => {
+            if *v < 0 || *v as u64 > n_out as u64 {
+                return Err(Invalid::new(
+                    field,
+                    format!("must be an output set index 1..={n_out}, or 0 for no rule, got {v}"),
+                ));
+            }
+            cells.push(*v as u8);
+            Ok(())
+        }
+        RuleTable::Table(_) if depth == n => Err(Invalid::new(
+            field,
+            format!(
+                "must be an output set index (the table has {n} levels, one per input), got a list"
+            ),
+        )),
+        RuleTable::Cell(_) => Err(Invalid::new(
+            field,
+            level_message(inputs, depth, "got a single number"),
+        )),
+        RuleTable::Table(rows) => {
+            let want = inputs[depth].sets.len();
+            if rows.len() != want {
+                return Err(Invalid::new(
+                    field,
+                    level_message(inputs, depth, &format!("got {} entries", rows.len())),
+                ));
+            }
+            for (k, row) in rows.iter().enumerate() {
+                flatten_table(
+                    row,
+                    inputs,
+                    n_out,
+                    depth + 1,
+                    &format!("{field}[{k}]"),
+                    cells,
+                )?;
+            }
+            Ok(())
+        }
+    }
+}
+
+fn level_message(inputs: &[Variable], depth: usize, got: &str) -> String {
+    let v = &inputs[depth];
+    format!(
+        "must be a list of {} entries, one per set of input {depth} `{}`, {got}",
+        v.sets.len(),
+        v.name
+    )
+}
+
+pub(super) fn rule_list(
+    list: &[RawRule],
+    inputs: &[Variable],
+    n_out: usize,
+) -> std::result::Result<(Rules, usize), Invalid> {
+    if list.is_empty() {
+        return Err(Invalid::new("rule_list", "has no rule"));
+    }
+    let n = inputs.len();
+    let mut rules = Vec::with_capacity(list.len());
+    for (r, raw) in list.iter().enumerate() {
+        let field = format!("rule_list[{r}]");
+        if raw.when.len() != n {
+            return Err(Invalid::new(
+                join_field(&field, "when"),
+                format!(
+                    "must have one set index per input ({n}), got {}",
+                    raw.when.len()
+                ),
+            ));
+        }
+        let mut when = [0u8; MAX_INPUTS];
+        for (i, &k) in raw.when.iter().enumerate() {
+            let m = inputs[i].sets.len();
+            if k as usize > m {
+                return Err(Invalid::new(
+                    format!("{field}.when[{i}]"),
+                    format!(
+                        "must be a set index 1..={m} of input {i} `{}`, or 0 for any, got {k}",
+                        inputs[i].name
+                    ),
+                ));
+            }
+            when[i] = k as u8;
+        }
+        if when.iter().all(|&k| k == 0) {
+            return Err(Invalid::new(
+                join_field(&field, "when"),
+                "must name a set of at least one input",
+            ));
+        }
+        if raw.then == 0 || raw.then as usize > n_out {
+            return Err(Invalid::new(
+                join_field(&field, "then"),
+                format!("must be an output set index 1..={n_out}, got {}", raw.then),
+            ));
+        }
+        rules.push(Rule {
+            when,
+            then: (raw.then - 1) as u8,
+        });
+    }
+    Ok((Rules::List(rules), list.len()))
+}
+
+/// A YAML/serde error as [`Error::Data`]: serde_yaml prefixes nested errors with the dotted path
+/// (`inputs[1].sets[0]: unknown field ...`); unknown and missing keys are appended to it.
+pub(super) fn yaml_error(file: &str, e: &serde_yaml::Error) -> Error {
+    let text = e.to_string();
+    let (mut field, message) = match text.split_once(": ") {
+        Some((path, rest))
+            if !path.is_empty()
+                && path
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c)) =>
+        {
+            (path.to_string(), rest.to_string())
+        }
+        _ => (String::new(), text.clone()),
+    };
+    for marker in ["unknown field `", "missing field `"] {
+        if let Some(rest) = message.strip_prefix(marker) {
+            if let Some(key) = rest.split('`').next() {
+                field = join_field(&field, key);
+            }
+        }
+    }
+    if field.is_empty() {
+        field = "(document)".to_string();
+    }
+    Error::Data {
+        file: file.to_string(),
+        field,
+        message,
+    }
+}
