@@ -1,7 +1,7 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
 use ashev_core::output::{write_result_with, Format};
-use ashev_core::scenario::{self, Scenario};
+use ashev_core::scenario::{self, Scenario, Variant};
 use ashev_core::sim::{Prepared, Summary};
 use clap::{Parser, Subcommand};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
@@ -202,27 +202,49 @@ fn run(
     if bad_file {
         return ExitCode::from(EXIT_BAD_INPUT);
     }
-    // Build every variant before writing anything: bad data files stop the run with nothing written.
+    let n_threads = threads
+        .map(|t| t as usize)
+        .unwrap_or_else(|| {
+            std::thread::available_parallelism()
+                .map(|n| n.get())
+                .unwrap_or(1)
+        })
+        .max(1);
+    // Build every variant (in parallel: an ISO 8608 road or a map build is not free) before writing
+    // anything: bad data files stop the run with nothing written.
+    let todo: Vec<(&Scenario, &Variant)> = scenarios
+        .iter()
+        .flat_map(|s| s.variants.iter().map(move |v| (s, v)))
+        .collect();
+    let built = parallel_map(&todo, n_threads, |(s, v)| {
+        Prepared::new(&s.name, v, &s.base_dir)
+    });
     let mut jobs = Vec::new();
-    for s in &scenarios {
-        for v in &s.variants {
-            match Prepared::new(&s.name, v, &s.base_dir) {
-                Ok(mut p) => {
-                    if let Some(n) = decimate {
-                        p.set_decimation(n);
-                    }
-                    jobs.push(Job {
-                        scenario: s.name.clone(),
-                        variant: v.name.clone(),
-                        prepared: p,
-                        dir: out.join(&s.name).join(&v.name),
-                        progress: AtomicU64::new(0),
-                    });
+    for ((s, v), p) in todo.iter().zip(built) {
+        match p {
+            Some(Ok(mut p)) => {
+                if let Some(n) = decimate {
+                    p.set_decimation(n);
                 }
-                Err(e) => {
-                    eprintln!("error: {} [{}]: {e}", s.path.display(), v.name);
-                    return ExitCode::from(EXIT_BAD_INPUT);
-                }
+                jobs.push(Job {
+                    scenario: s.name.clone(),
+                    variant: v.name.clone(),
+                    prepared: p,
+                    dir: out.join(&s.name).join(&v.name),
+                    progress: AtomicU64::new(0),
+                });
+            }
+            Some(Err(e)) => {
+                eprintln!("error: {} [{}]: {e}", s.path.display(), v.name);
+                return ExitCode::from(EXIT_BAD_INPUT);
+            }
+            None => {
+                eprintln!(
+                    "error: {} [{}]: building the variant did not finish",
+                    s.path.display(),
+                    v.name
+                );
+                return ExitCode::from(EXIT_BAD_INPUT);
             }
         }
     }
@@ -239,45 +261,23 @@ fn run(
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     }
-    let n_threads = threads
-        .map(|t| t as usize)
-        .unwrap_or_else(|| {
-            std::thread::available_parallelism()
-                .map(|n| n.get())
-                .unwrap_or(1)
-        })
-        .min(jobs.len())
-        .max(1);
-    let results: Vec<Mutex<Option<Result<Summary, String>>>> =
-        jobs.iter().map(|_| Mutex::new(None)).collect();
-    let next = AtomicUsize::new(0);
+    let n_threads = n_threads.min(jobs.len()).max(1);
     let show_progress = !quiet && std::io::stderr().is_terminal();
     let all_done = std::sync::atomic::AtomicBool::new(false);
-    std::thread::scope(|scope| {
+    let results = std::thread::scope(|scope| {
         if show_progress {
             scope.spawn(|| draw_progress(&jobs, &all_done));
         }
-        let workers: Vec<_> = (0..n_threads)
-            .map(|_| {
-                scope.spawn(|| loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(job) = jobs.get(i) else { break };
-                    let r = run_job(job, formats).map_err(|e| e.to_string());
-                    if let Ok(mut slot) = results[i].lock() {
-                        *slot = Some(r);
-                    }
-                })
-            })
-            .collect();
-        for w in workers {
-            let _ = w.join();
-        }
+        let r = parallel_map(&jobs, n_threads, |job| {
+            run_job(job, formats).map_err(|e| e.to_string())
+        });
         all_done.store(true, Ordering::Relaxed);
+        r
     });
     let mut failed = bad_variants;
     let mut done = Vec::new();
     for (job, slot) in jobs.iter().zip(results) {
-        match slot.into_inner().ok().flatten() {
+        match slot {
             Some(Ok(s)) => done.push((job, s)),
             Some(Err(e)) => {
                 failed += 1;
@@ -305,6 +305,33 @@ fn run(
     } else {
         ExitCode::SUCCESS
     }
+}
+
+/// `f` of every item on `n_threads` worker threads taking the next item from a shared counter; the
+/// results in item order (None where a worker panicked).
+fn parallel_map<T: Sync, R: Send>(
+    items: &[T],
+    n_threads: usize,
+    f: impl Fn(&T) -> R + Sync,
+) -> Vec<Option<R>> {
+    let results: Vec<Mutex<Option<R>>> = items.iter().map(|_| Mutex::new(None)).collect();
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..n_threads.min(items.len()).max(1) {
+            scope.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                let Some(item) = items.get(i) else { break };
+                let r = f(item);
+                if let Ok(mut slot) = results[i].lock() {
+                    *slot = Some(r);
+                }
+            });
+        }
+    });
+    results
+        .into_iter()
+        .map(|m| m.into_inner().ok().flatten())
+        .collect()
 }
 
 fn run_job(job: &Job, formats: &[ChannelFormat]) -> ashev_core::Result<Summary> {
