@@ -552,7 +552,7 @@ impl Prepared {
                             }
                             None => 0.0,
                         };
-                        let step = p.step(
+                        last_step = p.step(
                             t - pt_t0,
                             cycle.speed_m_per_s_from(pt_t0, &mut pt_cursor),
                             cycle.speed_m_per_s_from(t, &mut pt_cursor),
@@ -562,7 +562,6 @@ impl Prepared {
                         )?;
                         pt_t0 = t;
                         to_pt = self.powertrain_every;
-                        last_step = step;
                     }
                 }
             }
