@@ -226,8 +226,11 @@ def test_channels_are_float64_arrays_of_the_right_length() -> None:
     for decimate in (None, 1, 7):
         r = ashev.run(RIDE_BUMP, "active", decimate=decimate)
         steps = r.summary["run"]["steps"]
-        n = steps // (decimate or 10) + 1
+        d = decimate or 10
+        # Every d-th step from step 0, and the last step whatever d.
+        n = steps // d + 1 + (1 if steps % d else 0)
         assert len(r) == n
+        assert r.channels["time_s"][-1] == r.summary["run"]["duration_s"]
         ch = r.channels
         assert isinstance(ch, dict)
         assert "time_s" in ch and "as_supply_power_w" in ch
