@@ -237,7 +237,8 @@ def test_channels_are_float64_arrays_of_the_right_length() -> None:
         for name, a in ch.items():
             assert isinstance(a, np.ndarray), name
             assert a.dtype == np.float64 and a.ndim == 1 and a.shape == (n,), name
-        np.testing.assert_allclose(np.diff(ch["time_s"]), (decimate or 10) * r.summary["run"]["dt_s"])
+        regular = np.diff(ch["time_s"])[: steps // d]
+        np.testing.assert_allclose(regular, d * r.summary["run"]["dt_s"])
 
 
 def test_channels_are_fresh_copies() -> None:

@@ -32,7 +32,7 @@ enum Command {
         /// Output folder; each variant writes `OUT/<scenario>/<variant>/`.
         #[arg(long, default_value = "results")]
         out: PathBuf,
-        /// Write every n-th step to the channel files (overrides the scenario's output_decimation).
+        /// Write every n-th step, and the last, to the channel files (overrides the scenario's output_decimation).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         decimate: Option<u64>,
         /// Channel formats to write beside summary.json (comma-separated; `none` for summary only).

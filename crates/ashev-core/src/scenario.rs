@@ -42,7 +42,7 @@ pub struct SimulationSpec {
     /// Simulated time, s (default: the drive cycle's duration, repeats included).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration_s: Option<f64>,
-    /// Write every n-th step to the channel outputs (default 10: 100 Hz at 1 ms).
+    /// Write every n-th step, and the last, to the channel outputs (default 10: 100 Hz at 1 ms).
     #[serde(default = "default_decimation")]
     pub output_decimation: u32,
     /// With a ride and a powertrain: the powertrain steps every n ride steps (default 1, the study's

@@ -197,7 +197,7 @@ fn into_results(py: Python<'_>, outputs: Vec<Output>) -> PyResult<Vec<Py<PyRunRe
 ///     scenario: An `ashev.Scenario` (as it is now: later changes do not affect the run) or a scenario
 ///         file path (str or os.PathLike).
 ///     variant: The variant to run, or None for all of them.
-///     decimate: Keep every n-th step in the channels (default: the scenario's
+///     decimate: Keep every n-th step (and the last) in the channels (default: the scenario's
 ///         `simulation.output_decimation`); the summary does not depend on it.
 ///
 /// Returns:
@@ -245,7 +245,7 @@ pub fn run(
 ///         `(scenario_or_path, variant)` with a variant name or None. An item without a variant
 ///         contributes all of its variants, in file order (as the command line's `ashev run` does).
 ///     threads: Number of worker threads (default: one per CPU core), at least 1.
-///     decimate: Keep every n-th step in the channels (default: each scenario's own).
+///     decimate: Keep every n-th step (and the last) in the channels (default: each scenario's own).
 ///
 /// Returns:
 ///     list[Result]: one Result per variant run, in the order of `items` (and of the variants within
