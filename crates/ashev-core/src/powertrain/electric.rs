@@ -281,8 +281,19 @@ impl Electric {
         other_bus_load_w: f64,
         dt_s: f64,
     ) -> (f64, f64) {
+        self.motor_limits_within(speed, other_bus_load_w, self.battery_limits_over_w(dt_s))
+    }
+
+    /// [`Electric::motor_limits_at`] with the battery's limits over the step
+    /// ([`Electric::battery_limits_over_w`]) already computed.
+    pub(crate) fn motor_limits_within(
+        &self,
+        speed: &MotorSpeed,
+        other_bus_load_w: f64,
+        battery_limits_w: (f64, f64),
+    ) -> (f64, f64) {
         let k = self.coupler_ratio;
-        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
+        let (p_dis, p_chg) = battery_limits_w;
         let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s);
         let t_hi = t_max_m * k;
         let t_lo = t_min_m * k;
@@ -323,7 +334,18 @@ impl Electric {
 
     /// Draw `demand_w` at the battery terminals over `dt_s` (see the module docs); updates the SOC.
     pub fn battery_step(&mut self, dt_s: f64, demand_w: f64) -> BatteryStep {
-        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
+        self.battery_step_within(dt_s, demand_w, self.battery_limits_over_w(dt_s))
+    }
+
+    /// [`Electric::battery_step`] with the limits over this step at the current SOC
+    /// ([`Electric::battery_limits_over_w`]) already computed.
+    pub(crate) fn battery_step_within(
+        &mut self,
+        dt_s: f64,
+        demand_w: f64,
+        battery_limits_w: (f64, f64),
+    ) -> BatteryStep {
+        let (p_dis, p_chg) = battery_limits_w;
         let p = demand_w.clamp(p_chg, p_dis);
         let voc = self.at_soc.voc_v;
         let r = if p >= 0.0 {

@@ -358,10 +358,6 @@ impl EnergyManager for FuzzyStrategy {
         }
         let w_e = r.shaft_speed_rad_per_s.max(self.idle_speed_rad_per_s);
         let t_opt = self.line.torque_n_m(w_e).clamp(0.0, t_max);
-        let mut t_e = self.command_at(request, r.soc, t_opt, t_max);
-        if charging {
-            t_e = t_e.max(request + self.charge_torque_n_m);
-        }
         let electric_ok = !charging && request <= r.motor_torque_max_n_m;
         // SOC feedback on the electric-drive thresholds: 0 at soc_low, 1 at mid-band, 2 at soc_high.
         let soc_factor = if self.soc_feedback_gain > 0.0 {
@@ -375,7 +371,17 @@ impl EnergyManager for FuzzyStrategy {
             self.on_fraction
         } * t_opt
             * soc_factor;
-        let off = electric_ok && (request <= request_limit || t_e <= self.off_fraction * t_opt);
+        // The rule base is consulted only where its command decides: electric drive below the request
+        // threshold needs none (the same decision as evaluating it first).
+        let electric_by_request = electric_ok && request <= request_limit;
+        let mut t_e = 0.0;
+        if !electric_by_request {
+            t_e = self.command_at(request, r.soc, t_opt, t_max);
+            if charging {
+                t_e = t_e.max(request + self.charge_torque_n_m);
+            }
+        }
+        let off = electric_by_request || (electric_ok && t_e <= self.off_fraction * t_opt);
         let decision = if off {
             OFF
         } else {

@@ -45,9 +45,12 @@ pub(crate) fn split(
     // Shaft speeds are ≥ 0 here (validated speeds, positive ratios): the located speed serves the limits
     // and the motor's power below.
     let motor_speed = hev.electric.motor_speed(w_in);
-    let (m_max, m_min) = hev
-        .electric
-        .motor_limits_at(&motor_speed, other_bus_w, input.dt_s);
+    // The battery's limits over the step, at this step's SOC: for the motor's limits and the battery step
+    // alike (the SOC changes only in the battery step).
+    let battery_limits = hev.electric.battery_limits_over_w(input.dt_s);
+    let (m_max, m_min) =
+        hev.electric
+            .motor_limits_within(&motor_speed, other_bus_w, battery_limits);
     let w_e_on = w_in.max(idle);
     let t_e_max = engine.torque_max_n_m(w_e_on);
     let request = SplitRequest {
@@ -93,7 +96,9 @@ pub(crate) fn split(
         .motor_response(input.dt_s, target, m_min, m_max);
     let p_motor = hev.electric.motor_power_at(&motor_speed, t_m);
     let bus_w = p_motor + other_bus_w;
-    let battery = hev.electric.battery_step(input.dt_s, bus_w);
+    let battery = hev
+        .electric
+        .battery_step_within(input.dt_s, bus_w, battery_limits);
 
     out.shaft_torque_n_m = t_e_shaft + t_m;
     out.motor_shaft_torque_n_m = t_m;

@@ -391,6 +391,29 @@ impl Powertrain {
             + 0.5 * self.engine_inertia_kg_m2 * self.engine_speed_end_rad_per_s.powi(2)
     }
 
+    /// The error for the first invalid argument of [`Powertrain::step`] (called only when one is).
+    #[cold]
+    #[inline(never)]
+    fn input_error_of(&self, dt_s: f64, v0_m_per_s: f64, v1_m_per_s: f64, e_as: f64) -> Error {
+        if !(dt_s.is_finite() && dt_s > 0.0) {
+            return input_error("dt_s", format!("must be in (0, inf) s, got {dt_s}"));
+        }
+        for (f, v) in [("v0_m_per_s", v0_m_per_s), ("v1_m_per_s", v1_m_per_s)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return input_error(f, format!("must be in [0, inf) m/s, got {v}"));
+            }
+        }
+        let allowed = if self.is_hev() {
+            "a finite number"
+        } else {
+            "in [0, inf) for a conventional car (only the HEV can take regenerated AS energy)"
+        };
+        input_error(
+            "as_load.supply_energy_j",
+            format!("must be {allowed} J, got {e_as}"),
+        )
+    }
+
     /// One backward step over `[t, t + dt_s]` with the cycle speed going linearly `v0 → v1` (see the
     /// module docs). Errors: a non-finite or non-positive `dt_s`, a negative or non-finite speed, a
     /// non-finite AS energy, a negative AS energy for the conventional car ([`Error::Data`] naming the
@@ -402,28 +425,14 @@ impl Powertrain {
         v1_m_per_s: f64,
         as_load: AsLoad,
     ) -> Result<PowertrainStep> {
-        if !(dt_s.is_finite() && dt_s > 0.0) {
-            return Err(input_error(
-                "dt_s",
-                format!("must be in (0, inf) s, got {dt_s}"),
-            ));
-        }
-        for (f, v) in [("v0_m_per_s", v0_m_per_s), ("v1_m_per_s", v1_m_per_s)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(input_error(f, format!("must be in [0, inf) m/s, got {v}")));
-            }
-        }
         let e_as = as_load.supply_energy_j;
-        if !e_as.is_finite() || (e_as < 0.0 && !self.is_hev()) {
-            let allowed = if self.is_hev() {
-                "a finite number"
-            } else {
-                "in [0, inf) for a conventional car (only the HEV can take regenerated AS energy)"
-            };
-            return Err(input_error(
-                "as_load.supply_energy_j",
-                format!("must be {allowed} J, got {e_as}"),
-            ));
+        // One combined test on the usual path; the per-argument messages only when it fails.
+        let inputs_ok = (dt_s.is_finite() && dt_s > 0.0)
+            & (v0_m_per_s.is_finite() && v0_m_per_s >= 0.0)
+            & (v1_m_per_s.is_finite() && v1_m_per_s >= 0.0)
+            & (e_as.is_finite() && (e_as >= 0.0 || self.is_hev()));
+        if !inputs_ok {
+            return Err(self.input_error_of(dt_s, v0_m_per_s, v1_m_per_s, e_as));
         }
         let (v0, v1) = (v0_m_per_s, v1_m_per_s);
         let as_power_w = e_as / dt_s;
@@ -588,7 +597,26 @@ impl Powertrain {
             Kind::Hev(h) => h.electric.coupler_ratio(),
             Kind::Conventional => 1.0,
         };
-        let step = PowertrainStep {
+        // The values that must be finite (in the order of `FINITE_CHECKED`), tested before the step is
+        // formed, so that it is built in place as the result.
+        let checked = [
+            demand.power_w,
+            op.torque_n_m,
+            op.fuel_g_per_s,
+            op.thermal.engine_temp_c,
+            op.thermal.catalyst_temp_c,
+            op.thermal.tailpipe_g_per_s[0],
+            out.motor_electrical_w,
+            bat.current_a,
+            soc,
+            source_shortage_w,
+            friction_w,
+        ];
+        // One branch-free test on the usual path; the channel is looked for only when it fails.
+        if !checked.iter().fold(true, |ok, v| ok & v.is_finite()) {
+            return Err(diverged(self.totals.time_s, &checked));
+        }
+        Ok(PowertrainStep {
             time_s: self.totals.time_s,
             gear: gear as u32 + 1,
             vehicle_speed_m_per_s: demand.speed_mean_m_per_s,
@@ -606,9 +634,7 @@ impl Powertrain {
             clutch_slip_power_w: out.clutch_loss_w,
             as_power_w,
             trace_speed_error_m_per_s: trace_error,
-        };
-        check_finite(&step)?;
-        Ok(step)
+        })
     }
 
     /// The run so far: fuel, emissions, SOC, shortage, trace miss and the energy audit.
@@ -809,30 +835,31 @@ const HEV_CHANNELS: [&str; 7] = [
     "bus_power_w",
 ];
 
-fn check_finite(s: &PowertrainStep) -> Result<()> {
-    let e = &s.engine;
-    let values = [
-        ("wheel_power_w", s.wheel_power_w),
-        ("engine_torque_n_m", e.torque_n_m),
-        ("fuel_g_per_s", e.fuel_g_per_s),
-        ("engine_temp_c", e.thermal.engine_temp_c),
-        ("catalyst_temp_c", e.thermal.catalyst_temp_c),
-        ("hc_tailpipe_g_per_s", e.thermal.tailpipe_g_per_s[0]),
-        ("motor_power_w", s.motor_power_w),
-        ("battery_current_a", s.battery.current_a),
-        ("soc", s.soc),
-        ("shortage_power_w", s.shortage_power_w),
-        ("friction_brake_power_w", s.friction_brake_power_w),
-    ];
-    for (channel, v) in values {
-        if !v.is_finite() {
-            return Err(Error::Diverged {
-                t_s: s.time_s,
-                channel: channel.to_string(),
-            });
-        }
+/// Names of the values a step checks for finiteness, in its order.
+const FINITE_CHECKED: [&str; 11] = [
+    "wheel_power_w",
+    "engine_torque_n_m",
+    "fuel_g_per_s",
+    "engine_temp_c",
+    "catalyst_temp_c",
+    "hc_tailpipe_g_per_s",
+    "motor_power_w",
+    "battery_current_a",
+    "soc",
+    "shortage_power_w",
+    "friction_brake_power_w",
+];
+
+/// The [`Error::Diverged`] at `t_s` naming the first non-finite of `values` (in [`FINITE_CHECKED`]'s
+/// order).
+#[cold]
+#[inline(never)]
+fn diverged(t_s: f64, values: &[f64; 11]) -> Error {
+    let i = values.iter().position(|v| !v.is_finite()).unwrap_or(0);
+    Error::Diverged {
+        t_s,
+        channel: FINITE_CHECKED[i].to_string(),
     }
-    Ok(())
 }
 
 /// Drive a whole cycle at step `dt_s` (the last step is shortened to end on the cycle's end) with no AS
