@@ -286,6 +286,8 @@ pub struct PackTemperature {
     cell: Cell1,
     /// The three SOC tables share one grid: one search of the SOC axis serves all three.
     shared: bool,
+    /// Pack resistance per module resistance, `n / capacity scale`.
+    r_scale: f64,
 }
 
 /// A validated pack of identical modules in series, scaled as ADVISOR does (see the module docs).
@@ -360,6 +362,7 @@ impl BatteryPack {
             cell: voc.locate_x(temperature_c),
             shared: voc.same_grid(&m.resistance_discharge_ohm)
                 && voc.same_grid(&m.resistance_charge_ohm),
+            r_scale: self.n() / self.capacity_scale,
         }
     }
 
@@ -368,22 +371,39 @@ impl BatteryPack {
     /// and [`BatteryPack::resistance_charge_ohm`], for one search of the SOC axis.
     #[inline]
     pub fn voc_and_resistances(&self, at: &PackTemperature, soc: f64) -> (f64, f64, f64) {
+        self.voc_and_resistances_near(at, soc, 0).0
+    }
+
+    /// As [`BatteryPack::voc_and_resistances`] (the same numbers), trying the SOC interval `hint` first
+    /// (the SOC moves little from one step to the next); returns the values and the SOC interval to try
+    /// next.
+    #[inline]
+    pub fn voc_and_resistances_near(
+        &self,
+        at: &PackTemperature,
+        soc: f64,
+        hint: usize,
+    ) -> ((f64, f64, f64), usize) {
         if !at.shared {
             let t = at.temperature_c;
             return (
-                self.voc_v(soc, t),
-                self.resistance_discharge_ohm(soc, t),
-                self.resistance_charge_ohm(soc, t),
+                (
+                    self.voc_v(soc, t),
+                    self.resistance_discharge_ohm(soc, t),
+                    self.resistance_charge_ohm(soc, t),
+                ),
+                hint,
             );
         }
         let m = &self.module;
-        let c = m.open_circuit_voltage_v.locate_y(at.cell, soc);
-        let r_scale = self.n() / self.capacity_scale;
-        (
+        let (c, j) = m.open_circuit_voltage_v.locate_y_near(at.cell, soc, hint);
+        let r_scale = at.r_scale;
+        let values = (
             self.n() * m.open_circuit_voltage_v.eval_at(c),
             r_scale * m.resistance_discharge_ohm.eval_at(c),
             r_scale * m.resistance_charge_ohm.eval_at(c),
-        )
+        );
+        (values, j)
     }
 
     /// Pack capacity, A·h.

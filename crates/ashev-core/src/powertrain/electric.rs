@@ -81,15 +81,32 @@ struct PackAtSoc {
     voc_v: f64,
     r_dis_ohm: f64,
     r_chg_ohm: f64,
+    /// The SOC interval of these lookups: where the next SOC's search starts.
+    soc_interval: usize,
 }
 
 impl PackAtSoc {
-    fn of(pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
-        let (voc_v, r_dis_ohm, r_chg_ohm) = pack.voc_and_resistances(at, soc);
+    /// The parameters at `soc`, the SOC axis searched from the interval of `self` first (the same
+    /// numbers whatever the start).
+    fn at(&self, pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
+        let ((voc_v, r_dis_ohm, r_chg_ohm), soc_interval) =
+            pack.voc_and_resistances_near(at, soc, self.soc_interval);
         Self {
             voc_v,
             r_dis_ohm,
             r_chg_ohm,
+            soc_interval,
+        }
+    }
+
+    fn of(pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
+        let ((voc_v, r_dis_ohm, r_chg_ohm), soc_interval) =
+            pack.voc_and_resistances_near(at, soc, 0);
+        Self {
+            voc_v,
+            r_dis_ohm,
+            r_chg_ohm,
+            soc_interval,
         }
     }
 }
@@ -171,6 +188,7 @@ impl Electric {
             voc_v: voc,
             r_dis_ohm: r_dis,
             r_chg_ohm: r_chg,
+            ..
         } = self.at_soc;
         let (v_min, v_max) = (self.pack.voltage_min_v(), self.pack.voltage_max_v());
         let discharge = if self.soc <= 0.0 || voc <= v_min {
@@ -199,6 +217,7 @@ impl Electric {
             voc_v: voc,
             r_dis_ohm: r_dis,
             r_chg_ohm: r_chg,
+            ..
         } = self.at_soc;
         let (q, eta) = (self.capacity_a_s, self.coulombic_efficiency);
         // Skipped (no divisions) where the charge left cannot bind: the current at the charge limit is at
@@ -365,7 +384,7 @@ impl Electric {
         let soc = (self.soc - charge_factor * current_a * dt_s / self.capacity_a_s).clamp(0.0, 1.0);
         let chemical_w = voc * current_a * charge_factor;
         self.soc = soc;
-        self.at_soc = PackAtSoc::of(&self.pack, self.soc, &self.at_temperature);
+        self.at_soc = self.at_soc.at(&self.pack, self.soc, &self.at_temperature);
         BatteryStep {
             current_a,
             voltage_v: voc - r * current_a,
