@@ -91,8 +91,9 @@ impl ShiftSchedule {
     }
 
     /// Update the gear for mean vehicle speed `v` and wheel power `p_wheel_w`, and return the gear index in
-    /// use (0 = first gear). `capacity(g)` is the largest wheel power gear `g` can give at this speed, or
-    /// `None` if it would over-speed the engine.
+    /// use (0 = first gear). `capacity(g)` is the largest wheel power gear `g` can give at this speed (≥ 0),
+    /// or `None` if it would over-speed the engine. A demand ≤ 0 is within any gear's capacity, so it asks
+    /// for none.
     pub fn select(
         &mut self,
         speed_m_per_s: f64,
@@ -107,14 +108,20 @@ impl ShiftSchedule {
         let mut k = self.kick.min(g);
         // Release one gear when the next higher one has room to spare.
         if k > 0 {
-            match capacity(g - k + 1) {
-                Some(p) if p_wheel_w < KICKDOWN_RELEASE_FRACTION * p => k -= 1,
-                None => k -= 1,
-                _ => {}
+            // A negative demand is below 85 % of any capacity (≥ 0).
+            if p_wheel_w < 0.0 {
+                k -= 1;
+            } else {
+                match capacity(g - k + 1) {
+                    Some(p) if p_wheel_w < KICKDOWN_RELEASE_FRACTION * p => k -= 1,
+                    None => k -= 1,
+                    _ => {}
+                }
             }
         }
         // Kick down while the gear in use cannot give the demand and the next lower one gives more.
-        while k < g {
+        // A demand ≤ 0 is within the gear in use (capacity ≥ 0): no kickdown, no capacity needed.
+        while k < g && p_wheel_w > 0.0 {
             let here = capacity(g - k).unwrap_or(0.0);
             if p_wheel_w <= here {
                 break;
