@@ -20,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use crate::check;
 use crate::error::Invalid;
 use crate::maps::{self, check_each, check_grid, MapInfo, Source};
-use crate::table::{Table1, Table2};
+use crate::table::{Cell1, Extrapolation, Table1, Table2};
 
 /// Thermal data of the motor (values reached through a validated [`MotorMap`] have been checked).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -346,6 +346,27 @@ impl MotorMap {
         } else {
             (hi.eval(speed_rad_per_s), lo.eval(speed_rad_per_s))
         }
+    }
+
+    /// `true` when both torque limits lie on `axis` with clamped ends, so that a speed located on another
+    /// table with that axis and clamping serves [`MotorMap::torque_limits_at`].
+    pub fn limits_on_axis(&self, axis: &[f64], extrapolation: Extrapolation) -> bool {
+        let (hi, lo) = (&self.torque_max_n_m, &self.torque_min_n_m);
+        self.limits_share_axis
+            && hi.x() == axis
+            && hi.extrapolation() == extrapolation
+            && lo.x() == axis
+            && lo.extrapolation() == extrapolation
+    }
+
+    /// [`MotorMap::torque_limits_n_m`] at a speed located on the limits' axis (see
+    /// [`MotorMap::limits_on_axis`]): the same values.
+    #[inline]
+    pub fn torque_limits_at(&self, c: Cell1) -> (f64, f64) {
+        (
+            self.torque_max_n_m.eval_at(c),
+            self.torque_min_n_m.eval_at(c),
+        )
     }
 
     /// Short-time (peak) torque as a multiple of the continuous limits.

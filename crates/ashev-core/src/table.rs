@@ -301,6 +301,11 @@ impl Table2 {
         &self.y
     }
 
+    /// The extrapolation mode.
+    pub fn extrapolation(&self) -> Extrapolation {
+        self.extrapolation
+    }
+
     /// The grid value at `(x[i], y[j])`.
     pub fn at(&self, i: usize, j: usize) -> f64 {
         self.z[i * self.y.len() + j]

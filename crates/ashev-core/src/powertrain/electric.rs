@@ -73,6 +73,8 @@ pub struct Electric {
     at_soc: PackAtSoc,
     motor_lag: FirstOrderLag,
     accessory_elec_power_w: f64,
+    /// The motor's torque limits lie on its power map's speed axis: a located speed serves both.
+    limits_on_power_axis: bool,
 }
 
 /// The pack's state-dependent parameters at one SOC.
@@ -127,6 +129,8 @@ impl Electric {
         let coulombic_efficiency = pack.coulombic_efficiency(temperature_c);
         let at_temperature = pack.at_temperature(temperature_c);
         let at_soc = PackAtSoc::of(&pack, soc_initial, &at_temperature);
+        let power_map = motor.electrical_power_map_w();
+        let limits_on_power_axis = motor.limits_on_axis(power_map.x(), power_map.extrapolation());
         Self {
             at_soc,
             at_temperature,
@@ -139,6 +143,7 @@ impl Electric {
             soc: soc_initial,
             motor_lag: FirstOrderLag::new(motor_time_constant_s, 0.0),
             accessory_elec_power_w,
+            limits_on_power_axis,
         }
     }
 
@@ -313,7 +318,11 @@ impl Electric {
     ) -> (f64, f64) {
         let k = self.coupler_ratio;
         let (p_dis, p_chg) = battery_limits_w;
-        let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s);
+        let (t_max_m, t_min_m) = if self.limits_on_power_axis {
+            self.motor.torque_limits_at(speed.at_speed)
+        } else {
+            self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s)
+        };
         let t_hi = t_max_m * k;
         let t_lo = t_min_m * k;
         let row = self.power_at_speed(speed);
