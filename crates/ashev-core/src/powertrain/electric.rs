@@ -73,6 +73,8 @@ pub struct Electric {
     at_soc: PackAtSoc,
     motor_lag: FirstOrderLag,
     accessory_elec_power_w: f64,
+    /// The motor's torque limits lie on its power map's speed axis: a located speed serves both.
+    limits_on_power_axis: bool,
 }
 
 /// The pack's state-dependent parameters at one SOC.
@@ -81,15 +83,32 @@ struct PackAtSoc {
     voc_v: f64,
     r_dis_ohm: f64,
     r_chg_ohm: f64,
+    /// The SOC interval of these lookups: where the next SOC's search starts.
+    soc_interval: usize,
 }
 
 impl PackAtSoc {
-    fn of(pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
-        let (voc_v, r_dis_ohm, r_chg_ohm) = pack.voc_and_resistances(at, soc);
+    /// The parameters at `soc`, the SOC axis searched from the interval of `self` first (the same
+    /// numbers whatever the start).
+    fn at(&self, pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
+        let ((voc_v, r_dis_ohm, r_chg_ohm), soc_interval) =
+            pack.voc_and_resistances_near(at, soc, self.soc_interval);
         Self {
             voc_v,
             r_dis_ohm,
             r_chg_ohm,
+            soc_interval,
+        }
+    }
+
+    fn of(pack: &BatteryPack, soc: f64, at: &PackTemperature) -> Self {
+        let ((voc_v, r_dis_ohm, r_chg_ohm), soc_interval) =
+            pack.voc_and_resistances_near(at, soc, 0);
+        Self {
+            voc_v,
+            r_dis_ohm,
+            r_chg_ohm,
+            soc_interval,
         }
     }
 }
@@ -110,6 +129,8 @@ impl Electric {
         let coulombic_efficiency = pack.coulombic_efficiency(temperature_c);
         let at_temperature = pack.at_temperature(temperature_c);
         let at_soc = PackAtSoc::of(&pack, soc_initial, &at_temperature);
+        let power_map = motor.electrical_power_map_w();
+        let limits_on_power_axis = motor.limits_on_axis(power_map.x(), power_map.extrapolation());
         Self {
             at_soc,
             at_temperature,
@@ -122,6 +143,7 @@ impl Electric {
             soc: soc_initial,
             motor_lag: FirstOrderLag::new(motor_time_constant_s, 0.0),
             accessory_elec_power_w,
+            limits_on_power_axis,
         }
     }
 
@@ -171,6 +193,7 @@ impl Electric {
             voc_v: voc,
             r_dis_ohm: r_dis,
             r_chg_ohm: r_chg,
+            ..
         } = self.at_soc;
         let (v_min, v_max) = (self.pack.voltage_min_v(), self.pack.voltage_max_v());
         let discharge = if self.soc <= 0.0 || voc <= v_min {
@@ -199,6 +222,7 @@ impl Electric {
             voc_v: voc,
             r_dis_ohm: r_dis,
             r_chg_ohm: r_chg,
+            ..
         } = self.at_soc;
         let (q, eta) = (self.capacity_a_s, self.coulombic_efficiency);
         // Skipped (no divisions) where the charge left cannot bind: the current at the charge limit is at
@@ -281,9 +305,24 @@ impl Electric {
         other_bus_load_w: f64,
         dt_s: f64,
     ) -> (f64, f64) {
+        self.motor_limits_within(speed, other_bus_load_w, self.battery_limits_over_w(dt_s))
+    }
+
+    /// [`Electric::motor_limits_at`] with the battery's limits over the step
+    /// ([`Electric::battery_limits_over_w`]) already computed.
+    pub(crate) fn motor_limits_within(
+        &self,
+        speed: &MotorSpeed,
+        other_bus_load_w: f64,
+        battery_limits_w: (f64, f64),
+    ) -> (f64, f64) {
         let k = self.coupler_ratio;
-        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
-        let (t_max_m, t_min_m) = self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s);
+        let (p_dis, p_chg) = battery_limits_w;
+        let (t_max_m, t_min_m) = if self.limits_on_power_axis {
+            self.motor.torque_limits_at(speed.at_speed)
+        } else {
+            self.motor.torque_limits_n_m(speed.motor_speed_rad_per_s)
+        };
         let t_hi = t_max_m * k;
         let t_lo = t_min_m * k;
         let row = self.power_at_speed(speed);
@@ -323,7 +362,18 @@ impl Electric {
 
     /// Draw `demand_w` at the battery terminals over `dt_s` (see the module docs); updates the SOC.
     pub fn battery_step(&mut self, dt_s: f64, demand_w: f64) -> BatteryStep {
-        let (p_dis, p_chg) = self.battery_limits_over_w(dt_s);
+        self.battery_step_within(dt_s, demand_w, self.battery_limits_over_w(dt_s))
+    }
+
+    /// [`Electric::battery_step`] with the limits over this step at the current SOC
+    /// ([`Electric::battery_limits_over_w`]) already computed.
+    pub(crate) fn battery_step_within(
+        &mut self,
+        dt_s: f64,
+        demand_w: f64,
+        battery_limits_w: (f64, f64),
+    ) -> BatteryStep {
+        let (p_dis, p_chg) = battery_limits_w;
         let p = demand_w.clamp(p_chg, p_dis);
         let voc = self.at_soc.voc_v;
         let r = if p >= 0.0 {
@@ -343,7 +393,7 @@ impl Electric {
         let soc = (self.soc - charge_factor * current_a * dt_s / self.capacity_a_s).clamp(0.0, 1.0);
         let chemical_w = voc * current_a * charge_factor;
         self.soc = soc;
-        self.at_soc = PackAtSoc::of(&self.pack, self.soc, &self.at_temperature);
+        self.at_soc = self.at_soc.at(&self.pack, self.soc, &self.at_temperature);
         BatteryStep {
             current_a,
             voltage_v: voc - r * current_a,
