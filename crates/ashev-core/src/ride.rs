@@ -254,6 +254,23 @@ struct Lanes {
     inv_m_u: F4,
 }
 
+impl Lanes {
+    /// All zero, until [`RideModel::with_lanes`] fills them.
+    fn placeholder() -> Self {
+        let z = F4::splat(0.0);
+        Self {
+            x_c: z,
+            y_c: z,
+            neg_k_s: z,
+            c_s: z,
+            neg_c_sky: z,
+            k_t: z,
+            n_static: z,
+            inv_m_u: z,
+        }
+    }
+}
+
 impl RideModel {
     /// Build the model. In `skyhook` mode the springs are scaled by `active_spring_scale` and the
     /// actuators act with `c_sky_n_s_per_m`; in `passive` mode there is no actuator.
@@ -310,37 +327,24 @@ impl RideModel {
             inv_m_s: 1.0 / p.sprung_mass_kg,
             inv_i_y: 1.0 / p.pitch_inertia_kg_m2,
             inv_i_x: 1.0 / p.roll_inertia_kg_m2,
-            lanes: Lanes {
-                x_c: F4([lf, lf, -lr, -lr]),
-                y_c: F4([half_t, -half_t, half_t, -half_t]),
-                neg_k_s: F4([
-                    -scale * p.spring_stiffness_front_n_per_m,
-                    -scale * p.spring_stiffness_front_n_per_m,
-                    -scale * p.spring_stiffness_rear_n_per_m,
-                    -scale * p.spring_stiffness_rear_n_per_m,
-                ]),
-                c_s: F4([
-                    p.damper_front_n_s_per_m,
-                    p.damper_front_n_s_per_m,
-                    p.damper_rear_n_s_per_m,
-                    p.damper_rear_n_s_per_m,
-                ]),
-                neg_c_sky: F4::splat(if active { -s.c_sky_n_s_per_m } else { -0.0 }),
-                k_t: F4([
-                    p.tyre_stiffness_front_n_per_m,
-                    p.tyre_stiffness_front_n_per_m,
-                    p.tyre_stiffness_rear_n_per_m,
-                    p.tyre_stiffness_rear_n_per_m,
-                ]),
-                n_static: F4([
-                    sprung_front + muf * g_m_per_s2,
-                    sprung_front + muf * g_m_per_s2,
-                    sprung_rear + mur * g_m_per_s2,
-                    sprung_rear + mur * g_m_per_s2,
-                ]),
-                inv_m_u: F4([1.0 / muf, 1.0 / muf, 1.0 / mur, 1.0 / mur]),
-            },
+            lanes: Lanes::placeholder(),
         }
+        .with_lanes()
+    }
+
+    /// Fill `lanes` from the per-corner arrays (the one source of the corner parameters).
+    fn with_lanes(mut self) -> Self {
+        self.lanes = Lanes {
+            x_c: F4(self.x_c),
+            y_c: F4(self.y_c),
+            neg_k_s: F4(self.k_s.map(|k| -k)),
+            c_s: F4(self.c_s),
+            neg_c_sky: F4::splat(-self.c_sky),
+            k_t: F4(self.k_t),
+            n_static: F4(self.n_static),
+            inv_m_u: F4(self.m_u.map(|m| 1.0 / m)),
+        };
+        self
     }
 
     /// Static tyre normal force per corner (sprung share plus wheel weight), N.

@@ -311,12 +311,8 @@ impl RideRun {
             });
         }
         self.a_w = self.wk.step(self.k[7]);
-        self.supply_w = self
-            .corners
-            .iter()
-            .map(|c| c.actuator_power_w.max(0.0))
-            .sum::<f64>()
-            / part.eta_act;
+        // The derivative's positive-work entry is Σ max(P_i, 0) at the end of the step.
+        self.supply_w = self.k[I_ACT_POS_J] / part.eta_act;
         self.bounce.push(self.k[7]);
         self.pitch.push(self.k[8]);
         self.roll.push(self.k[9]);
