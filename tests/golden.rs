@@ -1,0 +1,88 @@
+//! The regression net of the results: every variant of every shipped scenario is run and its summary is
+//! compared, number by number, with the golden summary recorded in `tests/golden/<scenario>/<variant>.json`
+//! (relative 1e-12). The goldens were recorded from the code before the re-layout of the core; a change
+//! meant to move a result re-records them with `tests/golden/update.sh` in a commit that says what moved,
+//! by how much and why.
+
+use ashev_core::scenario;
+use ashev_core::sim::{NullSink, Prepared};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+/// Relative tolerance of every number of a summary.
+const REL: f64 = 1e-12;
+
+/// Compares `got` with `want` at `path`, pushing one line per difference.
+fn compare(path: &str, got: &Value, want: &Value, scale: f64, diffs: &mut Vec<String>) {
+    match (got, want) {
+        (Value::Object(g), Value::Object(w)) => {
+            let mut keys: Vec<&String> = g.keys().chain(w.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            // An audit's residual is a difference of sums of the size of its sources: it is compared
+            // against that size, not against itself.
+            let scale = w.get("sources_j").and_then(Value::as_f64).unwrap_or(scale);
+            for k in keys {
+                let p = format!("{path}.{k}");
+                match (g.get(k), w.get(k)) {
+                    (Some(a), Some(b)) if k == "residual_j" => {
+                        let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+                        if (a - b).abs() > REL * scale {
+                            diffs.push(format!("{p}: {a} != golden {b} (scale {scale})"));
+                        }
+                    }
+                    (Some(a), Some(b)) => compare(&p, a, b, scale, diffs),
+                    (Some(_), None) => diffs.push(format!("{p}: not in the golden summary")),
+                    (None, _) => diffs.push(format!("{p}: missing")),
+                }
+            }
+        }
+        (Value::Number(a), Value::Number(b)) => {
+            let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            if (a - b).abs() > REL * a.abs().max(b.abs()) {
+                diffs.push(format!("{path}: {a} != golden {b}"));
+            }
+        }
+        (Value::Array(a), Value::Array(b)) if a.len() == b.len() => {
+            for (i, (x, y)) in a.iter().zip(b).enumerate() {
+                compare(&format!("{path}[{i}]"), x, y, scale, diffs);
+            }
+        }
+        (a, b) if a == b => {}
+        (a, b) => diffs.push(format!("{path}: {a} != golden {b}")),
+    }
+}
+
+#[test]
+fn every_shipped_scenario_reproduces_its_golden_summaries() {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(repo().join("scenarios"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
+        .collect();
+    files.sort();
+    let mut compared = 0;
+    let mut diffs = Vec::new();
+    for file in files {
+        let s = scenario::load(&file).unwrap_or_else(|e| panic!("{e}"));
+        for v in &s.variants {
+            let golden = repo().join(format!("tests/golden/{}/{}.json", s.name, v.name));
+            let text = std::fs::read_to_string(&golden)
+                .unwrap_or_else(|e| panic!("{}: {e}", golden.display()));
+            let want: Value = serde_json::from_str(&text).unwrap();
+            let summary = Prepared::new(&s.name, v, &s.base_dir)
+                .unwrap()
+                .run(&mut NullSink)
+                .unwrap();
+            let got = serde_json::to_value(&summary).unwrap();
+            compare(&format!("{}/{}", s.name, v.name), &got, &want, 0.0, &mut diffs);
+            compared += 1;
+        }
+    }
+    assert!(compared >= 16, "only {compared} variants compared");
+    assert!(diffs.is_empty(), "{} differences:\n{}", diffs.len(), diffs.join("\n"));
+}
