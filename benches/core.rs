@@ -10,14 +10,14 @@
 
 use ashev_core::cycle::{CycleSpec, DriveCycle};
 use ashev_core::fuzzy::FuzzySystem;
+use ashev_core::numerics::rk4;
+use ashev_core::numerics::table::{Extrapolation, Table1, Table2};
 use ashev_core::output::{CsvSink, McapSink, TeeSink};
 use ashev_core::powertrain::{AsLoad, Powertrain};
 use ashev_core::ride::{CornerOutputs, RideModel, State, SuspensionMode, SuspensionSpec};
-use ashev_core::rk4;
 use ashev_core::scenario::{self, Scenario};
 use ashev_core::sim::{NullSink, Prepared, Sink};
-use ashev_core::table::{Extrapolation, Table1, Table2};
-use ashev_core::vehicle::{builtin_vehicle_text, Vehicle};
+use ashev_core::vehicle::Vehicle;
 use criterion::{criterion_group, criterion_main, Criterion};
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -82,7 +82,12 @@ fn tables(c: &mut Criterion) {
 }
 
 fn ride_step(c: &mut Criterion) {
-    let v: Vehicle = serde_yaml::from_str(builtin_vehicle_text("small_car").unwrap()).unwrap();
+    let v: Vehicle = serde_yaml::from_str(
+        ashev_core::resources::find(ashev_core::resources::ResourceKind::Vehicle, "small_car")
+            .unwrap()
+            .text,
+    )
+    .unwrap();
     let spec = SuspensionSpec {
         mode: SuspensionMode::Skyhook,
         ..SuspensionSpec::default()

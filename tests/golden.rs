@@ -79,10 +79,21 @@ fn every_shipped_scenario_reproduces_its_golden_summaries() {
                 .run(&mut NullSink)
                 .unwrap();
             let got = serde_json::to_value(&summary).unwrap();
-            compare(&format!("{}/{}", s.name, v.name), &got, &want, 0.0, &mut diffs);
+            compare(
+                &format!("{}/{}", s.name, v.name),
+                &got,
+                &want,
+                0.0,
+                &mut diffs,
+            );
             compared += 1;
         }
     }
     assert!(compared >= 16, "only {compared} variants compared");
-    assert!(diffs.is_empty(), "{} differences:\n{}", diffs.len(), diffs.join("\n"));
+    assert!(
+        diffs.is_empty(),
+        "{} differences:\n{}",
+        diffs.len(),
+        diffs.join("\n")
+    );
 }

@@ -30,9 +30,11 @@ fn an_unknown_key_in_a_road_kind_is_named_once() {
 fn a_bad_value_from_a_vehicle_file_is_reported_in_that_file() {
     let dir = std::env::temp_dir().join(format!("ashev-regress-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let car = ashev_core::vehicle::builtin_vehicle_text("small_car")
-        .unwrap()
-        .replace("track_width_m: 1.44", "track_width_m: -1.44");
+    let car =
+        ashev_core::resources::find(ashev_core::resources::ResourceKind::Vehicle, "small_car")
+            .unwrap()
+            .text
+            .replace("track_width_m: 1.44", "track_width_m: -1.44");
     std::fs::write(dir.join("car.yaml"), &car).unwrap();
     let yaml = "version: 1\nvehicle:\n  base: car.yaml\n  ride: {sprung_mass_kg: 1300}\nroad: {flat: {}}\ncycle: {builtin: ece15}\n";
     let e = error_of(yaml, &dir);

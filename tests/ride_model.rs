@@ -1,15 +1,20 @@
 //! Physics checks of the ride model against independent truth: a closed-form linear solution (RK4 order),
 //! the eigen-analysis of the model's own matrices (free response), and energy conservation.
 
+use ashev_core::numerics::rk4;
 use ashev_core::ride::{
     Mode, RideModel, State, SuspensionMode, SuspensionSpec, I_ACT_NET_J, I_DAMPER_J, N_MECH,
 };
-use ashev_core::rk4;
-use ashev_core::vehicle::{builtin_vehicle_text, RideParams, Vehicle};
+use ashev_core::vehicle::{RideParams, Vehicle};
 use nalgebra::{Matrix4, Vector4};
 
 fn car() -> RideParams {
-    let v: Vehicle = serde_yaml::from_str(builtin_vehicle_text("small_car").unwrap()).unwrap();
+    let v: Vehicle = serde_yaml::from_str(
+        ashev_core::resources::find(ashev_core::resources::ResourceKind::Vehicle, "small_car")
+            .unwrap()
+            .text,
+    )
+    .unwrap();
     v.ride
 }
 

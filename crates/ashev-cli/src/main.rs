@@ -140,24 +140,31 @@ fn validate(files: &[PathBuf]) -> ExitCode {
 }
 
 fn list() {
-    println!("Drive cycles (cycle: {{builtin: NAME}}):");
-    for (name, desc) in ashev_core::cycle::builtin_cycles() {
-        println!("  {name:<16} {desc}");
-    }
-    println!("Vehicles (vehicle: {{base: NAME}}):");
-    for (name, desc) in ashev_core::vehicle::builtin_vehicles() {
-        println!("  {name:<16} {desc}");
-    }
-    println!("Component maps (powertrain: {{conventional|parallel_hev: {{engine: NAME, ...}}}}):");
-    for m in ashev_core::maps::list() {
-        println!("  {:<9} {:<16} {}", m.kind.name(), m.name, m.description);
-    }
-    println!("Fuzzy rule bases (strategy: {{fuzzy: {{rule_base: NAME}}}}):");
-    for (name, text) in ashev_core::fuzzy::builtin_rule_bases() {
-        let desc = ashev_core::fuzzy::FuzzySystem::from_yaml(text, name)
-            .map(|f| f.info().description().to_string())
-            .unwrap_or_default();
-        println!("  {name:<16} {desc}");
+    use ashev_core::resources::{of_kind, ResourceKind as K};
+    let sections = [
+        (K::Cycle, "Drive cycles (cycle: {builtin: NAME}):"),
+        (K::Vehicle, "Vehicles (vehicle: {base: NAME}):"),
+        (
+            K::Engine,
+            "Component maps (powertrain: {conventional|parallel_hev: {engine: NAME, ...}}):",
+        ),
+        (
+            K::RuleBase,
+            "Fuzzy rule bases (strategy: {fuzzy: {rule_base: NAME}}):",
+        ),
+        (K::Scenario, "Shipped scenarios (scenarios/NAME.yaml):"),
+    ];
+    let maps = [K::Engine, K::Catalyst, K::Motor, K::Battery, K::Gearbox];
+    for (kind, title) in sections {
+        println!("{title}");
+        let kinds: &[K] = if kind == K::Engine { &maps } else { &[kind] };
+        for r in kinds.iter().flat_map(|k| of_kind(*k)) {
+            if kinds.len() > 1 {
+                println!("  {:<9} {:<16} {}", r.kind.name(), r.name, r.description());
+            } else {
+                println!("  {:<16} {}", r.name, r.description());
+            }
+        }
     }
     println!("Roads (road: {{KIND: {{...}}}}): flat, bumps, sine, iso8608 (classes A-H), csv");
 }

@@ -7,29 +7,20 @@
 //! → simulation loop ([`sim`]) → recorder ([`metrics`]) → writers ([`output`]).
 #![warn(missing_docs)]
 
-pub mod battery;
-pub mod catalyst;
 pub mod check;
 pub mod cycle;
-pub mod engine;
 pub mod error;
 pub mod fuzzy;
-pub mod gearbox;
-pub mod iso2631;
-pub mod maps;
-pub mod metrics;
-pub mod motor;
-pub mod optimal_line;
+pub mod map_file;
+pub mod numerics;
 pub mod output;
 pub mod powertrain;
+pub mod record;
+pub mod resources;
 pub mod ride;
-pub mod rk4;
 pub mod road;
 pub mod scenario;
 pub mod sim;
-pub mod table;
-pub mod thermal;
 pub mod vehicle;
-pub mod yaml_locate;
 
 pub use error::{Error, Invalid, Result};

@@ -5,26 +5,6 @@ use crate::check;
 use crate::error::Invalid;
 use serde::{Deserialize, Serialize};
 
-/// Built-in vehicle files: (name, description, YAML text).
-const BUILTIN: &[(&str, &str, &str)] = &[(
-    "small_car",
-    "Montazeri-Gh & Soleymani Table 1 small car (1535.9 kg), ADVISOR VEH_SMCAR road load",
-    include_str!("../../../maps/vehicles/small_car.yaml"),
-)];
-
-/// Names and descriptions of the built-in vehicles.
-pub fn builtin_vehicles() -> impl Iterator<Item = (&'static str, &'static str)> {
-    BUILTIN.iter().map(|(n, d, _)| (*n, *d))
-}
-
-/// YAML text of a built-in vehicle, if `name` is one.
-pub fn builtin_vehicle_text(name: &str) -> Option<&'static str> {
-    BUILTIN
-        .iter()
-        .find(|(n, _, _)| *n == name)
-        .map(|(_, _, t)| *t)
-}
-
 /// Standard gravity used for static loads unless the vehicle says otherwise, m/s².
 pub const DEFAULT_GRAVITY_M_PER_S2: f64 = 9.81;
 
@@ -216,7 +196,12 @@ mod tests {
 
     #[test]
     fn builtin_small_car_matches_design_table_1() {
-        let v: Vehicle = serde_yaml::from_str(builtin_vehicle_text("small_car").unwrap()).unwrap();
+        let v: Vehicle = serde_yaml::from_str(
+            crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
+                .unwrap()
+                .text,
+        )
+        .unwrap();
         v.validate().unwrap();
         // DESIGN §1: m = m_s + 4 m_u = 1535.9 kg, wheelbase 2.63 m.
         assert!((v.total_mass_kg() - 1535.9).abs() < 1e-9);
@@ -226,8 +211,12 @@ mod tests {
 
     #[test]
     fn validate_names_the_field_and_range() {
-        let mut v: Vehicle =
-            serde_yaml::from_str(builtin_vehicle_text("small_car").unwrap()).unwrap();
+        let mut v: Vehicle = serde_yaml::from_str(
+            crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
+                .unwrap()
+                .text,
+        )
+        .unwrap();
         v.ride.sprung_mass_kg = -1.0;
         let e = v.validate().unwrap_err();
         assert_eq!(e.field, "ride.sprung_mass_kg");

@@ -4,6 +4,7 @@
 //! Thin newtypes over the core: [`scenario::PyScenario`] holds a scenario's YAML document and the core's
 //! checked view of it, [`result::PyRunResult`] a finished run. Core errors become the exception tree in
 //! [`errors`]; no Rust panic reaches Python.
+use ashev_core::resources::{of_kind, ResourceKind};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -30,8 +31,8 @@ fn version() -> &'static str {
 #[pyfunction]
 fn cycles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
-    for (name, desc) in ashev_core::cycle::builtin_cycles() {
-        d.set_item(*name, *desc)?;
+    for r in of_kind(ResourceKind::Cycle) {
+        d.set_item(r.name, r.description())?;
     }
     Ok(d)
 }
@@ -43,8 +44,8 @@ fn cycles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 #[pyfunction]
 fn vehicles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
-    for (name, desc) in ashev_core::vehicle::builtin_vehicles() {
-        d.set_item(name, desc)?;
+    for r in of_kind(ResourceKind::Vehicle) {
+        d.set_item(r.name, r.description())?;
     }
     Ok(d)
 }
@@ -57,17 +58,13 @@ fn vehicles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
 #[pyfunction]
 fn maps(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
-    let by_kind: Vec<_> = ashev_core::maps::MapKind::ALL
-        .iter()
-        .map(|k| (*k, PyDict::new(py)))
-        .collect();
-    for m in ashev_core::maps::list() {
-        if let Some((_, inner)) = by_kind.iter().find(|(k, _)| *k == m.kind) {
-            inner.set_item(m.name, m.description)?;
+    use ResourceKind as K;
+    for kind in [K::Engine, K::Catalyst, K::Motor, K::Battery, K::Gearbox] {
+        let inner = PyDict::new(py);
+        for r in of_kind(kind) {
+            inner.set_item(r.name, r.description())?;
         }
-    }
-    for (k, inner) in by_kind {
-        d.set_item(k.name(), inner)?;
+        d.set_item(kind.name(), inner)?;
     }
     Ok(d)
 }

@@ -7,47 +7,8 @@ use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
 use super::{Aggregation, FuzzySet, Rule, Rules, Variable, MAX_INPUTS, MAX_RULE_CELLS, MAX_SETS};
-use crate::error::{join_field, Error, Invalid};
-use crate::maps::Source;
-
-// ------------------------------------------------------------------------------------------------
-// Built-in rule bases
-
-pub(super) const BUILTIN_RULE_BASES: [(&str, &str); 3] = [
-    (
-        "fuzzy_efficiency",
-        include_str!("../../../../maps/controllers/fuzzy_efficiency.yaml"),
-    ),
-    (
-        "fuzzy_fuel",
-        include_str!("../../../../maps/controllers/fuzzy_fuel.yaml"),
-    ),
-    (
-        "fuzzy_emissions",
-        include_str!("../../../../maps/controllers/fuzzy_emissions.yaml"),
-    ),
-];
-
-/// The built-in rule bases as `(name, YAML text)` pairs: ADVISOR's fuzzy parallel-HEV controller in
-/// efficiency mode (`fuzzy_efficiency`), fuel-use mode (`fuzzy_fuel`) and emissions mode
-/// (`fuzzy_emissions`). Each text parses with [`FuzzySystem::from_yaml`](super::FuzzySystem::from_yaml);
-/// its `description` key is the one-line summary.
-pub fn builtin_rule_bases() -> &'static [(&'static str, &'static str)] {
-    &BUILTIN_RULE_BASES
-}
-
-/// The YAML text of a built-in rule base; `name` is matched ignoring ASCII case.
-pub fn builtin_rule_base(name: &str) -> Option<&'static str> {
-    BUILTIN_RULE_BASES
-        .iter()
-        .find(|(n, _)| n.eq_ignore_ascii_case(name))
-        .map(|(_, t)| *t)
-}
-
-/// The repository path of a built-in rule base (used as the file name in error messages).
-pub(super) fn builtin_file(name: &str) -> String {
-    format!("maps/controllers/{name}.yaml")
-}
+use crate::error::{join_field, Invalid};
+use crate::map_file::Source;
 
 // ------------------------------------------------------------------------------------------------
 // File form (raw twins)
@@ -505,36 +466,4 @@ pub(super) fn rule_list(
         });
     }
     Ok((Rules::List(rules), list.len()))
-}
-
-/// A YAML/serde error as [`Error::Data`]: serde_yaml prefixes nested errors with the dotted path
-/// (`inputs[1].sets[0]: unknown field ...`); unknown and missing keys are appended to it.
-pub(super) fn yaml_error(file: &str, e: &serde_yaml::Error) -> Error {
-    let text = e.to_string();
-    let (mut field, message) = match text.split_once(": ") {
-        Some((path, rest))
-            if !path.is_empty()
-                && path
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c)) =>
-        {
-            (path.to_string(), rest.to_string())
-        }
-        _ => (String::new(), text.clone()),
-    };
-    for marker in ["unknown field `", "missing field `"] {
-        if let Some(rest) = message.strip_prefix(marker) {
-            if let Some(key) = rest.split('`').next() {
-                field = join_field(&field, key);
-            }
-        }
-    }
-    if field.is_empty() {
-        field = "(document)".to_string();
-    }
-    Error::Data {
-        file: file.to_string(),
-        field,
-        message,
-    }
 }

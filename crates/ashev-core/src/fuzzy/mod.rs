@@ -36,7 +36,7 @@
 //! # File format
 //!
 //! A YAML file with the common map header (`version: 1`, `name`, `description`, optional `source`,
-//! `licence`, `notes`, see [`crate::maps`]) and
+//! `licence`, `notes`, see [`crate::map_file`]) and
 //!
 //! ```yaml
 //! aggregation: max            # or sum; default max
@@ -84,16 +84,14 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{Error, Invalid, Result};
-use crate::maps::MapInfo;
+use crate::error::{Invalid, Result};
+use crate::map_file::{self, ComponentMap, MapInfo};
+use crate::resources::ResourceKind;
 
 use centroid::{OutputShape, PairTables};
 use infer::{most_fired, InputIndex, Outcome, FEW};
-use load::{builtin_file, rule_list, rule_table, variable, yaml_error, BUILTIN_RULE_BASES};
-pub use load::{
-    builtin_rule_base, builtin_rule_bases, RawFuzzySet, RawFuzzySystem, RawRule, RawVariable,
-    RuleTable, Shape,
-};
+use load::{rule_list, rule_table, variable};
+pub use load::{RawFuzzySet, RawFuzzySystem, RawRule, RawVariable, RuleTable, Shape};
 
 /// Most inputs a [`FuzzySystem`] may have (fixed so that evaluation needs no heap allocation).
 pub const MAX_INPUTS: usize = 8;
@@ -242,6 +240,14 @@ pub struct FuzzySystem {
     pairs: Option<PairTables>,
 }
 
+impl ComponentMap for FuzzySystem {
+    const KIND: ResourceKind = ResourceKind::RuleBase;
+    type Raw = RawFuzzySystem;
+    fn from_raw(raw: RawFuzzySystem) -> std::result::Result<Self, Invalid> {
+        FuzzySystem::new(raw)
+    }
+}
+
 impl TryFrom<RawFuzzySystem> for FuzzySystem {
     type Error = Invalid;
     fn try_from(raw: RawFuzzySystem) -> std::result::Result<Self, Invalid> {
@@ -328,48 +334,17 @@ impl FuzzySystem {
 
     /// Parse and check a system from YAML text; `file` names it in errors ([`Error::Data`] with the field).
     pub fn from_yaml(text: &str, file: &str) -> Result<Self> {
-        let raw: RawFuzzySystem = serde_yaml::from_str(text).map_err(|e| yaml_error(file, &e))?;
-        FuzzySystem::new(raw).map_err(|e| e.in_file(file))
+        map_file::parse(text, file)
     }
 
-    /// A built-in rule base by name (see [`builtin_rule_bases`]), ignoring ASCII case.
+    /// A built-in rule base by name (see [`crate::resources`]), ignoring ASCII case.
     pub fn builtin(name: &str) -> Result<Self> {
-        match BUILTIN_RULE_BASES
-            .iter()
-            .find(|(n, _)| n.eq_ignore_ascii_case(name))
-        {
-            Some((n, text)) => FuzzySystem::from_yaml(text, &builtin_file(n)),
-            None => Err(Error::Data {
-                file: name.to_string(),
-                field: "rule_base".to_string(),
-                message: format!(
-                    "no built-in fuzzy rule base named `{name}` (built-in: {})",
-                    BUILTIN_RULE_BASES
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            }),
-        }
+        map_file::load_builtin(name)
     }
 
-    /// Load from a built-in name or a file: `name_or_path` is a built-in unless it contains `/` or `\` or
-    /// ends in `.yaml`/`.yml`; a path is relative to `base_dir` unless absolute.
+    /// Load from a built-in name or a file, as every map file is loaded ([`map_file::load`]).
     pub fn load(name_or_path: &str, base_dir: &Path) -> Result<Self> {
-        let is_path = name_or_path.contains('/')
-            || name_or_path.contains('\\')
-            || name_or_path.ends_with(".yaml")
-            || name_or_path.ends_with(".yml");
-        if !is_path {
-            return FuzzySystem::builtin(name_or_path);
-        }
-        let path = base_dir.join(name_or_path);
-        let text = std::fs::read_to_string(&path).map_err(|source| Error::Io {
-            path: path.clone(),
-            source,
-        })?;
-        FuzzySystem::from_yaml(&text, &path.display().to_string())
+        map_file::load(name_or_path, base_dir)
     }
 
     /// Name, description and provenance.

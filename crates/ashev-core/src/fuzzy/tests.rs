@@ -127,6 +127,21 @@ const FIXTURES: [(&str, &str); 3] = [
     ),
 ];
 
+use crate::error::Error;
+use crate::resources::{self, ResourceKind};
+
+/// The built-in rule bases as `(name, text)`.
+fn builtin_rule_bases() -> Vec<(&'static str, &'static str)> {
+    resources::of_kind(ResourceKind::RuleBase)
+        .map(|r| (r.name, r.text))
+        .collect()
+}
+
+/// The text of a built-in rule base.
+fn builtin_rule_base(name: &str) -> Option<&'static str> {
+    resources::find(ResourceKind::RuleBase, name).map(|r| r.text)
+}
+
 #[test]
 fn agrees_with_scikit_fuzzy_on_every_builtin() {
     assert_eq!(FIXTURES.len(), builtin_rule_bases().len());
@@ -1265,7 +1280,7 @@ fn builtins_parse_with_provenance() {
     assert_eq!(names, ["fuzzy_efficiency", "fuzzy_fuel", "fuzzy_emissions"]);
     for (name, _) in builtin_rule_bases() {
         let sys = FuzzySystem::builtin(name).unwrap();
-        assert_eq!(sys.info().name(), *name);
+        assert_eq!(sys.info().name(), name);
         assert!(sys.info().licence().unwrap().contains("ADVISOR license"));
         let src = sys.info().source().unwrap();
         assert_eq!(

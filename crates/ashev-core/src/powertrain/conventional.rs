@@ -10,7 +10,7 @@
 //! its loads with the clutch open is a surplus.
 
 use crate::powertrain::driveline::ClutchMode;
-use crate::powertrain::engine_unit::EngineUnit;
+use crate::powertrain::engine::EngineUnit;
 use crate::powertrain::{ShaftInput, ShaftOutput};
 
 /// Meet the shaft request with the engine (see the module docs).

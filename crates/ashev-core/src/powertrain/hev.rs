@@ -17,7 +17,7 @@
 use crate::powertrain::conventional::engine_at_shaft;
 use crate::powertrain::driveline::ClutchMode;
 use crate::powertrain::electric::Electric;
-use crate::powertrain::engine_unit::EngineUnit;
+use crate::powertrain::engine::EngineUnit;
 use crate::powertrain::strategy::{EnergyManager, ManagerState, SplitRequest};
 use crate::powertrain::{ShaftInput, ShaftOutput};
 

@@ -44,10 +44,9 @@ pub mod audit;
 pub mod conventional;
 pub mod driveline;
 pub mod electric;
-pub mod engine_unit;
-pub mod fuzzy_strategy;
+pub mod engine;
+pub mod gearbox;
 pub mod hev;
-pub mod lag;
 pub mod roadload;
 pub mod spec;
 pub mod strategy;
@@ -57,9 +56,13 @@ use std::path::Path;
 
 use crate::cycle::DriveCycle;
 use crate::error::{Error, Invalid, Result};
-use crate::gearbox::Gearbox;
-use crate::maps;
+use crate::map_file;
 use crate::vehicle::Vehicle;
+use electric::battery::BatteryModule;
+use electric::motor::MotorMap;
+use engine::catalyst::CatalystMap;
+use engine::map::EngineMap;
+use gearbox::Gearbox;
 
 pub use audit::{EnergyAudit, PowertrainSummary};
 pub use driveline::ClutchMode;
@@ -71,7 +74,7 @@ pub use strategy::{
 
 use driveline::ShiftSchedule;
 use electric::{BatteryStep, Electric};
-use engine_unit::{EngineOp, EngineUnit};
+use engine::{EngineOp, EngineUnit};
 use hev::HevParts;
 use roadload::RoadLoad;
 use trace::TraceEstimator;
@@ -236,7 +239,7 @@ fn input_error(field: &str, message: String) -> Error {
 }
 
 impl Powertrain {
-    /// Build with the maps resolved by [`crate::maps`] (a built-in name, or a path relative to `base_dir`),
+    /// Build with the maps resolved by [`crate::map_file`] (a built-in name, or a path relative to `base_dir`),
     /// scaled as the spec says. `vehicle` gives the mass ([`Vehicle::total_mass_kg`]), road load, wheel
     /// radius and inertia. A spec that fails [`PowertrainSpec::validate`] is [`Error::Data`] with the field
     /// path (`file` = `powertrain`); a map that cannot be read or scaled names its file.
@@ -260,14 +263,14 @@ impl Powertrain {
             PowertrainSpec::Conventional(c) => (c.engine_side(), "conventional"),
             PowertrainSpec::ParallelHev(h) => (h.engine_side(), "parallel_hev"),
         };
-        let mut engine_map = maps::engine(side.engine, base_dir)?;
+        let mut engine_map: EngineMap = map_file::load(side.engine, base_dir)?;
         if let Some(kw) = side.engine_power_kw {
             engine_map = engine_map
                 .scaled_to_max_power(kw * 1000.0)
                 .map_err(|e| e.in_file(side.engine))?;
         }
-        let catalyst = maps::catalyst(side.catalyst, base_dir)?;
-        let gearbox = maps::gearbox(side.gearbox, base_dir)?;
+        let catalyst: CatalystMap = map_file::load(side.catalyst, base_dir)?;
+        let gearbox: Gearbox = map_file::load(side.gearbox, base_dir)?;
         let upshift = side
             .shift
             .upshift_for(gearbox.gear_count())
@@ -286,10 +289,10 @@ impl Powertrain {
         let kind = match spec {
             PowertrainSpec::Conventional(_) => Kind::Conventional,
             PowertrainSpec::ParallelHev(h) => {
-                let motor = maps::motor(&h.motor, base_dir)?
+                let motor = map_file::load::<MotorMap>(&h.motor, base_dir)?
                     .scaled_to_max_power(h.motor_power_kw * 1000.0)
                     .map_err(|e| e.in_file(&h.motor))?;
-                let pack = maps::battery_module(&h.battery, base_dir)?
+                let pack = map_file::load::<BatteryModule>(&h.battery, base_dir)?
                     .pack(h.modules, 1.0)
                     .map_err(|e| e.in_file(&h.battery))?;
                 let k = h.torque_coupler_ratio;

@@ -114,9 +114,12 @@ mod tests {
     use super::*;
 
     fn small_car() -> RoadLoad {
-        let v: Vehicle =
-            serde_yaml::from_str(crate::vehicle::builtin_vehicle_text("small_car").unwrap())
-                .unwrap();
+        let v: Vehicle = serde_yaml::from_str(
+            crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
+                .unwrap()
+                .text,
+        )
+        .unwrap();
         RoadLoad::of(&v)
     }
 

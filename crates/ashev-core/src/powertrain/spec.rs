@@ -23,8 +23,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
+use crate::powertrain::engine::thermal::{StartCondition, ThermalSpec};
 use crate::powertrain::strategy::StrategySpec;
-use crate::thermal::{StartCondition, ThermalSpec};
 
 /// Kilometres per hour in one metre per second.
 pub(crate) const KMH_PER_M_PER_S: f64 = 3.6;

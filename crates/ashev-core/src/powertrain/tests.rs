@@ -7,7 +7,12 @@ use super::*;
 use crate::cycle::{CycleSpec, DriveCycle};
 
 fn vehicle() -> Vehicle {
-    serde_yaml::from_str(crate::vehicle::builtin_vehicle_text("small_car").unwrap()).unwrap()
+    serde_yaml::from_str(
+        crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
+            .unwrap()
+            .text,
+    )
+    .unwrap()
 }
 
 fn cycle(name: &str) -> DriveCycle {
@@ -628,7 +633,9 @@ fn fuzzy_hev_sustains_charge_over_10_ece15_and_nedc() {
 fn a_scenario_naming_a_broken_user_rule_base_is_refused_naming_file_and_field() {
     let dir = std::env::temp_dir().join(format!("ashev_fuzzy_rules_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let good = crate::fuzzy::builtin_rule_base("fuzzy_efficiency").unwrap();
+    let good =
+        crate::map_file::builtin(crate::resources::ResourceKind::RuleBase, "fuzzy_efficiency")
+            .unwrap();
     // A user copy of a shipped rule base runs.
     std::fs::write(dir.join("mine.yaml"), good).unwrap();
     // Set index out of range (12 of 11 output sets).

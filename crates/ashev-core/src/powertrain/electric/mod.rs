@@ -29,10 +29,13 @@
 //! then the battery gives what it can and the rest is reported (unmet load: shortage; refused charge:
 //! surplus).
 
-use crate::battery::{BatteryPack, PackTemperature};
-use crate::motor::MotorMap;
-use crate::powertrain::lag::FirstOrderLag;
-use crate::table::{Cell1, Table2};
+pub mod battery;
+pub mod motor;
+
+use crate::numerics::lag::FirstOrderLag;
+use crate::numerics::table::{Cell1, Table2};
+use crate::powertrain::electric::battery::{BatteryPack, PackTemperature};
+use crate::powertrain::electric::motor::MotorMap;
 
 /// Torques below this are "off" for the inverter, N·m.
 const MOTOR_OFF_N_M: f64 = 1e-9;
@@ -535,14 +538,20 @@ mod tests {
     use std::path::Path;
 
     fn electric(soc: f64) -> Electric {
-        let m = crate::maps::motor("mc_ac75", Path::new("."))
-            .unwrap()
-            .scaled_to_max_power(13_500.0)
-            .unwrap();
-        let b = crate::maps::battery_module("ess_pb25", Path::new("."))
-            .unwrap()
-            .pack(14, 1.0)
-            .unwrap();
+        let m = crate::map_file::load::<crate::powertrain::electric::motor::MotorMap>(
+            "mc_ac75",
+            Path::new("."),
+        )
+        .unwrap()
+        .scaled_to_max_power(13_500.0)
+        .unwrap();
+        let b = crate::map_file::load::<crate::powertrain::electric::battery::BatteryModule>(
+            "ess_pb25",
+            Path::new("."),
+        )
+        .unwrap()
+        .pack(14, 1.0)
+        .unwrap();
         Electric::new(m, b, 1.7368, 20.0, soc, 0.0, 700.0)
     }
 

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::maps::{self, MapInfo, Source};
+use crate::map_file::{self, MapInfo, Source};
 
 /// A gearbox file as written, not yet checked (the raw twin of [`Gearbox`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -38,7 +38,7 @@ pub struct RawGearbox {
 }
 
 /// A validated gearbox. Built by [`Gearbox::new`] or deserialised from a map file
-/// (see [`crate::maps::gearbox`]).
+/// (see [`crate::map_file::gearbox`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawGearbox", into = "RawGearbox")]
 pub struct Gearbox {
@@ -49,7 +49,7 @@ pub struct Gearbox {
     mass_kg: f64,
 }
 
-crate::maps::component_map!(Gearbox, RawGearbox, Gearbox);
+crate::map_file::component_map!(Gearbox, RawGearbox, Gearbox);
 
 impl Gearbox {
     /// Check a raw gearbox and build the validated one.
@@ -65,7 +65,7 @@ impl Gearbox {
         if raw.ratios.is_empty() {
             return Err(Invalid::new("ratios", "needs at least one gear, got none"));
         }
-        maps::check_each("ratios", &raw.ratios, |f, v| check::positive(f, v, ""))?;
+        map_file::check_each("ratios", &raw.ratios, |f, v| check::positive(f, v, ""))?;
         for i in 1..raw.ratios.len() {
             if raw.ratios[i] >= raw.ratios[i - 1] {
                 return Err(Invalid::new(
@@ -94,7 +94,7 @@ impl Gearbox {
     pub fn to_raw(&self) -> RawGearbox {
         let i = &self.info;
         RawGearbox {
-            version: maps::FORMAT_VERSION,
+            version: map_file::FORMAT_VERSION,
             name: i.name.clone(),
             description: i.description.clone(),
             source: i.source.clone(),
@@ -141,16 +141,17 @@ impl Gearbox {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::maps::MapKind;
-    use crate::maps::{builtin, parse};
+    use crate::map_file::{builtin, parse};
+    use crate::resources::ResourceKind;
     use std::path::Path;
 
     fn tx() -> Gearbox {
-        crate::maps::gearbox("tx_5spd", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::gearbox::Gearbox>("tx_5spd", Path::new("."))
+            .unwrap()
     }
 
     fn raw_tx() -> RawGearbox {
-        serde_yaml::from_str(builtin(MapKind::Gearbox, "tx_5spd").unwrap()).unwrap()
+        serde_yaml::from_str(builtin(ResourceKind::Gearbox, "tx_5spd").unwrap()).unwrap()
     }
 
     #[test]
@@ -198,7 +199,7 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused() {
-        let text = builtin(MapKind::Gearbox, "tx_5spd").unwrap().replace(
+        let text = builtin(ResourceKind::Gearbox, "tx_5spd").unwrap().replace(
             "efficiency: 0.95",
             "efficiency: 0.95\nfinal_drive_ratio: 3.9",
         );

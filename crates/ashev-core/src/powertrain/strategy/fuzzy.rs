@@ -1,7 +1,7 @@
 //! The HEV's fuzzy energy manager (DESIGN §6), after ADVISOR 2003's fuzzy parallel strategy
 //! (`PTC_FUZZY_*` + `mfuzzy_*`): a Mamdani rule base (data under `maps/controllers/`, or the user's file)
 //! maps the scaled engine-torque request and the scaled SOC to the scaled engine torque, around the
-//! optimal operating line T_opt(ω) of the study's Eq. (6) ([`crate::optimal_line`]).
+//! optimal operating line T_opt(ω) of the study's Eq. (6) ([`crate::powertrain::strategy::optimal_line`]).
 //!
 //! ```yaml
 //! strategy:
@@ -62,10 +62,10 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::check;
-use crate::engine::EngineMap;
 use crate::error::{Error, Invalid, Result};
 use crate::fuzzy::FuzzySystem;
-use crate::optimal_line::{OptimalLine, OptimalLineSpec};
+use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::strategy::optimal_line::{OptimalLine, OptimalLineSpec};
 use crate::powertrain::strategy::{EnergyManager, ManagerState, SplitDecision, SplitRequest};
 
 /// Where a strategy's rule base is named, for error messages.
@@ -408,7 +408,11 @@ mod tests {
     use super::*;
 
     fn engine() -> EngineMap {
-        crate::maps::engine("fc_si41_emis", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
+            "fc_si41_emis",
+            Path::new("."),
+        )
+        .unwrap()
     }
 
     fn strategy(spec: &FuzzySpec) -> FuzzyStrategy {
@@ -492,7 +496,7 @@ mod tests {
         // A NOx-weighted line gives another T_opt.
         let nox = FuzzySpec {
             optimal_line: OptimalLineSpec {
-                weights: crate::optimal_line::CostWeights {
+                weights: crate::powertrain::strategy::optimal_line::CostWeights {
                     fuel: 0.0,
                     hc: 0.0,
                     co: 0.0,

@@ -434,7 +434,7 @@ impl RideModel {
     }
 
     /// One classical RK4 step of the ride model over `h` (the same stages and arithmetic as
-    /// [`crate::rk4::step_with_k1`]), in place: on entry `x` is the state and `k` its derivative (on the
+    /// [`crate::numerics::rk4::step_with_k1`]), in place: on entry `x` is the state and `k` its derivative (on the
     /// road at the start of the step); on return `x` is the new state, `k` its derivative on
     /// `z_road_end_m` (the next step's first stage) and `corners` its corner outputs. The stage states
     /// carry the mechanical entries only: the energy integrals do not feed back into the derivative.
@@ -624,10 +624,15 @@ impl RideModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::vehicle::{builtin_vehicle_text, Vehicle};
+    use crate::vehicle::Vehicle;
 
     fn params() -> RideParams {
-        let v: Vehicle = serde_yaml::from_str(builtin_vehicle_text("small_car").unwrap()).unwrap();
+        let v: Vehicle = serde_yaml::from_str(
+            crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
+                .unwrap()
+                .text,
+        )
+        .unwrap();
         v.ride
     }
 
@@ -709,7 +714,7 @@ mod tests {
                     derivative_reference(&m, s, if t < 0.75 * h { &zr_mid } else { &zr })
                 };
                 let k1 = derivative_reference(&m, &x, &[0.0; 4]);
-                let want = crate::rk4::step_with_k1(&mut f, 0.0, &x, &k1, h);
+                let want = crate::numerics::rk4::step_with_k1(&mut f, 0.0, &x, &k1, h);
                 let (mut got, mut k, mut c) = (x, k1, [CornerOutputs::default(); 4]);
                 m.rk4_step(&mut got, &mut k, &mut c, h, &zr_mid, &zr);
                 for i in 0..N_STATE {

@@ -5,9 +5,9 @@
 
 use crate::cycle::{Cursor, DriveCycle};
 use crate::error::{Error, Result};
-use crate::iso2631::WkFilter;
-use crate::metrics::{mean_over, ActiveSuspensionMetrics, RideMetrics, Stat};
 use crate::powertrain::{AsLoad, Powertrain, PowertrainStep, PowertrainSummary};
+use crate::record::iso2631::WkFilter;
+use crate::record::metrics::{mean_over, ActiveSuspensionMetrics, RideMetrics, Stat};
 use crate::ride::{CornerOutputs, RideModel, State, I_ACT_NET_J, I_ACT_POS_J, I_DAMPER_J, N_MECH};
 use crate::road::Road;
 use crate::scenario::Variant;

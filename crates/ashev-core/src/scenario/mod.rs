@@ -10,14 +10,17 @@
 //! values. Checks that need the model (the step against the wheel-hop mode) run here too, so a scenario
 //! that loads is one that can run.
 
+pub mod locate;
+
 use crate::check;
 use crate::cycle::CycleSpec;
 use crate::error::{Error, Invalid, Result};
 use crate::powertrain::PowertrainSpec;
+use crate::resources::{self, ResourceKind};
 use crate::ride::{RideModel, SuspensionSpec};
 use crate::road::RoadSpec;
-use crate::vehicle::{builtin_vehicle_text, Vehicle};
-use crate::yaml_locate::locate;
+use crate::scenario::locate::locate;
+use crate::vehicle::Vehicle;
 use serde::{Deserialize, Serialize};
 use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};
@@ -589,7 +592,8 @@ fn check_spec(spec: &ScenarioSpec, vehicle: &Vehicle) -> Result<(), Invalid> {
                 ),
             ));
         }
-        crate::iso2631::WkFilter::new(spec.simulation.dt_s).map_err(|e| e.within("simulation"))?;
+        crate::record::iso2631::WkFilter::new(spec.simulation.dt_s)
+            .map_err(|e| e.within("simulation"))?;
     }
     Ok(())
 }
@@ -601,22 +605,21 @@ fn resolve_vehicle(
     src: &Source<'_>,
     vi: Option<usize>,
 ) -> Result<Vehicle> {
-    let (file_path, text) = match builtin_vehicle_text(&sel.base) {
-        Some(t) => (
+    let (file_path, text) = match resources::find(ResourceKind::Vehicle, &sel.base) {
+        Some(r) => (
             PathBuf::from(format!("<built-in vehicle {}>", sel.base)),
-            t.to_string(),
+            r.text.to_string(),
         ),
         None => {
             let p = base_dir.join(&sel.base);
             if !p.is_file() {
-                let names: Vec<_> = crate::vehicle::builtin_vehicles().map(|(n, _)| n).collect();
                 return Err(src.error(
                     vi,
                     &[Seg::Key("vehicle".into()), Seg::Key("base".into())],
                     format!(
                         "`{}` is neither a built-in vehicle ({}) nor a file ({} not found)",
                         sel.base,
-                        names.join(", "),
+                        resources::names(ResourceKind::Vehicle),
                         p.display()
                     ),
                 ));

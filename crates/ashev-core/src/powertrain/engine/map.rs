@@ -27,8 +27,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::maps::{self, check_each, check_grid, MapInfo, Source};
-use crate::table::{Table1, Table2};
+use crate::map_file::{self, check_each, check_grid, MapInfo, Source};
+use crate::numerics::table::{Table1, Table2};
 
 /// An engine-out pollutant with a map in the engine file and a conversion curve in the catalyst file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -204,7 +204,7 @@ pub struct RawEngineMap {
 }
 
 /// A validated engine map. Built by [`EngineMap::new`] or deserialised from a map file
-/// (see [`crate::maps::engine`]).
+/// (see [`crate::map_file::engine`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawEngineMap", into = "RawEngineMap")]
 pub struct EngineMap {
@@ -227,7 +227,7 @@ pub struct EngineMap {
     exhaust: EngineExhaust,
 }
 
-crate::maps::component_map!(EngineMap, RawEngineMap, Engine);
+crate::map_file::component_map!(EngineMap, RawEngineMap, Engine);
 
 /// The brake-specific map `g_per_kwh_field` and its rate map (given and checked, or derived).
 fn map_pair(
@@ -239,7 +239,7 @@ fn map_pair(
     g_per_s: Option<Vec<Vec<f64>>>,
     strictly_positive: bool,
 ) -> Result<(Table2, Table2), Invalid> {
-    let bs = maps::grid(
+    let bs = map_file::grid(
         "speed_rad_per_s",
         speed,
         "torque_n_m",
@@ -254,13 +254,13 @@ fn map_pair(
             check::non_negative(f, v, "g/kWh")
         }
     })?;
-    let derived = maps::derived_grid(g_per_s_field, &bs, |i, j| {
+    let derived = map_file::derived_grid(g_per_s_field, &bs, |i, j| {
         g_per_kwh_to_g_per_s(bs.at(i, j), speed[i], torque[j])
     })?;
     let Some(given) = g_per_s else {
         return Ok((bs, derived));
     };
-    let given = maps::grid(
+    let given = map_file::grid(
         "speed_rad_per_s",
         speed,
         "torque_n_m",
@@ -430,7 +430,7 @@ impl EngineMap {
         )?;
 
         let torque_top = torque[torque.len() - 1];
-        let torque_max_n_m = maps::curve(
+        let torque_max_n_m = map_file::curve(
             "speed_rad_per_s",
             &speed,
             "torque_max_n_m",
@@ -439,7 +439,7 @@ impl EngineMap {
         check_each("torque_max_n_m", torque_max_n_m.y(), |f, v| {
             check::in_range_open_low(f, v, 0.0, torque_top, "N·m (up to the largest torque_n_m)")
         })?;
-        let closed_throttle_torque_n_m = maps::curve(
+        let closed_throttle_torque_n_m = map_file::curve(
             "speed_rad_per_s",
             &speed,
             "closed_throttle_torque_n_m",
@@ -448,7 +448,7 @@ impl EngineMap {
         check_each(
             "closed_throttle_torque_n_m",
             closed_throttle_torque_n_m.y(),
-            |f, v| maps::non_positive(f, v, "N·m"),
+            |f, v| map_file::non_positive(f, v, "N·m"),
         )?;
 
         check::non_negative("inertia_kg_m2", raw.inertia_kg_m2, "kg·m²")?;
@@ -502,7 +502,7 @@ impl EngineMap {
         let [hc, co, nox] = &self.emissions_g_per_kwh;
         let [hc_s, co_s, nox_s] = &self.emissions_g_per_s;
         RawEngineMap {
-            version: maps::FORMAT_VERSION,
+            version: map_file::FORMAT_VERSION,
             name: i.name.clone(),
             description: i.description.clone(),
             source: i.source.clone(),
@@ -510,14 +510,14 @@ impl EngineMap {
             notes: i.notes.clone(),
             speed_rad_per_s: self.speed_axis_rad_per_s().to_vec(),
             torque_n_m: self.torque_axis_n_m().to_vec(),
-            fuel_g_per_kwh: maps::rows(&self.fuel_g_per_kwh),
-            hc_g_per_kwh: maps::rows(hc),
-            co_g_per_kwh: maps::rows(co),
-            nox_g_per_kwh: maps::rows(nox),
-            fuel_g_per_s: Some(maps::rows(&self.fuel_g_per_s)),
-            hc_g_per_s: Some(maps::rows(hc_s)),
-            co_g_per_s: Some(maps::rows(co_s)),
-            nox_g_per_s: Some(maps::rows(nox_s)),
+            fuel_g_per_kwh: map_file::rows(&self.fuel_g_per_kwh),
+            hc_g_per_kwh: map_file::rows(hc),
+            co_g_per_kwh: map_file::rows(co),
+            nox_g_per_kwh: map_file::rows(nox),
+            fuel_g_per_s: Some(map_file::rows(&self.fuel_g_per_s)),
+            hc_g_per_s: Some(map_file::rows(hc_s)),
+            co_g_per_s: Some(map_file::rows(co_s)),
+            nox_g_per_s: Some(map_file::rows(nox_s)),
             torque_max_n_m: self.torque_max_n_m.y().to_vec(),
             closed_throttle_torque_n_m: self.closed_throttle_torque_n_m.y().to_vec(),
             inertia_kg_m2: self.inertia_kg_m2,
@@ -768,7 +768,7 @@ fn exhaust_temperature_grid(
     let speed = fuel.x();
     let torque = fuel.y();
     let (w_lo, w_hi) = (speed[0], speed[speed.len() - 1]);
-    maps::derived_grid("exhaust_temperature_c", fuel, |i, j| {
+    map_file::derived_grid("exhaust_temperature_c", fuel, |i, j| {
         let w = speed[i];
         let share = x.waste_heat_to_exhaust_fraction_at_speed_min
             + (x.waste_heat_to_exhaust_fraction_at_speed_max
@@ -790,16 +790,20 @@ fn exhaust_temperature_grid(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::maps::MapKind;
-    use crate::maps::{builtin, parse};
+    use crate::map_file::{builtin, parse};
+    use crate::resources::ResourceKind;
     use std::path::Path;
 
     fn geo() -> EngineMap {
-        crate::maps::engine("fc_si41_emis", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
+            "fc_si41_emis",
+            Path::new("."),
+        )
+        .unwrap()
     }
 
     fn raw_geo() -> RawEngineMap {
-        serde_yaml::from_str(builtin(MapKind::Engine, "fc_si41_emis").unwrap()).unwrap()
+        serde_yaml::from_str(builtin(ResourceKind::Engine, "fc_si41_emis").unwrap()).unwrap()
     }
 
     fn rel(a: f64, b: f64) -> f64 {
@@ -808,7 +812,11 @@ mod tests {
 
     #[test]
     fn torque_range_is_the_two_curves() {
-        let e = crate::maps::engine("fc_si41_emis", std::path::Path::new(".")).unwrap();
+        let e = crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
+            "fc_si41_emis",
+            std::path::Path::new("."),
+        )
+        .unwrap();
         for w in [0.0, 84.0, 104.5, 130.0, 364.1, 596.9, 700.0] {
             let (lo, hi) = e.torque_range_n_m(w);
             assert_eq!(lo.to_bits(), e.closed_throttle_torque_n_m(w).to_bits());
@@ -979,7 +987,7 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused() {
-        let text = builtin(MapKind::Engine, "fc_si41_emis")
+        let text = builtin(ResourceKind::Engine, "fc_si41_emis")
             .unwrap()
             .replace("inertia_kg_m2: 0.1", "inertia_kg_m2: 0.1\nidle_rpm: 800");
         let e = parse::<EngineMap>(&text, "e.yaml").unwrap_err();

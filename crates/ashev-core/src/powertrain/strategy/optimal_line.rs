@@ -12,9 +12,9 @@
 //! is ≥ 1 and comparable. The line is computed once per run and read by linear interpolation in speed.
 
 use crate::check;
-use crate::engine::{EngineMap, Species};
 use crate::error::Invalid;
-use crate::table::{Extrapolation, Table1};
+use crate::numerics::table::{Extrapolation, Table1};
+use crate::powertrain::engine::map::{EngineMap, Species};
 use serde::{Deserialize, Serialize};
 
 /// Weights of Eq. (6), one per quantity (dimensionless, ≥ 0, not all zero).
@@ -232,7 +232,11 @@ mod tests {
     use super::*;
 
     fn engine() -> EngineMap {
-        crate::maps::engine("fc_si41_emis", std::path::Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
+            "fc_si41_emis",
+            std::path::Path::new("."),
+        )
+        .unwrap()
     }
 
     #[test]

@@ -17,6 +17,7 @@
 
 use crate::check;
 use crate::error::{Error, Invalid, Result};
+use crate::resources::{self, Resource, ResourceKind};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -35,64 +36,8 @@ pub const MAX_CONSTANT_SPEED_KMH: f64 = 300.0;
 /// Largest allowed constant-cycle duration, s (one day).
 pub const MAX_CONSTANT_DURATION_S: f64 = 86_400.0;
 
-/// Names and one-line descriptions of the built-in cycles, in listing order.
-static BUILTIN_LIST: [(&str, &str); 6] = [
-    (
-        "ece15",
-        "ECE-15 urban cycle (UDC), UN ECE R83 manual-gearbox breakpoints: 195 s, 1.018 km, max 50 km/h",
-    ),
-    (
-        "ece15_advisor",
-        "ECE-15 as stored in ADVISOR 2003 (straight ramps, no gear-change holds): 195 s, 0.994 km, max 50 km/h",
-    ),
-    (
-        "eudc",
-        "Extra Urban Driving Cycle (ADVISOR 2003): 400 s, 6.955 km, max 120 km/h",
-    ),
-    (
-        "nedc",
-        "NEDC as assembled by ADVISOR 2003: 4 x ece15_advisor + eudc, 1184 s (official: 1180 s), 10.931 km",
-    ),
-    (
-        "udds",
-        "US EPA Urban Dynamometer Driving Schedule (ADVISOR 2003): 1369 s, 11.990 km, max 91.2 km/h",
-    ),
-    (
-        "hwfet",
-        "US EPA Highway Fuel Economy Test (ADVISOR 2003): 765 s, 16.507 km, max 96.4 km/h",
-    ),
-];
-
-/// Short display name and embedded CSV text of a built-in cycle.
-fn builtin_data(name: &str) -> Option<(&'static str, &'static str)> {
-    Some(match name {
-        "ece15" => ("ECE-15", include_str!("../../../maps/cycles/ece15.csv")),
-        "ece15_advisor" => (
-            "ECE-15 (ADVISOR)",
-            include_str!("../../../maps/cycles/ece15_advisor.csv"),
-        ),
-        "eudc" => ("EUDC", include_str!("../../../maps/cycles/eudc.csv")),
-        "nedc" => (
-            "NEDC (ADVISOR)",
-            include_str!("../../../maps/cycles/nedc.csv"),
-        ),
-        "udds" => ("UDDS", include_str!("../../../maps/cycles/udds.csv")),
-        "hwfet" => ("HWFET", include_str!("../../../maps/cycles/hwfet.csv")),
-        _ => return None,
-    })
-}
-
-/// Names of the built-in cycles with one-line descriptions (for `ashev list`).
-pub fn builtin_cycles() -> &'static [(&'static str, &'static str)] {
-    &BUILTIN_LIST
-}
-
-fn builtin_names() -> String {
-    BUILTIN_LIST
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
+fn builtin(name: &str) -> Option<&'static Resource> {
+    resources::find(ResourceKind::Cycle, name)
 }
 
 /// What the user writes under `cycle:` in a scenario.
@@ -120,7 +65,7 @@ pub struct CycleSpec {
 /// The kind of a [`CycleSpec`].
 #[derive(Debug, Clone, PartialEq)]
 pub enum CycleKind {
-    /// A built-in cycle by name (see [`builtin_cycles`]).
+    /// A built-in cycle by name (see [`crate::resources`]).
     Builtin(String),
     /// Constant speed for a given time.
     Constant {
@@ -260,12 +205,12 @@ impl CycleSpec {
     pub fn validate(&self) -> Result<(), Invalid> {
         match &self.kind {
             CycleKind::Builtin(name) => {
-                if builtin_data(name).is_none() {
+                if builtin(name).is_none() {
                     return Err(Invalid::new(
                         "builtin",
                         format!(
                             "unknown built-in cycle `{name}`; allowed: {}",
-                            builtin_names()
+                            resources::names(ResourceKind::Cycle)
                         ),
                     ));
                 }
@@ -313,8 +258,8 @@ impl CycleSpec {
     /// Short name for tables, e.g. `ECE-15`, `constant 80 km/h for 195 s`, `UDDS × 3`.
     pub fn describe(&self) -> String {
         let base = match &self.kind {
-            CycleKind::Builtin(name) => match builtin_data(name) {
-                Some((short, _)) => short.to_string(),
+            CycleKind::Builtin(name) => match builtin(name) {
+                Some(r) => r.label.to_string(),
                 None => name.clone(),
             },
             CycleKind::Constant {
@@ -366,7 +311,7 @@ impl DriveCycle {
         let name = spec.describe();
         let (source, base) = match &spec.kind {
             CycleKind::Builtin(id) => {
-                let (_, text) = builtin_data(id).ok_or_else(|| {
+                let text = builtin(id).map(|r| r.text).ok_or_else(|| {
                     Invalid::new("builtin", format!("unknown built-in cycle `{id}`"))
                         .in_file("scenario")
                 })?;
@@ -777,6 +722,13 @@ fn parse_csv(text: &str, file: &str) -> Result<(Vec<f64>, Vec<f64>)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The built-in cycles as `(name, description)`.
+    fn builtin_cycles() -> Vec<(&'static str, String)> {
+        resources::of_kind(ResourceKind::Cycle)
+            .map(|r| (r.name, r.description()))
+            .collect()
+    }
 
     const KMH: f64 = 1.0 / 3.6;
 

@@ -19,10 +19,14 @@
 //! - Cold-start corrections of fuel or engine-out emissions are zero (ADVISOR's `fc_cold` maps are all
 //!   zero for this engine): cold and hot runs differ only through the catalyst's conversion.
 
-use crate::catalyst::CatalystMap;
-use crate::engine::{EngineMap, Species};
-use crate::powertrain::lag::FirstOrderLag;
-use crate::thermal::{ThermalModel, ThermalSpec, ThermalStep};
+pub mod catalyst;
+pub mod map;
+pub mod thermal;
+
+use crate::numerics::lag::FirstOrderLag;
+use crate::powertrain::engine::catalyst::CatalystMap;
+use crate::powertrain::engine::map::{EngineMap, Species};
+use crate::powertrain::engine::thermal::{ThermalModel, ThermalSpec, ThermalStep};
 
 /// What the engine did over one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -176,8 +180,16 @@ mod tests {
     use std::path::Path;
 
     fn unit(tau: f64) -> EngineUnit {
-        let e = crate::maps::engine("fc_si41_emis", Path::new(".")).unwrap();
-        let c = crate::maps::catalyst("ex_si_cc", Path::new(".")).unwrap();
+        let e = crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
+            "fc_si41_emis",
+            Path::new("."),
+        )
+        .unwrap();
+        let c = crate::map_file::load::<crate::powertrain::engine::catalyst::CatalystMap>(
+            "ex_si_cc",
+            Path::new("."),
+        )
+        .unwrap();
         EngineUnit::new(e, &c, &ThermalSpec::default(), 84.0, tau)
     }
 

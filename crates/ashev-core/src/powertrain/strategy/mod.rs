@@ -1,6 +1,6 @@
 //! HEV energy management: the interface a strategy implements ([`EnergyManager`]), the scenario's choice
 //! of strategy ([`StrategySpec`]: the fuzzy controller of DESIGN §6 by default,
-//! [`crate::powertrain::fuzzy_strategy`]) and the simple charge-sustaining electric-assist baseline
+//! [`crate::powertrain::strategy::fuzzy`]) and the simple charge-sustaining electric-assist baseline
 //! ([`BaselineStrategy`]), after ADVISOR's `PTC_PAR`, kept for comparison.
 //!
 //! Each powertrain step the HEV asks its manager for the engine's state and torque at the shaft
@@ -11,14 +11,17 @@
 //! can deliver is shortage. A manager must be deterministic (the same request and state give the same
 //! decision); what it remembers between steps lives in [`ManagerState`].
 
+pub mod fuzzy;
+pub mod optimal_line;
+
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
 use crate::check;
-use crate::engine::EngineMap;
 use crate::error::{Invalid, Result};
-use crate::powertrain::fuzzy_strategy::{FuzzySpec, FuzzyStrategy};
+use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::strategy::fuzzy::{FuzzySpec, FuzzyStrategy};
 
 /// What the manager is asked each step. Torques are at the engine shaft (the gearbox input).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -431,7 +434,11 @@ mod tests {
             StrategySpec::default()
         );
         assert!(matches!(StrategySpec::default(), StrategySpec::Fuzzy(_)));
-        let engine = crate::maps::engine("fc_si41_emis", Path::new(".")).unwrap();
+        let engine = crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
+            "fc_si41_emis",
+            Path::new("."),
+        )
+        .unwrap();
         let m = s.build(&engine, 84.0, Path::new(".")).unwrap();
         assert_eq!(m.name(), "baseline");
         let m = StrategySpec::default()

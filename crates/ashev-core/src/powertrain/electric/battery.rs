@@ -13,8 +13,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::maps::{self, check_each, check_grid, MapInfo, Source};
-use crate::table::{Cell1, Table1, Table2};
+use crate::map_file::{self, check_each, check_grid, MapInfo, Source};
+use crate::numerics::table::{Cell1, Table1, Table2};
 
 /// Thermal data of one module (values reached through a validated [`BatteryModule`] have been checked).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,7 +80,7 @@ pub struct RawBatteryModule {
 }
 
 /// A validated battery module. Built by [`BatteryModule::new`] or deserialised from a map file
-/// (see [`crate::maps::battery_module`]).
+/// (see [`crate::map_file::battery_module`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawBatteryModule", into = "RawBatteryModule")]
 pub struct BatteryModule {
@@ -96,7 +96,7 @@ pub struct BatteryModule {
     thermal: BatteryThermal,
 }
 
-crate::maps::component_map!(BatteryModule, RawBatteryModule, Battery);
+crate::map_file::component_map!(BatteryModule, RawBatteryModule, Battery);
 
 impl BatteryModule {
     /// Check a raw module and build the validated one. Errors name the field with its index, e.g.
@@ -112,7 +112,7 @@ impl BatteryModule {
         )?;
         let (t, s) = (&raw.temperature_c, &raw.soc);
         let table = |field: &str, z: Vec<Vec<f64>>, unit: &str| -> Result<Table2, Invalid> {
-            let tab = maps::grid("temperature_c", t, "soc", s, field, z)?;
+            let tab = map_file::grid("temperature_c", t, "soc", s, field, z)?;
             check_grid(field, &tab, |f, v| check::positive(f, v, unit))?;
             Ok(tab)
         };
@@ -125,11 +125,11 @@ impl BatteryModule {
             "Ω",
         )?;
         let resistance_charge_ohm = table("resistance_charge_ohm", raw.resistance_charge_ohm, "Ω")?;
-        let capacity_ah = maps::curve("temperature_c", t, "capacity_ah", raw.capacity_ah)?;
+        let capacity_ah = map_file::curve("temperature_c", t, "capacity_ah", raw.capacity_ah)?;
         check_each("capacity_ah", capacity_ah.y(), |f, v| {
             check::positive(f, v, "A·h")
         })?;
-        let coulombic_efficiency = maps::curve(
+        let coulombic_efficiency = map_file::curve(
             "temperature_c",
             t,
             "coulombic_efficiency",
@@ -187,7 +187,7 @@ impl BatteryModule {
     pub fn to_raw(&self) -> RawBatteryModule {
         let i = &self.info;
         RawBatteryModule {
-            version: maps::FORMAT_VERSION,
+            version: map_file::FORMAT_VERSION,
             name: i.name.clone(),
             description: i.description.clone(),
             source: i.source.clone(),
@@ -195,9 +195,9 @@ impl BatteryModule {
             notes: i.notes.clone(),
             soc: self.soc_axis().to_vec(),
             temperature_c: self.temperature_axis_c().to_vec(),
-            open_circuit_voltage_v: maps::rows(&self.open_circuit_voltage_v),
-            resistance_discharge_ohm: maps::rows(&self.resistance_discharge_ohm),
-            resistance_charge_ohm: maps::rows(&self.resistance_charge_ohm),
+            open_circuit_voltage_v: map_file::rows(&self.open_circuit_voltage_v),
+            resistance_discharge_ohm: map_file::rows(&self.resistance_discharge_ohm),
+            resistance_charge_ohm: map_file::rows(&self.resistance_charge_ohm),
             capacity_ah: self.capacity_ah.y().to_vec(),
             coulombic_efficiency: self.coulombic_efficiency.y().to_vec(),
             voltage_min_v: self.voltage_min_v,
@@ -435,16 +435,20 @@ impl BatteryPack {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::maps::MapKind;
-    use crate::maps::{builtin, parse};
+    use crate::map_file::{builtin, parse};
+    use crate::resources::ResourceKind;
     use std::path::Path;
 
     fn pb25() -> BatteryModule {
-        crate::maps::battery_module("ess_pb25", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::electric::battery::BatteryModule>(
+            "ess_pb25",
+            Path::new("."),
+        )
+        .unwrap()
     }
 
     fn raw_pb25() -> RawBatteryModule {
-        serde_yaml::from_str(builtin(MapKind::Battery, "ess_pb25").unwrap()).unwrap()
+        serde_yaml::from_str(builtin(ResourceKind::Battery, "ess_pb25").unwrap()).unwrap()
     }
 
     #[test]
@@ -563,7 +567,7 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused() {
-        let text = builtin(MapKind::Battery, "ess_pb25")
+        let text = builtin(ResourceKind::Battery, "ess_pb25")
             .unwrap()
             .replace("mass_kg: 11.0", "mass_kg: 11.0\nmodule_count: 25");
         let e = parse::<BatteryModule>(&text, "b.yaml").unwrap_err();

@@ -69,11 +69,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::catalyst::CatalystMap;
 use crate::check;
-use crate::engine::{EngineMap, Species};
 use crate::error::Invalid;
-use crate::table::Table1;
+use crate::numerics::table::Table1;
+use crate::powertrain::engine::catalyst::CatalystMap;
+use crate::powertrain::engine::map::{EngineMap, Species};
 
 /// Largest rise above the thermostat, K, at the largest waste heat anywhere on the engine map: sizes the
 /// thermostat conductance.
@@ -581,11 +581,19 @@ mod tests {
     use std::path::Path;
 
     fn geo() -> EngineMap {
-        crate::maps::engine("fc_si41_emis", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
+            "fc_si41_emis",
+            Path::new("."),
+        )
+        .unwrap()
     }
 
     fn cc() -> CatalystMap {
-        crate::maps::catalyst("ex_si_cc", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::engine::catalyst::CatalystMap>(
+            "ex_si_cc",
+            Path::new("."),
+        )
+        .unwrap()
     }
 
     fn model(spec: &ThermalSpec) -> ThermalModel {

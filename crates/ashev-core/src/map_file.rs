@@ -11,78 +11,18 @@
 //! Each component type implements [`ComponentMap`]; [`load`] and [`parse`] work for all of them, and
 //! [`engine`], [`catalyst`], [`motor`], [`battery_module`] and [`gearbox`] are the typed shorthands.
 
-use std::fmt;
 use std::path::Path;
 
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
-use crate::battery::BatteryModule;
-use crate::catalyst::CatalystMap;
 use crate::check::Check;
-use crate::engine::EngineMap;
 use crate::error::{Error, Invalid, Result};
-use crate::gearbox::Gearbox;
-use crate::motor::MotorMap;
-use crate::table::{Extrapolation, Table1, Table2};
+use crate::numerics::table::{Extrapolation, Table1, Table2};
+use crate::resources::{self, ResourceKind};
 
 /// The map file format version this crate reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
-
-/// The kinds of component map.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum MapKind {
-    /// Engine (fuel converter): [`EngineMap`].
-    Engine,
-    /// Exhaust aftertreatment: [`CatalystMap`].
-    Catalyst,
-    /// Electric motor with its inverter: [`MotorMap`].
-    Motor,
-    /// Battery module: [`BatteryModule`].
-    Battery,
-    /// Gearbox with final drive: [`Gearbox`].
-    Gearbox,
-}
-
-impl MapKind {
-    /// All kinds, in the order `ashev list` shows them.
-    pub const ALL: [MapKind; 5] = [
-        MapKind::Engine,
-        MapKind::Catalyst,
-        MapKind::Motor,
-        MapKind::Battery,
-        MapKind::Gearbox,
-    ];
-
-    /// Lower-case singular name (`engine`, `catalyst`, ...).
-    pub fn name(self) -> &'static str {
-        match self {
-            MapKind::Engine => "engine",
-            MapKind::Catalyst => "catalyst",
-            MapKind::Motor => "motor",
-            MapKind::Battery => "battery",
-            MapKind::Gearbox => "gearbox",
-        }
-    }
-
-    /// The folder under `maps/` that holds this kind (`engines`, `catalysts`, ...).
-    pub fn folder(self) -> &'static str {
-        match self {
-            MapKind::Engine => "engines",
-            MapKind::Catalyst => "catalysts",
-            MapKind::Motor => "motors",
-            MapKind::Battery => "batteries",
-            MapKind::Gearbox => "gearboxes",
-        }
-    }
-}
-
-impl fmt::Display for MapKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// The serde and loader glue every component map shares: `TryFrom<Raw>` (the checking constructor
 /// `new`), `From<Map> for Raw` (`to_raw`) and [`ComponentMap`].
@@ -101,8 +41,8 @@ macro_rules! component_map {
             }
         }
 
-        impl $crate::maps::ComponentMap for $map {
-            const KIND: $crate::maps::MapKind = $crate::maps::MapKind::$kind;
+        impl $crate::map_file::ComponentMap for $map {
+            const KIND: $crate::resources::ResourceKind = $crate::resources::ResourceKind::$kind;
             type Raw = $raw;
             fn from_raw(raw: $raw) -> Result<Self, $crate::error::Invalid> {
                 $map::new(raw)
@@ -115,7 +55,7 @@ pub(crate) use component_map;
 /// A component type that has a map file: its kind, its unchecked file form and the checking constructor.
 pub trait ComponentMap: Sized {
     /// Which kind of map this is.
-    const KIND: MapKind;
+    const KIND: ResourceKind;
     /// The file form, deserialised as written and not yet checked.
     type Raw: DeserializeOwned;
     /// Check the file form and build the validated map.
@@ -350,71 +290,9 @@ pub(crate) fn non_positive(field: &str, value: f64, unit: &str) -> Check {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Registry of built-in maps
+// Built-in maps
 
-struct Builtin {
-    kind: MapKind,
-    name: &'static str,
-    text: &'static str,
-}
-
-const BUILTINS: &[Builtin] = &[
-    Builtin {
-        kind: MapKind::Engine,
-        name: "fc_si41_emis",
-        text: include_str!("../../../maps/engines/fc_si41_emis.yaml"),
-    },
-    Builtin {
-        kind: MapKind::Catalyst,
-        name: "ex_si_cc",
-        text: include_str!("../../../maps/catalysts/ex_si_cc.yaml"),
-    },
-    Builtin {
-        kind: MapKind::Motor,
-        name: "mc_ac75",
-        text: include_str!("../../../maps/motors/mc_ac75.yaml"),
-    },
-    Builtin {
-        kind: MapKind::Battery,
-        name: "ess_pb25",
-        text: include_str!("../../../maps/batteries/ess_pb25.yaml"),
-    },
-    Builtin {
-        kind: MapKind::Gearbox,
-        name: "tx_5spd",
-        text: include_str!("../../../maps/gearboxes/tx_5spd.yaml"),
-    },
-];
-
-fn find_builtin(kind: MapKind, name: &str) -> Option<&'static Builtin> {
-    BUILTINS
-        .iter()
-        .find(|b| b.kind == kind && b.name.eq_ignore_ascii_case(name))
-}
-
-/// The repository path of a built-in map, e.g. `maps/engines/fc_si41_emis.yaml` (used as the file name
-/// in error messages).
-pub fn builtin_file(kind: MapKind, name: &str) -> String {
-    format!("maps/{}/{}.yaml", kind.folder(), name)
-}
-
-/// Names of the built-in maps of one kind.
-pub fn builtin_names(kind: MapKind) -> Vec<&'static str> {
-    BUILTINS
-        .iter()
-        .filter(|b| b.kind == kind)
-        .map(|b| b.name)
-        .collect()
-}
-
-/// The text of a built-in map; `name` is matched ignoring ASCII case (`FC_SI41_emis` works).
-pub fn builtin(kind: MapKind, name: &str) -> Result<&'static str> {
-    find_builtin(kind, name)
-        .map(|b| b.text)
-        .ok_or_else(|| unknown_builtin(kind, name, None))
-}
-
-fn unknown_builtin(kind: MapKind, name: &str, tried: Option<&Path>) -> Error {
+fn unknown_builtin(kind: ResourceKind, name: &str, tried: Option<&Path>) -> Error {
     let also = tried
         .map(|p| format!(", and there is no file {}", p.display()))
         .unwrap_or_default();
@@ -422,44 +300,10 @@ fn unknown_builtin(kind: MapKind, name: &str, tried: Option<&Path>) -> Error {
         file: name.to_string(),
         field: kind.name().to_string(),
         message: format!(
-            "no built-in {kind} map named `{name}` (built-in: {}){also}",
-            builtin_names(kind).join(", ")
+            "no built-in {kind} named `{name}` (built-in: {}){also}",
+            resources::names(kind)
         ),
     }
-}
-
-/// One row of [`list`].
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct MapListing {
-    /// Kind of map.
-    pub kind: MapKind,
-    /// Built-in name, as accepted by the loaders.
-    pub name: &'static str,
-    /// The file's one-line description.
-    pub description: String,
-}
-
-#[derive(Deserialize)]
-struct DescriptionOnly {
-    #[serde(default)]
-    description: String,
-}
-
-/// All built-in maps with their descriptions (for `ashev list`), in [`MapKind::ALL`] order.
-pub fn list() -> Vec<MapListing> {
-    let mut out: Vec<MapListing> = BUILTINS
-        .iter()
-        .map(|b| MapListing {
-            kind: b.kind,
-            name: b.name,
-            // The built-ins are tested to parse; an unreadable description would show as empty.
-            description: serde_yaml::from_str::<DescriptionOnly>(b.text)
-                .map(|d| d.description)
-                .unwrap_or_default(),
-        })
-        .collect();
-    out.sort_by_key(|m| (m.kind, m.name));
-    out
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -480,8 +324,8 @@ fn looks_like_path(s: &str) -> bool {
 pub fn load<T: ComponentMap>(name_or_path: &str, base_dir: &Path) -> Result<T> {
     let path = base_dir.join(name_or_path);
     if !looks_like_path(name_or_path) {
-        if let Some(b) = find_builtin(T::KIND, name_or_path) {
-            return parse(b.text, &builtin_file(b.kind, b.name));
+        if let Some(r) = resources::find(T::KIND, name_or_path) {
+            return parse(r.text, r.path);
         }
         if !path.is_file() {
             return Err(unknown_builtin(T::KIND, name_or_path, Some(&path)));
@@ -494,6 +338,12 @@ pub fn load<T: ComponentMap>(name_or_path: &str, base_dir: &Path) -> Result<T> {
     parse(&text, &path.display().to_string())
 }
 
+/// Load the built-in map of type `T` named `name` (ignoring ASCII case).
+pub fn load_builtin<T: ComponentMap>(name: &str) -> Result<T> {
+    let r = resources::find(T::KIND, name).ok_or_else(|| unknown_builtin(T::KIND, name, None))?;
+    parse(r.text, r.path)
+}
+
 /// Parse and check a map of type `T` from YAML text; `file` names it in errors.
 pub fn parse<T: ComponentMap>(text: &str, file: &str) -> Result<T> {
     let raw: T::Raw = serde_yaml::from_str(text).map_err(|e| yaml_error(file, &e))?;
@@ -502,7 +352,7 @@ pub fn parse<T: ComponentMap>(text: &str, file: &str) -> Result<T> {
 
 /// A YAML/serde error as [`Error::Data`]: serde_yaml prefixes nested errors with the dotted path
 /// (`thermal.x: unknown field ...`); unknown and missing keys are appended to it.
-fn yaml_error(file: &str, e: &serde_yaml::Error) -> Error {
+pub(crate) fn yaml_error(file: &str, e: &serde_yaml::Error) -> Error {
     let text = e.to_string();
     let (mut field, message) = match text.split_once(": ") {
         Some((path, rest))
@@ -532,173 +382,9 @@ fn yaml_error(file: &str, e: &serde_yaml::Error) -> Error {
     }
 }
 
-/// Load an engine map (built-in name such as `fc_si41_emis`, or a path relative to `base_dir`).
-pub fn engine(name_or_path: &str, base_dir: &Path) -> Result<EngineMap> {
-    load(name_or_path, base_dir)
-}
-
-/// Load a catalyst map (built-in name such as `ex_si_cc`, or a path relative to `base_dir`).
-pub fn catalyst(name_or_path: &str, base_dir: &Path) -> Result<CatalystMap> {
-    load(name_or_path, base_dir)
-}
-
-/// Load a motor map (built-in name such as `mc_ac75`, or a path relative to `base_dir`).
-pub fn motor(name_or_path: &str, base_dir: &Path) -> Result<MotorMap> {
-    load(name_or_path, base_dir)
-}
-
-/// Load a battery module (built-in name such as `ess_pb25`, or a path relative to `base_dir`).
-pub fn battery_module(name_or_path: &str, base_dir: &Path) -> Result<BatteryModule> {
-    load(name_or_path, base_dir)
-}
-
-/// Load a gearbox (built-in name such as `tx_5spd`, or a path relative to `base_dir`).
-pub fn gearbox(name_or_path: &str, base_dir: &Path) -> Result<Gearbox> {
-    load(name_or_path, base_dir)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn every_builtin_parses_and_validates() {
-        let here = Path::new(".");
-        for b in BUILTINS {
-            let file = builtin_file(b.kind, b.name);
-            let name = match b.kind {
-                MapKind::Engine => engine(b.name, here).map(|m| m.info().name().to_string()),
-                MapKind::Catalyst => catalyst(b.name, here).map(|m| m.info().name().to_string()),
-                MapKind::Motor => motor(b.name, here).map(|m| m.info().name().to_string()),
-                MapKind::Battery => {
-                    battery_module(b.name, here).map(|m| m.info().name().to_string())
-                }
-                MapKind::Gearbox => gearbox(b.name, here).map(|m| m.info().name().to_string()),
-            };
-            let name = name.unwrap_or_else(|e| panic!("{file}: {e}"));
-            assert_eq!(name, b.name, "{file}: name key");
-        }
-    }
-
-    #[test]
-    fn every_builtin_carries_source_and_licence() {
-        let e = engine("fc_si41_emis", Path::new(".")).unwrap();
-        let c = catalyst("ex_si_cc", Path::new(".")).unwrap();
-        let m = motor("mc_ac75", Path::new(".")).unwrap();
-        let b = battery_module("ess_pb25", Path::new(".")).unwrap();
-        let g = gearbox("tx_5spd", Path::new(".")).unwrap();
-        for info in [e.info(), c.info(), m.info(), b.info(), g.info()] {
-            let src = info.source().expect("source block");
-            assert!(
-                src.repository.is_some() && src.git_blob.is_some(),
-                "{}",
-                info.name()
-            );
-            let lic = info.licence().expect("licence block");
-            assert!(
-                lic.contains("Alliance for Sustainable Energy"),
-                "{}",
-                info.name()
-            );
-            assert!(!info.description().is_empty());
-        }
-    }
-
-    #[test]
-    fn builtin_names_ignore_case_and_unknown_names_list_the_builtins() {
-        let e = engine("FC_SI41_emis", Path::new(".")).unwrap();
-        assert_eq!(e.info().name(), "fc_si41_emis");
-        assert!(builtin(MapKind::Motor, "MC_AC75").is_ok());
-        let err = engine("fc_si63", Path::new("/nonexistent")).unwrap_err();
-        let text = err.to_string();
-        assert!(matches!(err, Error::Data { .. }), "{text}");
-        assert!(text.contains("fc_si41_emis"), "{text}");
-        let err = builtin(MapKind::Gearbox, "tx_6spd").unwrap_err();
-        assert!(err.to_string().contains("tx_5spd"));
-    }
-
-    #[test]
-    fn list_shows_every_builtin_with_its_description() {
-        let l = list();
-        assert_eq!(l.len(), BUILTINS.len());
-        for kind in MapKind::ALL {
-            assert!(l.iter().any(|m| m.kind == kind), "{kind}");
-        }
-        let e = l.iter().find(|m| m.name == "fc_si41_emis").unwrap();
-        assert!(e.description.contains("Geo Metro"), "{}", e.description);
-        assert!(l.iter().all(|m| !m.description.is_empty()));
-    }
-
-    #[test]
-    fn a_missing_file_is_an_io_error_naming_the_path() {
-        let err = gearbox("missing.yaml", Path::new("/nonexistent-dir")).unwrap_err();
-        match &err {
-            Error::Io { path, .. } => assert!(path.ends_with("missing.yaml")),
-            other => panic!("expected Io, got {other:?}"),
-        }
-    }
-
-    #[test]
-    fn a_user_file_is_read_relative_to_base_dir_and_errors_name_file_and_field() {
-        let dir = std::env::temp_dir().join(format!("ashev-maps-test-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let good = builtin(MapKind::Gearbox, "tx_5spd").unwrap();
-        std::fs::write(dir.join("my_box.yaml"), good).unwrap();
-        let g = gearbox("my_box.yaml", &dir).unwrap();
-        assert_eq!(g.ratios().len(), 5);
-        // A bare name that is not a built-in but is an existing file is read too.
-        std::fs::write(dir.join("plainname"), good).unwrap();
-        assert!(gearbox("plainname", &dir).is_ok());
-
-        let bad = good.replace("efficiency: 0.95", "efficiency: -0.95");
-        std::fs::write(dir.join("bad_box.yaml"), bad).unwrap();
-        match gearbox("bad_box.yaml", &dir).unwrap_err() {
-            Error::Data {
-                file,
-                field,
-                message,
-            } => {
-                assert!(file.ends_with("bad_box.yaml"), "{file}");
-                assert_eq!(field, "efficiency");
-                assert!(message.contains("(0, 1]"), "{message}");
-            }
-            other => panic!("expected Data, got {other:?}"),
-        }
-        std::fs::remove_dir_all(&dir).ok();
-    }
-
-    #[test]
-    fn unknown_keys_are_refused_with_the_key_and_its_parent() {
-        let text = builtin(MapKind::Engine, "fc_si41_emis").unwrap().replace(
-            "  thermostat_c: 96.0",
-            "  thermostat_c: 96.0\n  thermostat_f: 205.0",
-        );
-        let err = parse::<EngineMap>(&text, "x.yaml").unwrap_err();
-        match err {
-            Error::Data { file, field, .. } => {
-                assert_eq!(file, "x.yaml");
-                assert_eq!(field, "thermal.thermostat_f");
-            }
-            other => panic!("expected Data, got {other:?}"),
-        }
-        let text = builtin(MapKind::Gearbox, "tx_5spd").unwrap().to_string() + "gear_count: 5\n";
-        match parse::<Gearbox>(&text, "g.yaml").unwrap_err() {
-            Error::Data { field, .. } => assert_eq!(field, "gear_count"),
-            other => panic!("expected Data, got {other:?}"),
-        }
-    }
-
-    #[test]
-    fn a_wrong_version_is_refused() {
-        let text = builtin(MapKind::Battery, "ess_pb25")
-            .unwrap()
-            .replace("version: 1", "version: 2");
-        match parse::<BatteryModule>(&text, "b.yaml").unwrap_err() {
-            Error::Data { field, message, .. } => {
-                assert_eq!(field, "version");
-                assert!(message.contains("must be 1"), "{message}");
-            }
-            other => panic!("expected Data, got {other:?}"),
-        }
-    }
+/// The text of a built-in map of `kind`; `name` is matched ignoring ASCII case (`FC_SI41_emis` works).
+pub fn builtin(kind: ResourceKind, name: &str) -> Result<&'static str> {
+    resources::find(kind, name)
+        .map(|r| r.text)
+        .ok_or_else(|| unknown_builtin(kind, name, None))
 }

@@ -10,10 +10,10 @@
 use serde::{Deserialize, Serialize};
 
 use crate::check;
-use crate::engine::Species;
 use crate::error::Invalid;
-use crate::maps::{self, check_each, MapInfo, Source};
-use crate::table::Table1;
+use crate::map_file::{self, check_each, MapInfo, Source};
+use crate::numerics::table::Table1;
+use crate::powertrain::engine::map::Species;
 
 /// One value per species (HC, CO, NOx).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -204,7 +204,7 @@ pub struct RawCatalystMap {
 }
 
 /// A validated catalyst map. Built by [`CatalystMap::new`] or deserialised from a map file
-/// (see [`crate::maps::catalyst`]).
+/// (see [`crate::map_file::catalyst`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawCatalystMap", into = "RawCatalystMap")]
 pub struct CatalystMap {
@@ -216,7 +216,7 @@ pub struct CatalystMap {
     mat_resistance: Table1,
 }
 
-crate::maps::component_map!(CatalystMap, RawCatalystMap, Catalyst);
+crate::map_file::component_map!(CatalystMap, RawCatalystMap, Catalyst);
 
 fn check_thermal(t: &CatalystThermal) -> Result<(Table1, Table1), Invalid> {
     let w = |e: Invalid| e.within("thermal");
@@ -281,7 +281,7 @@ fn check_thermal(t: &CatalystThermal) -> Result<(Table1, Table1), Invalid> {
     }
     let m = &t.monolith_to_internal;
     let within = |e: Invalid| w(e.within("monolith_to_internal"));
-    let cell = maps::curve(
+    let cell = map_file::curve(
         "temperature_c",
         &m.temperature_c,
         "monolith_cell_resistance_m2_k_per_w",
@@ -292,7 +292,7 @@ fn check_thermal(t: &CatalystThermal) -> Result<(Table1, Table1), Invalid> {
         check::positive(f, v, "m² K/W")
     })
     .map_err(within)?;
-    let mat = maps::curve(
+    let mat = map_file::curve(
         "temperature_c",
         &m.temperature_c,
         "mat_resistance_m2_k_per_w",
@@ -320,7 +320,7 @@ impl CatalystMap {
         )?;
         let temperature_c = &raw.temperature_c;
         let curve = |field: &str, values: Vec<f64>| -> Result<Table1, Invalid> {
-            let t = maps::curve("temperature_c", temperature_c, field, values)?;
+            let t = map_file::curve("temperature_c", temperature_c, field, values)?;
             check_each(field, t.y(), |f, v| check::in_range(f, v, 0.0, 1.0, ""))?;
             Ok(t)
         };
@@ -349,7 +349,7 @@ impl CatalystMap {
         let i = &self.info;
         let [hc, co, nox] = &self.conversion;
         RawCatalystMap {
-            version: maps::FORMAT_VERSION,
+            version: map_file::FORMAT_VERSION,
             name: i.name.clone(),
             description: i.description.clone(),
             source: i.source.clone(),
@@ -447,16 +447,20 @@ impl CatalystMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::maps::MapKind;
-    use crate::maps::{builtin, parse};
+    use crate::map_file::{builtin, parse};
+    use crate::resources::ResourceKind;
     use std::path::Path;
 
     fn cc() -> CatalystMap {
-        crate::maps::catalyst("ex_si_cc", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::engine::catalyst::CatalystMap>(
+            "ex_si_cc",
+            Path::new("."),
+        )
+        .unwrap()
     }
 
     fn raw_cc() -> RawCatalystMap {
-        serde_yaml::from_str(builtin(MapKind::Catalyst, "ex_si_cc").unwrap()).unwrap()
+        serde_yaml::from_str(builtin(ResourceKind::Catalyst, "ex_si_cc").unwrap()).unwrap()
     }
 
     #[test]
@@ -551,7 +555,7 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused() {
-        let text = builtin(MapKind::Catalyst, "ex_si_cc")
+        let text = builtin(ResourceKind::Catalyst, "ex_si_cc")
             .unwrap()
             .replace("  co: 17.0", "  co: 17.0\n  pm: 0.4");
         let e = parse::<CatalystMap>(&text, "c.yaml").unwrap_err();

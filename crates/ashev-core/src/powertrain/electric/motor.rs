@@ -19,8 +19,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::maps::{self, check_each, check_grid, MapInfo, Source};
-use crate::table::{Cell1, Extrapolation, Table1, Table2};
+use crate::map_file::{self, check_each, check_grid, MapInfo, Source};
+use crate::numerics::table::{Cell1, Extrapolation, Table1, Table2};
 
 /// Thermal data of the motor (values reached through a validated [`MotorMap`] have been checked).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -81,7 +81,7 @@ pub struct RawMotorMap {
 }
 
 /// A validated motor map. Built by [`MotorMap::new`] or deserialised from a map file
-/// (see [`crate::maps::motor`]).
+/// (see [`crate::map_file::motor`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawMotorMap", into = "RawMotorMap")]
 pub struct MotorMap {
@@ -100,7 +100,7 @@ pub struct MotorMap {
     thermal: MotorThermal,
 }
 
-crate::maps::component_map!(MotorMap, RawMotorMap, Motor);
+crate::map_file::component_map!(MotorMap, RawMotorMap, Motor);
 
 /// Index of the zero torque; the axis must be symmetric about it (relative tolerance 1e-9).
 fn zero_torque_index(torque: &[f64]) -> Result<usize, Invalid> {
@@ -148,7 +148,7 @@ fn electrical_power_grid(eff: &Table2, zero: usize) -> Result<Table2, Invalid> {
             nt - 1 - j
         }
     };
-    maps::derived_grid("electrical_power_w", eff, |i, j| {
+    map_file::derived_grid("electrical_power_w", eff, |i, j| {
         let (li, lj) = (loss_row(i), loss_col(j));
         let loss = (1.0 / eff.at(li, lj) - 1.0) * torque[lj] * speed[li];
         torque[j] * speed[i] + loss
@@ -169,7 +169,7 @@ impl MotorMap {
         )?;
         let speed = raw.speed_rad_per_s;
         let torque = raw.torque_n_m;
-        let efficiency = maps::grid(
+        let efficiency = map_file::grid(
             "speed_rad_per_s",
             &speed,
             "torque_n_m",
@@ -186,7 +186,7 @@ impl MotorMap {
         })?;
         let t_top = torque[torque.len() - 1];
         let tol = 1e-9 * t_top;
-        let torque_max_n_m = maps::curve(
+        let torque_max_n_m = map_file::curve(
             "speed_rad_per_s",
             &speed,
             "torque_max_n_m",
@@ -195,7 +195,7 @@ impl MotorMap {
         check_each("torque_max_n_m", torque_max_n_m.y(), |f, v| {
             check::in_range(f, v, 0.0, t_top + tol, "N·m (up to the largest torque_n_m)")
         })?;
-        let torque_min_n_m = maps::curve(
+        let torque_min_n_m = map_file::curve(
             "speed_rad_per_s",
             &speed,
             "torque_min_n_m",
@@ -254,7 +254,7 @@ impl MotorMap {
     pub fn to_raw(&self) -> RawMotorMap {
         let i = &self.info;
         RawMotorMap {
-            version: maps::FORMAT_VERSION,
+            version: map_file::FORMAT_VERSION,
             name: i.name.clone(),
             description: i.description.clone(),
             source: i.source.clone(),
@@ -262,7 +262,7 @@ impl MotorMap {
             notes: i.notes.clone(),
             speed_rad_per_s: self.speed_axis_rad_per_s().to_vec(),
             torque_n_m: self.torque_axis_n_m().to_vec(),
-            efficiency: maps::rows(&self.efficiency),
+            efficiency: map_file::rows(&self.efficiency),
             torque_max_n_m: self.torque_max_n_m.y().to_vec(),
             torque_min_n_m: self.torque_min_n_m.y().to_vec(),
             overtorque_factor: self.overtorque_factor,
@@ -445,16 +445,20 @@ impl MotorMap {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::maps::MapKind;
-    use crate::maps::{builtin, parse};
+    use crate::map_file::{builtin, parse};
+    use crate::resources::ResourceKind;
     use std::path::Path;
 
     fn ac75() -> MotorMap {
-        crate::maps::motor("mc_ac75", Path::new(".")).unwrap()
+        crate::map_file::load::<crate::powertrain::electric::motor::MotorMap>(
+            "mc_ac75",
+            Path::new("."),
+        )
+        .unwrap()
     }
 
     fn raw_ac75() -> RawMotorMap {
-        serde_yaml::from_str(builtin(MapKind::Motor, "mc_ac75").unwrap()).unwrap()
+        serde_yaml::from_str(builtin(ResourceKind::Motor, "mc_ac75").unwrap()).unwrap()
     }
 
     #[test]
@@ -589,7 +593,7 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused() {
-        let text = builtin(MapKind::Motor, "mc_ac75")
+        let text = builtin(ResourceKind::Motor, "mc_ac75")
             .unwrap()
             .replace("mass_kg: 91.0", "mass_kg: 91.0\nmax_voltage_v: 400");
         let e = parse::<MotorMap>(&text, "m.yaml").unwrap_err();

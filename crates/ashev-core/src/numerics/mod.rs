@@ -1,0 +1,6 @@
+//! Numerical building blocks with no physics of their own: validated lookup tables, the RK4 stepper and
+//! the exact first-order lag.
+
+pub mod lag;
+pub mod rk4;
+pub mod table;
