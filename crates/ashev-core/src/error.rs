@@ -32,6 +32,17 @@ pub enum Error {
         /// What is wrong and what is allowed.
         message: String,
     },
+    /// A function of the library was called with an argument outside what it accepts (API misuse, not
+    /// a file's content).
+    #[error("argument `{name}` = {value}: {allowed}")]
+    Argument {
+        /// The argument's name, e.g. `dt_s`.
+        name: String,
+        /// The value given, as text.
+        value: String,
+        /// What is allowed, e.g. `must be in (0, inf) s`.
+        allowed: String,
+    },
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]
     Io {
@@ -63,6 +74,17 @@ fn location(path: &std::path::Path, line: Option<usize>, column: Option<usize>) 
         (Some(l), Some(c)) => format!("{}:{l}:{c}", path.display()),
         (Some(l), None) => format!("{}:{l}", path.display()),
         _ => path.display().to_string(),
+    }
+}
+
+impl Error {
+    /// An [`Error::Argument`] for `name` = `value`.
+    pub fn argument(name: &str, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
+        Error::Argument {
+            name: name.to_string(),
+            value: value.to_string(),
+            allowed: allowed.into(),
+        }
     }
 }
 

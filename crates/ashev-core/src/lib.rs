@@ -21,6 +21,7 @@ pub mod ride;
 pub mod road;
 pub mod scenario;
 pub mod sim;
+pub mod units;
 pub mod vehicle;
 
 pub use error::{Error, Invalid, Result};

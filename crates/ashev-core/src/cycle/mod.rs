@@ -21,11 +21,7 @@ use crate::resources::{self, Resource, ResourceKind};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
-/// Kilometres per hour in one mile per hour (exact: 1 mile = 1609.344 m).
-pub const KMH_PER_MPH: f64 = 1.609344;
-
-/// Kilometres per hour in one metre per second (exact).
-pub const KMH_PER_M_PER_S: f64 = 3.6;
+pub use crate::units::{KMH_PER_MPH, KMH_PER_M_PER_S};
 
 /// Largest allowed `repeat`.
 pub const MAX_REPEAT: u32 = 1000;

@@ -26,8 +26,7 @@ use crate::error::Invalid;
 use crate::powertrain::engine::thermal::{StartCondition, ThermalSpec};
 use crate::powertrain::strategy::StrategySpec;
 
-/// Kilometres per hour in one metre per second.
-pub(crate) const KMH_PER_M_PER_S: f64 = 3.6;
+pub(crate) use crate::units::KMH_PER_M_PER_S;
 
 /// ADVISOR's speed-dependent shift speeds for a 5-speed box (`PTC_CONV.m`, `tx_spd_dep_upshift`), km/h.
 pub const DEFAULT_UPSHIFT_KMH: [f64; 4] = [24.0, 40.0, 64.0, 75.0];
