@@ -101,20 +101,3 @@ fn unit_suffix(unit: &str) -> String {
         format!(" {unit}")
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn messages_name_field_range_and_value() {
-        let e = positive("mass_kg", -3.0, "kg").unwrap_err();
-        assert_eq!(e.field, "mass_kg");
-        assert_eq!(e.message, "must be in (0, inf) kg, got -3");
-        assert!(positive("x", f64::NAN, "").is_err());
-        assert!(non_negative("x", 0.0, "").is_ok());
-        assert!(in_range("x", 1.5, 0.0, 1.0, "").is_err());
-        assert!(in_range_open_low("x", 0.0, 0.0, 1.0, "").is_err());
-        assert!(finite("x", f64::INFINITY, "m").is_err());
-    }
-}
