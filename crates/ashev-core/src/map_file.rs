@@ -1,5 +1,5 @@
-//! Component data files: the registry of built-in maps compiled into the binary, and the loaders that take a
-//! built-in name or a path to a user's own file.
+//! Component data files: the header every map file shares, and the loaders that take a built-in name (see
+//! [`crate::resources`]) or a path to a user's own file.
 //!
 //! A map file is YAML with `version: 1`, a `name`, a one-line `description`, optional `source` (a block),
 //! `licence` (the notice, verbatim) and `notes` (provenance, never used in computation), and its data with
@@ -8,8 +8,9 @@
 //! `maps/gearboxes/`); they were produced from NREL ADVISOR 2003 data by `maps/convert_advisor_components.py`
 //! and are embedded with `include_str!`, so nothing is read from disk for them at run time.
 //!
-//! Each component type implements [`ComponentMap`]; [`load`] and [`parse`] work for all of them, and
-//! [`engine`], [`catalyst`], [`motor`], [`battery_module`] and [`gearbox`] are the typed shorthands.
+//! Each component type implements [`ComponentMap`]; [`load`], [`load_builtin`] and [`parse`] work for all
+//! of them (`map_file::load::<EngineMap>("fc_si41_emis", dir)`). The header is written once, as
+//! [`MapHeader`], which each file form takes in with `#[serde(flatten)]`.
 
 use std::path::Path;
 
@@ -125,6 +126,28 @@ pub struct CrossCheck {
     pub result: Option<String>,
 }
 
+/// The header every map file starts with, as written (the raw twin of [`MapInfo`]). A file form takes it in
+/// with `#[serde(flatten)] pub header: MapHeader`, so the six keys are declared once.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MapHeader {
+    /// File format version, must be [`FORMAT_VERSION`].
+    pub version: u32,
+    /// Map name.
+    pub name: String,
+    /// One-line description.
+    pub description: String,
+    /// Provenance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<Source>,
+    /// Licence notice of the data, verbatim.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub licence: Option<String>,
+    /// Notes on conversions and choices.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
+}
+
 /// Name, description and provenance of a validated map.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapInfo {
@@ -161,6 +184,23 @@ impl MapInfo {
             licence,
             notes,
         })
+    }
+
+    /// Check a file's header: `version` must be [`FORMAT_VERSION`], `name` not empty.
+    pub fn from_header(h: MapHeader) -> Result<Self, Invalid> {
+        Self::new(h.version, h.name, h.description, h.source, h.licence, h.notes)
+    }
+
+    /// The file form of this header.
+    pub fn header(&self) -> MapHeader {
+        MapHeader {
+            version: FORMAT_VERSION,
+            name: self.name.clone(),
+            description: self.description.clone(),
+            source: self.source.clone(),
+            licence: self.licence.clone(),
+            notes: self.notes.clone(),
+        }
     }
 
     /// The map's name, e.g. `fc_si41_emis`.
