@@ -1,376 +1,261 @@
-//! The fast inference path: per-input lookup of the sets that are on, rule firing over the combinations
-//! of on sets, and the fixed-size buffer of fired output sets handed to the exact centroid.
+//! Inference for one pair of inputs: fuzzification, the rules of the sets that are on, aggregation and the
+//! exact centre of gravity (the formulas are in the [module documentation](super)).
 
-use super::centroid::{envelope, union2, union3, OutputShape, PairTables};
-use super::{Aggregation, FuzzySystem, Rules, Variable, MAX_INPUTS, MAX_SETS};
+use super::{Aggregation, FuzzySet, FuzzySystem, Variable, INPUTS, MAX_SETS};
 
-impl FuzzySystem {
-    /// [`FuzzySystem::infer_n`] for a slice (dispatch on its length, which must be the input count).
-    pub(super) fn infer(&self, inputs: &[f64]) -> Outcome {
-        if inputs.len() != self.index.len() {
-            return Outcome::BadInput;
-        }
-        macro_rules! dispatch {
-            ($($n:literal)*) => {
-                match inputs.len() {
-                    $($n => self.infer_n::<$n>(inputs.try_into().expect("length checked")),)*
-                    _ => Outcome::BadInput,
-                }
-            };
-        }
-        const _: () = assert!(MAX_INPUTS == 8, "extend the dispatch below");
-        dispatch!(2 3 4 5 6 7 8)
-    }
-
-    /// The inference for `N` inputs (`N` = the system's input count).
-    ///
-    /// Fuzzification looks each input up in its [`InputIndex`] (a binary search over the sorted set
-    /// corners), which yields exactly the sets with μ > 0 there, usually two. Only combinations of those can
-    /// fire; for a rule table they are visited in the order of the table's cells (last input fastest, set
-    /// indices ascending), for a rule list the list is scanned.
-    #[inline]
-    pub(super) fn infer_n<const N: usize>(&self, inputs: &[f64; N]) -> Outcome {
-        let mut x = [0.0f64; N];
-        let mut on: [&[Term]; N] = [&[]; N];
-        for i in 0..N {
-            if inputs[i].is_nan() {
-                return Outcome::BadInput;
-            }
-            let index = &self.index[i];
-            x[i] = inputs[i].clamp(index.lo, index.hi);
-            on[i] = index.on(x[i]);
-            if on[i].is_empty() {
-                // Cannot happen: the sets cover the universe (checked at construction).
-                return Outcome::NoRuleFired;
-            }
-        }
-        if self.few_fired {
-            self.fire::<N, FEW, { 4 * FEW }>(&x, &on)
-        } else {
-            self.fire::<N, MAX_SETS, { 4 * MAX_SETS }>(&x, &on)
-        }
-    }
-
-    /// Rules and defuzzification, with room for `C` distinct fired output sets (`E` = 4·`C`).
-    #[inline]
-    fn fire<const N: usize, const C: usize, const E: usize>(
-        &self,
-        x: &[f64; N],
-        on: &[&[Term]; N],
-    ) -> Outcome {
-        let mut fired = Fired::<C>::new(self.aggregation);
-        match &self.rules {
-            Rules::Table { cells, .. } if N == 2 => {
-                for t0 in on[0] {
-                    let m0 = t0.mu(x[0]);
-                    for t1 in on[1] {
-                        let w = m0.min(t1.mu(x[1]));
-                        if let Some(&out) = cells.get((t0.offset + t1.offset) as usize) {
-                            if out != 0 {
-                                fired.fire(&self.shapes, out - 1, w);
-                            }
-                        }
-                    }
-                }
-            }
-            Rules::Table { cells, .. } => {
-                // Odometer over the combinations of "on" sets, with the running premise (min) and cell
-                // offset of each prefix: premise[i] = min of the memberships of inputs 0..=i.
-                let mut pos = [0usize; N];
-                let mut premise = [0.0f64; N];
-                let mut offset = [0u32; N];
-                let mut from = 0;
-                'combinations: loop {
-                    for i in from..N {
-                        let t = &on[i][pos[i]];
-                        let m = t.mu(x[i]);
-                        let (w0, o0) = if i == 0 {
-                            (f64::INFINITY, 0)
-                        } else {
-                            (premise[i - 1], offset[i - 1])
-                        };
-                        premise[i] = w0.min(m);
-                        offset[i] = o0 + t.offset;
-                    }
-                    if let Some(&out) = cells.get(offset[N - 1] as usize) {
-                        if out != 0 {
-                            fired.fire(&self.shapes, out - 1, premise[N - 1]);
-                        }
-                    }
-                    let mut i = N;
-                    loop {
-                        if i == 0 {
-                            break 'combinations;
-                        }
-                        i -= 1;
-                        pos[i] += 1;
-                        if pos[i] < on[i].len() {
-                            break;
-                        }
-                        pos[i] = 0;
-                    }
-                    from = i;
-                }
-            }
-            Rules::List(list) => {
-                let mut mu = [[0.0f64; MAX_SETS]; N];
-                for i in 0..N {
-                    for t in on[i] {
-                        mu[i][t.set as usize] = t.mu(x[i]);
-                    }
-                }
-                for r in list {
-                    let mut w = f64::INFINITY;
-                    for (&k, m) in r.when[..N].iter().zip(&mu) {
-                        if k != 0 {
-                            w = w.min(m[k as usize - 1]);
-                        }
-                    }
-                    fired.fire(&self.shapes, r.then, w);
-                }
-            }
-        }
-        fired.centroid::<E>(&self.shapes, self.pairs.as_ref())
-    }
-}
-
-/// Room for fired output sets on the fast path: systems that cannot fire more distinct output sets than
-/// this at once (the ADVISOR rule bases: two sets per input are on, so at most 4 rules fire) use buffers
-/// of this size, others [`MAX_SETS`].
-pub(super) const FEW: usize = 4;
-
-/// Most distinct output sets that can fire at once: the output set count, the product of the inputs'
-/// largest on-set counts (rule table), the rule count (rule list).
-pub(super) fn most_fired(index: &[InputIndex], rules: &Rules, n_out: usize) -> usize {
-    let combinations = match rules {
-        Rules::Table { .. } => index
-            .iter()
-            .map(InputIndex::most_on)
-            .fold(1usize, usize::saturating_mul),
-        Rules::List(list) => list.len(),
-    };
-    combinations.min(n_out)
-}
-
+/// What an inference gives before the fallbacks of [`FuzzySystem::eval2`].
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Outcome {
+    /// The centre of gravity, in the output variable's units.
     Value(f64),
+    /// No rule fired (or the aggregated set has no area).
     NoRuleFired,
+    /// An input is NaN.
     BadInput,
 }
 
-// ------------------------------------------------------------------------------------------------
-// Precomputed lookup
-
-/// Where the sets of one input are "on" (μ > 0), built once by [`FuzzySystem::new`].
-///
-/// The universe edges and all set corners, sorted and without repeats, cut the universe into cells:
-/// cell `2j` is the point `breaks[j]`, cell `2j + 1` the open interval `(breaks[j], breaks[j + 1])`. On an
-/// open cell every set is either 0 throughout or one straight piece that is > 0 throughout (its corners
-/// are not inside the cell), so each cell stores the sets that are on there, with their line.
-///
-/// The break at or after `x` is found from a bucket table: `bucket[g]` is the first break at or after the
-/// left end of the g-th of equal buckets over the universe, corrected by stepping over the breaks between
-/// (none when the breaks are evenly spaced, as in the ADVISOR rule bases).
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct InputIndex {
-    lo: f64,
-    hi: f64,
-    breaks: Vec<f64>,
-    /// Buckets per unit of x.
-    buckets_per_x: f64,
-    bucket: Vec<u32>,
-    /// The terms of cell `c` are `terms[first[c]..first[c + 1]]`.
-    first: Vec<u32>,
-    terms: Vec<Term>,
-}
-
-/// A set that is on in a cell, with its membership there.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Term {
-    /// μ(x) = level + slope·(x − at) on the cell.
-    level: f64,
-    slope: f64,
-    at: f64,
-    /// The set's index in its variable, times the input's rule-table stride (0 for a rule list).
-    offset: u32,
-    /// The set's index in its variable.
-    set: u8,
-}
-
-impl Term {
-    #[inline]
-    fn mu(&self, x: f64) -> f64 {
-        self.level + self.slope * (x - self.at)
-    }
-}
-
-impl InputIndex {
-    pub(super) fn new(var: &Variable, stride: usize) -> Self {
-        let [lo, hi] = var.universe;
-        let mut breaks = vec![lo, hi];
-        breaks.extend(var.sets.iter().flat_map(|s| s.corners));
-        breaks.sort_unstable_by(f64::total_cmp);
-        breaks.dedup();
-        let mut first = vec![0u32];
-        let mut terms = Vec::new();
-        for (j, &x) in breaks.iter().enumerate() {
-            let term = |k: usize, level, slope, at| Term {
-                level,
-                slope,
-                at,
-                offset: (k * stride) as u32,
-                set: k as u8,
-            };
-            // The point: its exact membership, as a constant.
-            for (k, s) in var.sets.iter().enumerate() {
-                let m = s.membership(x);
-                if m > 0.0 {
-                    terms.push(term(k, m, 0.0, 0.0));
-                }
-            }
-            first.push(terms.len() as u32);
-            // The open interval to the next break.
-            let Some(&r) = breaks.get(j + 1) else {
-                break;
-            };
-            let mid = 0.5 * (x + r);
-            for (k, s) in var.sets.iter().enumerate() {
-                let [a, b, c, d] = s.corners;
-                if mid <= a || mid >= d {
-                    continue;
-                }
-                terms.push(if mid < b {
-                    term(k, 0.0, 1.0 / (b - a), a)
-                } else if mid > c {
-                    term(k, 0.0, -1.0 / (d - c), d)
-                } else {
-                    term(k, 1.0, 0.0, 0.0)
-                });
-            }
-            first.push(terms.len() as u32);
-        }
-        let n_buckets = (4 * breaks.len()).min(4096);
-        let buckets_per_x = n_buckets as f64 / (hi - lo);
-        let bucket = (0..n_buckets)
-            .map(|g| breaks.partition_point(|&b| b < lo + g as f64 / buckets_per_x) as u32)
-            .collect();
-        Self {
-            lo,
-            hi,
-            breaks,
-            buckets_per_x,
-            bucket,
-            first,
-            terms,
-        }
-    }
-
-    /// The sets that are on at `x` (clamped into the universe).
-    #[inline]
-    fn on(&self, x: f64) -> &[Term] {
-        // k = the first break ≥ x; x ≤ hi = the last break, and x = lo if k = 0. The bucket's guess is
-        // corrected both ways, so rounding in the bucket arithmetic cannot make it wrong.
-        // (Through i32: a saturating f64 → i32 cast is much cheaper than f64 → usize.)
-        let g = (((x - self.lo) * self.buckets_per_x) as i32).max(0) as usize;
-        let breaks = &self.breaks[..];
-        let mut k = self.bucket[g.min(self.bucket.len() - 1)] as usize;
-        while k > 0 && breaks[k - 1] >= x {
-            k -= 1;
-        }
-        while k + 1 < breaks.len() && breaks[k] < x {
-            k += 1;
-        }
-        let cell = if breaks[k] == x {
-            2 * k
-        } else {
-            (2 * k).saturating_sub(1)
-        };
-        match (self.first.get(cell), self.first.get(cell + 1)) {
-            (Some(&s), Some(&e)) => &self.terms[s as usize..e as usize],
-            _ => &[],
-        }
-    }
-
-    /// The most sets on in one cell.
-    fn most_on(&self) -> usize {
-        self.first
-            .windows(2)
-            .map(|w| (w[1] - w[0]) as usize)
-            .max()
-            .unwrap_or(0)
-    }
-}
-
-// ------------------------------------------------------------------------------------------------
-// Aggregation and exact defuzzification
-
-/// Collects the fired rules: the distinct output sets fired with their strongest firing (max, up to `C`
-/// of them, in the order they first fired), or running area and moment (sum, in firing order).
-struct Fired<const C: usize> {
-    aggregation: Aggregation,
-    pieces: [(u8, f64); C],
+/// The sets of one input that are on (μ > 0) at a value: `set[..n]` with memberships `mu[..n]`.
+struct On {
+    set: [u8; MAX_SETS],
+    mu: [f64; MAX_SETS],
     n: usize,
-    area: f64,
-    moment: f64,
 }
 
-impl<const C: usize> Fired<C> {
-    #[inline]
-    fn new(aggregation: Aggregation) -> Self {
-        Self {
-            aggregation,
-            pieces: [(0, 0.0); C],
-            n: 0,
-            area: 0.0,
-            moment: 0.0,
-        }
-    }
+impl On {
+    const NONE: On = On {
+        set: [0; MAX_SETS],
+        mu: [0.0; MAX_SETS],
+        n: 0,
+    };
 
-    #[inline(always)]
-    fn fire(&mut self, shapes: &[OutputShape], out: u8, w: f64) {
-        if w <= 0.0 {
-            return;
-        }
-        match self.aggregation {
-            Aggregation::Max => {
-                for (k, h) in &mut self.pieces[..self.n] {
-                    if *k == out {
-                        *h = h.max(w);
-                        return;
-                    }
-                }
-                // C is at least the most distinct output sets the system can fire (`most_fired`).
-                self.pieces[self.n] = (out, w);
+    /// Fuzzify `x`, clamped into the variable's universe first.
+    #[inline]
+    fn fuzzify(&mut self, var: &Variable, x: f64) {
+        let x = x.clamp(var.universe[0], var.universe[1]);
+        self.n = 0;
+        for (k, s) in var.sets.iter().enumerate() {
+            let m = s.membership(x);
+            if m > 0.0 {
+                self.set[self.n] = k as u8;
+                self.mu[self.n] = m;
                 self.n += 1;
             }
-            Aggregation::Sum => {
-                let (a, m) = shapes[out as usize].clipped_moments(w);
-                self.area += a;
-                self.moment += m;
-            }
         }
     }
 
-    #[inline]
-    fn centroid<const E: usize>(
-        &self,
-        shapes: &[OutputShape],
-        pairs: Option<&PairTables>,
-    ) -> Outcome {
-        let (area, moment) = match self.aggregation {
-            Aggregation::Sum => (self.area, self.moment),
-            Aggregation::Max => match self.pieces[..self.n] {
-                [] => return Outcome::NoRuleFired,
-                [(k, h)] => shapes[k as usize].clipped_moments(h),
-                [p, q] => union2(shapes, pairs, p, q),
-                [p, q, r] => union3(shapes, p, q, r),
-                ref pieces => envelope::<C, E>(shapes, pieces),
-            },
-        };
+    fn iter(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.set[..self.n]
+            .iter()
+            .zip(&self.mu[..self.n])
+            .map(|(&k, &m)| (k as usize, m))
+    }
+}
+
+impl FuzzySystem {
+    /// Fuzzify both inputs, fire the rules of the combinations of sets that are on (premise = min of the
+    /// memberships), aggregate and take the centre of gravity.
+    pub(super) fn infer(&self, x: [f64; INPUTS]) -> Outcome {
+        if x.iter().any(|v| v.is_nan()) {
+            return Outcome::BadInput;
+        }
+        let mut on = [On::NONE, On::NONE];
+        for ((on, var), &x) in on.iter_mut().zip(&self.inputs).zip(&x) {
+            on.fuzzify(var, x);
+        }
+        let [on0, on1] = &on;
+        let n1 = self.inputs[1].sets.len();
+        let sets = &self.output.sets;
+        let mut fired = Fired::new(self.aggregation);
+        for (i, m0) in on0.iter() {
+            for (j, m1) in on1.iter() {
+                let out = self.rules[i * n1 + j];
+                if out != 0 {
+                    let k = out as usize - 1;
+                    fired.fire(&sets[k], k, m0.min(m1));
+                }
+            }
+        }
+        let (area, moment) = fired.moments(sets);
         if area > 0.0 && area.is_finite() && moment.is_finite() {
             Outcome::Value(moment / area)
         } else {
             Outcome::NoRuleFired
         }
     }
+}
+
+/// The fired rules: per output set its strongest firing (max), or the running area and moment (sum).
+struct Fired {
+    aggregation: Aggregation,
+    strength: [f64; MAX_SETS],
+    area: f64,
+    moment: f64,
+}
+
+impl Fired {
+    #[inline]
+    fn new(aggregation: Aggregation) -> Self {
+        Self {
+            aggregation,
+            strength: [0.0; MAX_SETS],
+            area: 0.0,
+            moment: 0.0,
+        }
+    }
+
+    /// Rule implying output set `k` (`set`) fired at strength `w`.
+    #[inline]
+    fn fire(&mut self, set: &FuzzySet, k: usize, w: f64) {
+        if w <= 0.0 {
+            return;
+        }
+        match self.aggregation {
+            Aggregation::Max => self.strength[k] = self.strength[k].max(w),
+            Aggregation::Sum => {
+                let (a, m) = clipped_moments(&set.corners, w);
+                self.area += a;
+                self.moment += m;
+            }
+        }
+    }
+
+    /// Area and first moment of the aggregated output set.
+    #[inline]
+    fn moments(&self, sets: &[FuzzySet]) -> (f64, f64) {
+        match self.aggregation {
+            Aggregation::Sum => (self.area, self.moment),
+            Aggregation::Max => {
+                let mut pieces = [([0.0f64; 4], 0.0f64); MAX_SETS];
+                let mut n = 0;
+                for (set, &h) in sets.iter().zip(&self.strength) {
+                    if h > 0.0 {
+                        pieces[n] = (set.corners, h);
+                        n += 1;
+                    }
+                }
+                envelope_moments(&pieces[..n])
+            }
+        }
+    }
+}
+
+/// Area and first moment ∫x·y dx of the straight segment from `(x0, y0)` to `(x1, y1)` down to y = 0.
+#[inline]
+fn segment_moments(x0: f64, y0: f64, x1: f64, y1: f64) -> (f64, f64) {
+    let w = x1 - x0;
+    (
+        0.5 * w * (y0 + y1),
+        w * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)) / 6.0,
+    )
+}
+
+/// Corners `[a, b', c', d]` of a trapezoid `k` clipped at height `h` (μ = h on `[b', c']`).
+#[inline]
+fn clipped_corners(k: &[f64; 4], h: f64) -> [f64; 4] {
+    let [a, b, c, d] = *k;
+    [a, a + h * (b - a), d - h * (d - c), d]
+}
+
+/// Area and first moment of one trapezoid `k` clipped at height `h`: its rise, top and fall.
+pub(super) fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
+    let [a, b, c, d] = clipped_corners(k, h);
+    let (a1, m1) = segment_moments(a, 0.0, b, h);
+    let (a2, m2) = segment_moments(b, h, c, h);
+    let (a3, m3) = segment_moments(c, h, d, 0.0);
+    (a1 + a2 + a3, m1 + m2 + m3)
+}
+
+/// Area and first moment of the upper envelope max_k min(h_k, μ_k(x)) of the trapezoids `pieces` =
+/// (corners k, height h_k), at most [`MAX_SETS`] of them, exactly.
+///
+/// The corners of the clipped pieces cut the axis into stretches on which every piece is one straight line
+/// (or zero). On each stretch the envelope of those lines is convex and is walked from the left: start
+/// with the highest line (the steeper one on a tie); the next line to take over is, among the steeper
+/// ones, the one that crosses the current line first. Each linear stretch of the envelope is integrated in
+/// closed form ([`segment_moments`]).
+pub(super) fn envelope_moments(pieces: &[([f64; 4], f64)]) -> (f64, f64) {
+    let pieces = &pieces[..pieces.len().min(MAX_SETS)];
+    // Per piece: clipped corners [a, b', c', d], height, slopes of the rising and falling edge (not used
+    // where an edge is vertical, since no stretch then lies on it).
+    let mut clipped = [([0.0f64; 4], 0.0f64, 0.0f64, 0.0f64); MAX_SETS];
+    let mut bp = [0.0f64; 4 * MAX_SETS];
+    for (j, &(k, h)) in pieces.iter().enumerate() {
+        let corners = clipped_corners(&k, h);
+        clipped[j] = (corners, h, 1.0 / (k[1] - k[0]), 1.0 / (k[3] - k[2]));
+        bp[4 * j..4 * j + 4].copy_from_slice(&corners);
+    }
+    let clipped = &clipped[..pieces.len()];
+    let bp = &mut bp[..4 * pieces.len()];
+    bp.sort_unstable_by(f64::total_cmp);
+
+    let mut area = 0.0;
+    let mut moment = 0.0;
+    // Lines on the current stretch: (value at its left end, slope).
+    let mut lines = [(0.0f64, 0.0f64); MAX_SETS];
+    for s in 1..bp.len() {
+        let (l, r) = (bp[s - 1], bp[s]);
+        if r <= l {
+            continue;
+        }
+        let mid = 0.5 * (l + r);
+        let mut n_lines = 0;
+        for &([a, b1, c1, d], h, up, down) in clipped {
+            lines[n_lines] = if mid <= a || mid >= d {
+                continue;
+            } else if mid < b1 {
+                ((l - a) * up, up)
+            } else if mid > c1 {
+                ((d - l) * down, -down)
+            } else {
+                (h, 0.0)
+            };
+            n_lines += 1;
+        }
+        if n_lines == 0 {
+            continue;
+        }
+        let lines = &lines[..n_lines];
+        // The highest line at the left end (ties: the steepest, which stays highest to the right).
+        let mut cur = 0;
+        for (j, &(y, m)) in lines.iter().enumerate().skip(1) {
+            let (yc, mc) = lines[cur];
+            if y > yc || (y == yc && m > mc) {
+                cur = j;
+            }
+        }
+        let width = r - l;
+        let mut t = 0.0; // offset from l of the current position
+        loop {
+            let (yc, mc) = lines[cur];
+            let mut next: Option<(usize, f64)> = None;
+            for (j, &(y, m)) in lines.iter().enumerate() {
+                if m <= mc {
+                    continue;
+                }
+                // Where line j catches up with the current one.
+                let tx = (yc - y) / (m - mc);
+                if tx > t && tx < width {
+                    let better = match next {
+                        None => true,
+                        Some((nj, nt)) => tx < nt || (tx == nt && m > lines[nj].1),
+                    };
+                    if better {
+                        next = Some((j, tx));
+                    }
+                }
+            }
+            let t_end = next.map_or(width, |(_, tx)| tx);
+            let (da, dm) = segment_moments(l + t, yc + mc * t, l + t_end, yc + mc * t_end);
+            area += da;
+            moment += dm;
+            match next {
+                Some((j, tx)) => {
+                    cur = j;
+                    t = tx;
+                }
+                None => break,
+            }
+        }
+    }
+    (area, moment)
 }

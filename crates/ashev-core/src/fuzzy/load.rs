@@ -1,13 +1,13 @@
-//! Loading and checking: the file form (raw twins), the built-in rule bases, validation of variables,
-//! sets and coverage, rule tables and rule lists, and YAML error reporting.
+//! Loading and checking: the file form (raw twins) and the validation of variables, sets and coverage
+//! and of the rule table.
 
 use std::fmt;
 
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
-use super::{Aggregation, FuzzySet, Rule, Rules, Variable, MAX_INPUTS, MAX_RULE_CELLS, MAX_SETS};
-use crate::error::{join_field, Invalid};
+use super::{Aggregation, FuzzySet, Variable, INPUTS, MAX_SETS};
+use crate::error::Invalid;
 use crate::map_file::Source;
 
 // ------------------------------------------------------------------------------------------------
@@ -76,21 +76,12 @@ pub struct RawVariable {
     pub sets: Vec<RawFuzzySet>,
 }
 
-/// One rule of a `rule_list`, as written.
-#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawRule {
-    /// One 1-based set index per input; 0 leaves that input out of the premise.
-    pub when: Vec<u32>,
-    /// The 1-based index of the output set the rule implies.
-    pub then: u32,
-}
-
-/// An N-dimensional rule table as written: nested lists (one level per input) of 1-based output-set
-/// indices, 0 meaning "no rule".
+/// A rule table as written: nested lists (a row per set of input 0, in it an entry per set of input 1)
+/// of 1-based output-set indices, 0 meaning "no rule".
 ///
 /// Deserialises from an integer (a cell) or a list of tables; a fractional number is refused with the
-/// path of the cell. Shape and index range are checked by [`FuzzySystem::new`](super::FuzzySystem::new).
+/// path of the cell. Shape (two levels, one per input) and index range are checked by
+/// [`FuzzySystem::new`](super::FuzzySystem::new).
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
 #[serde(untagged)]
 pub enum RuleTable {
@@ -164,16 +155,13 @@ pub struct RawFuzzySystem {
     /// Aggregation of the clipped output sets (default max).
     #[serde(default)]
     pub aggregation: Aggregation,
-    /// Input variables, in the order [`FuzzySystem::eval`](super::FuzzySystem::eval) takes their values.
+    /// The two input variables, in the order [`FuzzySystem::eval2`](super::FuzzySystem::eval2) takes
+    /// their values.
     pub inputs: Vec<RawVariable>,
     /// The output variable.
     pub output: RawVariable,
-    /// Rules as an N-dimensional table (exclusive with `rule_list`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rules: Option<RuleTable>,
-    /// Rules as a list (exclusive with `rules`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rule_list: Option<Vec<RawRule>>,
+    /// The rule table: `rules[i][j]` for input 0 in set i + 1 and input 1 in set j + 1.
+    pub rules: RuleTable,
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -319,27 +307,13 @@ fn check_cover(sets: &[FuzzySet], lo: f64, hi: f64) -> std::result::Result<(), I
     ))
 }
 
+/// The checked table, row-major (cell `i·n1 + j`, n1 = set count of input 1), and its rule count.
 pub(super) fn rule_table(
     table: &RuleTable,
-    inputs: &[Variable],
+    inputs: &[Variable; INPUTS],
     n_out: usize,
-) -> std::result::Result<(Rules, usize), Invalid> {
-    let n = inputs.len();
-    let mut strides = [0usize; MAX_INPUTS];
-    let mut size = 1usize;
-    for i in (0..n).rev() {
-        strides[i] = size;
-        size = size
-            .checked_mul(inputs[i].sets.len())
-            .filter(|&s| s <= MAX_RULE_CELLS)
-            .ok_or_else(|| {
-                Invalid::new(
-                    "rules",
-                    format!("the table would have more than {MAX_RULE_CELLS} cells"),
-                )
-            })?;
-    }
-    let mut cells = Vec::with_capacity(size);
+) -> std::result::Result<(Vec<u8>, usize), Invalid> {
+    let mut cells = Vec::with_capacity(inputs.iter().map(|v| v.sets.len()).product());
     flatten_table(table, inputs, n_out, 0, "rules", &mut cells)?;
     let count = cells.iter().filter(|&&c| c != 0).count();
     if count == 0 {
@@ -348,7 +322,7 @@ pub(super) fn rule_table(
             "has no rule (every entry is 0 = no rule)",
         ));
     }
-    Ok((Rules::Table { strides, cells }, count))
+    Ok((cells, count))
 }
 
 fn flatten_table(
@@ -411,59 +385,4 @@ fn level_message(inputs: &[Variable], depth: usize, got: &str) -> String {
         v.sets.len(),
         v.name
     )
-}
-
-pub(super) fn rule_list(
-    list: &[RawRule],
-    inputs: &[Variable],
-    n_out: usize,
-) -> std::result::Result<(Rules, usize), Invalid> {
-    if list.is_empty() {
-        return Err(Invalid::new("rule_list", "has no rule"));
-    }
-    let n = inputs.len();
-    let mut rules = Vec::with_capacity(list.len());
-    for (r, raw) in list.iter().enumerate() {
-        let field = format!("rule_list[{r}]");
-        if raw.when.len() != n {
-            return Err(Invalid::new(
-                join_field(&field, "when"),
-                format!(
-                    "must have one set index per input ({n}), got {}",
-                    raw.when.len()
-                ),
-            ));
-        }
-        let mut when = [0u8; MAX_INPUTS];
-        for (i, &k) in raw.when.iter().enumerate() {
-            let m = inputs[i].sets.len();
-            if k as usize > m {
-                return Err(Invalid::new(
-                    format!("{field}.when[{i}]"),
-                    format!(
-                        "must be a set index 1..={m} of input {i} `{}`, or 0 for any, got {k}",
-                        inputs[i].name
-                    ),
-                ));
-            }
-            when[i] = k as u8;
-        }
-        if when.iter().all(|&k| k == 0) {
-            return Err(Invalid::new(
-                join_field(&field, "when"),
-                "must name a set of at least one input",
-            ));
-        }
-        if raw.then == 0 || raw.then as usize > n_out {
-            return Err(Invalid::new(
-                join_field(&field, "then"),
-                format!("must be an output set index 1..={n_out}, got {}", raw.then),
-            ));
-        }
-        rules.push(Rule {
-            when,
-            then: (raw.then - 1) as u8,
-        });
-    }
-    Ok((Rules::List(rules), list.len()))
 }

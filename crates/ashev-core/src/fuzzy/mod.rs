@@ -1,6 +1,6 @@
-//! General Mamdani fuzzy inference: any number of inputs (2 to [`MAX_INPUTS`]) and one output, configured
-//! from data and checked when it is built. Nothing here knows about vehicles; the HEV controller scales its
-//! signals into the universes of a [`FuzzySystem`] and back.
+//! Mamdani fuzzy inference with two inputs and one output, configured from data and checked when it is
+//! built. Nothing here knows about vehicles; the HEV controller scales its signals into the universes of
+//! a [`FuzzySystem`] and back.
 //!
 //! # Inference
 //!
@@ -10,28 +10,29 @@
 //!   Every shape is stored as a trapezoid with corners `a ≤ b ≤ c ≤ d`; μ(x) = 1 on `[b, c]`, linear on
 //!   `(a, b)` and `(c, d)`, 0 outside `(a, d)`. Vertical edges (`a = b` or `c = d`) are allowed.
 //! * **Inputs outside their universe are clamped** to its edge before fuzzification (a shoulder set thus
-//!   saturates beyond the edge, as in ADVISOR). A NaN input gives a NaN output ([`FuzzySystem::eval`]).
-//! * **Premise**: min of the input memberships (AND). **Implication**: min (the rule's output set is clipped
-//!   at the premise value). **Aggregation**: [`Aggregation::Max`] (standard Mamdani, the default) or
-//!   [`Aggregation::Sum`] (each fired rule's clipped set counted separately, ADVISOR's `mfuzzy_*.m` formula).
-//! * **Defuzzification**: centre of gravity, computed **exactly** (no sampling of the universe). With max
-//!   aggregation the aggregated set is the upper envelope of clipped trapezoids, a piecewise-linear
-//!   function: its breakpoints are the corners of the clipped pieces and the points where two pieces cross.
-//!   Between consecutive corners every piece is one straight line; the envelope of those lines is walked
-//!   left to right (the next line to take over is the steeper one that crosses first), and each linear
-//!   stretch contributes its area and first moment in closed form. With sum aggregation the centroid is
-//!   Σ moment_k / Σ area_k over the fired rules, each clipped trapezoid integrated in closed form.
-//! * **Evaluation cost** (what is precomputed by [`FuzzySystem::new`]): per input, the sorted set corners
-//!   cut the universe into cells, each with the sets that are on there (a bucket lookup finds the cell,
-//!   no scan of all sets); only combinations of on sets are visited, so only rules that can fire are
-//!   looked at. With max aggregation, one fired output set is integrated in closed form (a polynomial in
-//!   its clip height), two or three by inclusion–exclusion over the regions under the pieces (the
-//!   pairwise intersections of the output sets are tabulated as piecewise polynomials in the clip
-//!   height), more by the envelope sweep above. No heap allocation. The general algorithm this replaced
-//!   is kept in the tests as a reference and agrees to ~1e-14.
+//!   saturates beyond the edge, as in ADVISOR). A NaN input gives a NaN output ([`FuzzySystem::eval2`]).
+//! * **Premise**: min of the two input memberships (AND); the rule for input 0 in set i and input 1 in
+//!   set j is cell `rules[i][j]` of the table. **Implication**: min (the rule's output set is clipped at
+//!   the premise value w). **Aggregation**: [`Aggregation::Max`] (standard Mamdani, the default) or
+//!   [`Aggregation::Sum`] (each fired rule's clipped set counted separately, ADVISOR's `mfuzzy_*.m`
+//!   formula).
+//! * **Defuzzification**: centre of gravity u = ∫x·μ(x) dx / ∫μ(x) dx, computed **exactly** (no sampling
+//!   of the universe). A trapezoid `[a, b, c, d]` clipped at w is the trapezoid `[a, a + w·(b − a),
+//!   d − w·(d − c), d]` of height w; a straight stretch from (x0, y0) to (x1, y1) has area
+//!   (x1 − x0)·(y0 + y1)/2 and moment (x1 − x0)·(x0·(2·y0 + y1) + x1·(y0 + 2·y1))/6.
+//!   With sum aggregation the centroid is Σ moment_k / Σ area_k over the fired rules, each clipped
+//!   trapezoid integrated as its three stretches. With max aggregation each output set counts once, at
+//!   its strongest firing, and the aggregated set is the upper envelope of the clipped trapezoids, a
+//!   piecewise-linear function: its breakpoints are the corners of the clipped pieces and the points where
+//!   two pieces cross. Between consecutive corners every piece is one straight line; the envelope of those
+//!   lines is walked left to right (the next line to take over is the steeper one that crosses first), and
+//!   each linear stretch contributes its area and moment as above.
+//! * **Cost**: only the sets with μ > 0 at an input (usually two) take part, so only the rules that can
+//!   fire are looked at (at most 4 for the ADVISOR rule bases); evaluation uses fixed-size stack buffers
+//!   (at most [`MAX_SETS`] sets per variable) and never allocates.
 //! * **No rule fires**: with input sets that cover their universes (checked) and a full rule table this
-//!   cannot happen. It can with a table holding `0` (no rule) or a rule list with gaps; then
-//!   [`FuzzySystem::eval`] returns the midpoint of the output universe and [`FuzzySystem::try_eval`] `None`.
+//!   cannot happen. It can with a table holding `0` (no rule); then [`FuzzySystem::eval2`] returns the
+//!   midpoint of the output universe.
 //!
 //! # File format
 //!
@@ -40,7 +41,7 @@
 //!
 //! ```yaml
 //! aggregation: max            # or sum; default max
-//! inputs:                     # 2 .. 8 inputs, in the order eval() takes them
+//! inputs:                     # exactly 2 inputs, in the order eval2() takes them
 //!   - name: "torque_request_scaled"
 //!     description: "..."      # optional
 //!     universe: [1.0, 11.0]   # [min, max], min < max
@@ -55,28 +56,22 @@
 //!   name: "engine_torque_scaled"
 //!   universe: [0.0, 12.0]
 //!   sets: [...]               # 1 .. 32 sets, need not cover the universe
-//! rules:                      # N-dimensional table, 1-based output-set indices, 0 = no rule
+//! rules:                      # table of 1-based output-set indices, 0 = no rule
 //!   - [7, 6, 6, 5]            # rules[i][j]: input 0 in set i+1 AND input 1 in set j+1
 //!   - ...
 //! ```
 //!
-//! `rules` nests one list level per input (a matrix for 2 inputs, a list of matrices for 3, ...), the first
-//! level indexed by input 0. Instead of `rules`, a rule list may be given:
-//! `rule_list: [{when: [1, 3], then: 5}, ...]` with one 1-based set index per input (0 = that input is not
-//! part of the premise) and a 1-based output set. Exactly one of the two is required. Unknown keys are
-//! refused; every check failure names the field (`inputs[1].sets[3].points`, `rules[4][7]`, ...).
+//! `rules` has one row per set of input 0 and one entry per set of input 1. Unknown keys are refused;
+//! every check failure names the field (`inputs[1].sets[3].points`, `rules[4][7]`, ...).
 //!
 //! # Built-in rule bases
 //!
 //! ADVISOR 2003's fuzzy parallel-HEV controller rule bases (efficiency, fuel use, emissions) are converted by
-//! `maps/controllers/convert_ptc_fuzzy.py` into `maps/controllers/*.yaml` and embedded in the binary:
-//! [`builtin_rule_bases`], [`builtin_rule_base`], [`FuzzySystem::builtin`].
+//! `maps/controllers/convert_ptc_fuzzy.py` into `maps/controllers/*.yaml` and embedded in the binary
+//! ([`crate::resources`], kind rule base): [`FuzzySystem::builtin`].
 
-mod centroid;
 mod infer;
 mod load;
-#[cfg(test)]
-mod reference;
 #[cfg(test)]
 mod tests;
 
@@ -88,20 +83,15 @@ use crate::error::{Invalid, Result};
 use crate::map_file::{self, ComponentMap, MapInfo};
 use crate::resources::ResourceKind;
 
-use centroid::{OutputShape, PairTables};
-use infer::{most_fired, InputIndex, Outcome, FEW};
-use load::{rule_list, rule_table, variable};
-pub use load::{RawFuzzySet, RawFuzzySystem, RawRule, RawVariable, RuleTable, Shape};
+use infer::Outcome;
+use load::{rule_table, variable};
+pub use load::{RawFuzzySet, RawFuzzySystem, RawVariable, RuleTable, Shape};
 
-/// Most inputs a [`FuzzySystem`] may have (fixed so that evaluation needs no heap allocation).
-pub const MAX_INPUTS: usize = 8;
+/// Number of inputs of a [`FuzzySystem`] (the HEV controller's scaled torque request and scaled SOC).
+pub const INPUTS: usize = 2;
 
 /// Most fuzzy sets per input or output variable (fixed so that evaluation needs no heap allocation).
 pub const MAX_SETS: usize = 32;
-
-/// Most cells of a rule table (the product of the inputs' set counts), to keep a typo from asking for
-/// gigabytes.
-pub const MAX_RULE_CELLS: usize = 1 << 20;
 
 /// How the clipped output sets of the fired rules are combined before defuzzification.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -193,31 +183,10 @@ impl Variable {
     pub fn sets(&self) -> &[FuzzySet] {
         &self.sets
     }
-
-    #[cfg(test)]
-    fn clamp(&self, x: f64) -> f64 {
-        x.clamp(self.universe[0], self.universe[1])
-    }
 }
 
-/// One rule of the list form, checked: 1-based set per input (0 = not in the premise), 0-based output set.
-#[derive(Debug, Clone, PartialEq)]
-struct Rule {
-    when: [u8; MAX_INPUTS],
-    then: u8,
-}
-
-#[derive(Debug, Clone, PartialEq)]
-enum Rules {
-    /// Row-major N-dimensional table of 1-based output indices (0 = no rule); `strides[i]` steps input i.
-    Table {
-        strides: [usize; MAX_INPUTS],
-        cells: Vec<u8>,
-    },
-    List(Vec<Rule>),
-}
-
-/// A checked Mamdani fuzzy system (see the [module documentation](self) for the inference and the format).
+/// A checked two-input Mamdani fuzzy system (see the [module documentation](self) for the inference and
+/// the format).
 ///
 /// Built by [`FuzzySystem::new`] from a [`RawFuzzySystem`], by deserialisation (which goes through the same
 /// checks), from YAML text ([`FuzzySystem::from_yaml`]) or from a built-in name ([`FuzzySystem::builtin`]).
@@ -226,18 +195,12 @@ enum Rules {
 pub struct FuzzySystem {
     info: MapInfo,
     aggregation: Aggregation,
-    inputs: Vec<Variable>,
+    inputs: [Variable; INPUTS],
     output: Variable,
-    rules: Rules,
+    /// Row-major rule table: cell `i·n1 + j` (n1 = set count of input 1) is the 1-based output set of
+    /// the rule "input 0 in set i and input 1 in set j" (0-based i, j), 0 = no rule.
+    rules: Vec<u8>,
     rule_count: usize,
-    /// Per input, the sets that can be "on" at a value (built from `inputs` and `rules`).
-    index: Vec<InputIndex>,
-    /// The output sets' corners with their edge slopes (built from `output`).
-    shapes: Vec<OutputShape>,
-    /// At most [`FEW`] distinct output sets can fire at once.
-    few_fired: bool,
-    /// Pairwise intersections of the output sets (built from `shapes`; `None` for many output sets).
-    pairs: Option<PairTables>,
 }
 
 impl ComponentMap for FuzzySystem {
@@ -257,13 +220,11 @@ impl TryFrom<RawFuzzySystem> for FuzzySystem {
 
 impl FuzzySystem {
     /// Check a raw system and build it. Refused (with the field named): a header that is not version 1 or
-    /// has no name; fewer than 2 or more than [`MAX_INPUTS`] inputs; a universe that is not finite with
-    /// `min < max`; no sets or more than [`MAX_SETS`]; set points of the wrong count for the shape, not
-    /// finite, decreasing, degenerate (`a = d`) or outside the universe; input sets that leave a point of
-    /// their universe with zero membership in every set; both or neither of `rules` / `rule_list`; a rule
-    /// table whose shape does not match the inputs' set counts or whose entries are outside `0..=n_out`; a
-    /// rule list entry with the wrong number of inputs, an index out of range or an empty premise; no rule
-    /// at all.
+    /// has no name; not exactly [`INPUTS`] inputs; a universe that is not finite with `min < max`; no sets
+    /// or more than [`MAX_SETS`]; set points of the wrong count for the shape, not finite, decreasing,
+    /// degenerate (`a = d`) or outside the universe; input sets that leave a point of their universe with
+    /// zero membership in every set; a rule table whose shape does not match the inputs' set counts or
+    /// whose entries are outside `0..=n_out`; no rule at all.
     pub fn new(raw: RawFuzzySystem) -> std::result::Result<Self, Invalid> {
         let info = MapInfo::new(
             raw.version,
@@ -274,50 +235,21 @@ impl FuzzySystem {
             raw.notes,
         )?;
         let n = raw.inputs.len();
-        if !(2..=MAX_INPUTS).contains(&n) {
+        if n != INPUTS {
             return Err(Invalid::new(
                 "inputs",
-                format!("must have 2 to {MAX_INPUTS} inputs, got {n}"),
+                format!("must have exactly {INPUTS} inputs, got {n}"),
             ));
         }
-        let inputs = raw
+        let inputs: Vec<Variable> = raw
             .inputs
             .into_iter()
             .enumerate()
             .map(|(i, v)| variable(v, true).map_err(|e| e.within(&format!("inputs[{i}]"))))
-            .collect::<std::result::Result<Vec<_>, _>>()?;
+            .collect::<std::result::Result<_, _>>()?;
+        let inputs: [Variable; INPUTS] = inputs.try_into().expect("input count checked above");
         let output = variable(raw.output, false).map_err(|e| e.within("output"))?;
-        let n_out = output.sets.len();
-        let (rules, rule_count) = match (raw.rules, raw.rule_list) {
-            (Some(table), None) => rule_table(&table, &inputs, n_out)?,
-            (None, Some(list)) => rule_list(&list, &inputs, n_out)?,
-            (Some(_), Some(_)) => {
-                return Err(Invalid::new(
-                    "rules",
-                    "give either `rules` (a table) or `rule_list`, not both",
-                ))
-            }
-            (None, None) => {
-                return Err(Invalid::new(
-                    "rules",
-                    "missing: give the rules as a table (`rules`) or a list (`rule_list`)",
-                ))
-            }
-        };
-        let index: Vec<InputIndex> = inputs
-            .iter()
-            .enumerate()
-            .map(|(i, v)| {
-                let stride = match &rules {
-                    Rules::Table { strides, .. } => strides[i],
-                    Rules::List(_) => 0,
-                };
-                InputIndex::new(v, stride)
-            })
-            .collect();
-        let shapes: Vec<OutputShape> = output.sets.iter().map(OutputShape::new).collect();
-        let pairs = PairTables::new(&shapes);
-        let few_fired = most_fired(&index, &rules, n_out) <= FEW;
+        let (rules, rule_count) = rule_table(&raw.rules, &inputs, output.sets.len())?;
         Ok(Self {
             info,
             aggregation: raw.aggregation,
@@ -325,14 +257,12 @@ impl FuzzySystem {
             output,
             rules,
             rule_count,
-            index,
-            shapes,
-            few_fired,
-            pairs,
         })
     }
 
     /// Parse and check a system from YAML text; `file` names it in errors ([`Error::Data`] with the field).
+    ///
+    /// [`Error::Data`]: crate::error::Error::Data
     pub fn from_yaml(text: &str, file: &str) -> Result<Self> {
         map_file::parse(text, file)
     }
@@ -357,8 +287,8 @@ impl FuzzySystem {
         self.aggregation
     }
 
-    /// The input variables, in the order [`FuzzySystem::eval`] takes them.
-    pub fn inputs(&self) -> &[Variable] {
+    /// The two input variables, in the order [`FuzzySystem::eval2`] takes them.
+    pub fn inputs(&self) -> &[Variable; INPUTS] {
         &self.inputs
     }
 
@@ -367,41 +297,19 @@ impl FuzzySystem {
         &self.output
     }
 
-    /// Number of rules (non-zero table cells, or list entries).
+    /// Number of rules (non-zero table cells).
     pub fn rule_count(&self) -> usize {
         self.rule_count
     }
 
-    /// The crisp output for `inputs` (one value per input variable, in order).
+    /// The crisp output for input 0 = `x0` and input 1 = `x1`, in the output variable's units.
     ///
-    /// Inputs outside their universe are clamped to it. Returns NaN if `inputs` has the wrong length or
-    /// holds a NaN, and the midpoint of the output universe if no rule fires (impossible with a full rule
-    /// table, since the input sets cover their universes). Never allocates.
-    pub fn eval(&self, inputs: &[f64]) -> f64 {
-        self.crisp(self.infer(inputs))
-    }
-
-    /// [`FuzzySystem::eval`] for a two-input system, without building a slice: `eval2(x0, x1)` is
-    /// `eval(&[x0, x1])` (NaN for a system with another number of inputs). Never allocates.
+    /// Inputs outside their universe are clamped to it. Returns NaN if an input is NaN, and the midpoint
+    /// of the output universe if no rule fires (impossible with a full rule table, since the input sets
+    /// cover their universes). Never allocates.
     #[inline]
     pub fn eval2(&self, x0: f64, x1: f64) -> f64 {
-        if self.index.len() != 2 {
-            return f64::NAN;
-        }
-        self.crisp(self.infer_n(&[x0, x1]))
-    }
-
-    /// Like [`FuzzySystem::eval`], but `None` where `eval` would return NaN or the no-rule fallback.
-    pub fn try_eval(&self, inputs: &[f64]) -> Option<f64> {
-        match self.infer(inputs) {
-            Outcome::Value(v) => Some(v),
-            _ => None,
-        }
-    }
-
-    #[inline]
-    fn crisp(&self, outcome: Outcome) -> f64 {
-        match outcome {
+        match self.infer([x0, x1]) {
             Outcome::Value(v) => v,
             Outcome::NoRuleFired => 0.5 * (self.output.universe[0] + self.output.universe[1]),
             Outcome::BadInput => f64::NAN,

@@ -1,8 +1,8 @@
-//! Tests of loading, checking and inference (fast path against the reference).
+//! Tests of loading, checking and inference (against scikit-fuzzy, ADVISOR's m-file, quadrature and hand
+//! computations).
 
-use super::centroid::{clipped_moments, envelope, union2, union3};
+use super::infer::{clipped_moments, envelope_moments};
 use super::load::fuzzy_set;
-use super::reference::envelope_moments;
 use super::*;
 
 // --------------------------------------------------------------------------------------------
@@ -44,8 +44,7 @@ fn raw(inputs: Vec<RawVariable>, output: RawVariable, rules: RuleTable) -> RawFu
         aggregation: Aggregation::Max,
         inputs,
         output,
-        rules: Some(rules),
-        rule_list: None,
+        rules,
     }
 }
 
@@ -171,380 +170,6 @@ fn agrees_with_scikit_fuzzy_on_every_builtin() {
         assert!(rows >= 200, "{name}: only {rows} fixture rows");
         eprintln!("{name}: {rows} rows, max |rust - skfuzzy| = {worst:.3e} (tolerance {tol:.1e})");
     }
-}
-
-// --------------------------------------------------------------------------------------------
-// Fast path against the reference implementation
-
-/// Absolute tolerance on the crisp output (output universes are O(10) wide).
-const FAST_TOL: f64 = 1e-12;
-
-/// |fast − reference| at `x`; both must agree on whether there is a value at all.
-fn fast_vs_reference(sys: &FuzzySystem, x: &[f64]) -> f64 {
-    match (sys.infer(x), sys.infer_reference(x)) {
-        (Outcome::Value(a), Outcome::Value(b)) => {
-            let d = (a - b).abs();
-            assert!(d <= FAST_TOL, "{x:?}: fast {a}, reference {b}");
-            if x.len() == 2 {
-                assert_eq!(sys.eval2(x[0], x[1]).to_bits(), a.to_bits(), "eval2 {x:?}");
-            }
-            d
-        }
-        (Outcome::NoRuleFired, Outcome::NoRuleFired) | (Outcome::BadInput, Outcome::BadInput) => {
-            0.0
-        }
-        _ => panic!("{x:?}: fast and reference disagree on whether a rule fired"),
-    }
-}
-
-/// The neighbours of `x` one ulp away (x ≠ 0).
-fn ulp_neighbours(x: f64) -> [f64; 2] {
-    let b = x.to_bits();
-    [f64::from_bits(b - 1), f64::from_bits(b + 1)]
-}
-
-/// Probe values for one input: a grid (with every integer and half integer exactly on it), the
-/// universe edges and beyond, every set corner and its ulp neighbours.
-fn probes(v: &Variable, grid: usize) -> Vec<f64> {
-    let [lo, hi] = v.universe();
-    let w = hi - lo;
-    let mut p: Vec<f64> = (0..=grid)
-        .map(|i| lo - 0.05 * w + 1.1 * w * i as f64 / grid as f64)
-        .collect();
-    p.extend([lo, hi, f64::NEG_INFINITY, f64::INFINITY, lo - 1.0, hi + 1.0]);
-    for s in v.sets() {
-        for c in s.corners() {
-            p.push(c);
-            if c != 0.0 {
-                p.extend(ulp_neighbours(c));
-            }
-        }
-    }
-    p
-}
-
-#[test]
-fn fast_path_equals_reference_on_builtins() {
-    for (name, text) in builtin_rule_bases() {
-        for aggregation in [Aggregation::Max, Aggregation::Sum] {
-            let mut raw: RawFuzzySystem = serde_yaml::from_str(text).unwrap();
-            raw.aggregation = aggregation;
-            let sys = FuzzySystem::new(raw).unwrap();
-            // 220 steps over [0.5, 11.5]: every integer (set corner) and half integer exactly.
-            let grid: Vec<f64> = (0..=220).map(|i| (10 + i) as f64 / 20.0).collect();
-            let (p0, p1) = (probes(&sys.inputs()[0], 0), probes(&sys.inputs()[1], 0));
-            let (mut worst, mut count) = (0.0f64, 0);
-            for (xs, ys) in [(&grid, &grid), (&p0, &p1), (&grid, &p1), (&p0, &grid)] {
-                for &x in xs.iter() {
-                    for &y in ys.iter() {
-                        worst = worst.max(fast_vs_reference(&sys, &[x, y]));
-                        count += 1;
-                    }
-                }
-            }
-            let mut rng = Rng(0xfa57_0000 + count as u64);
-            for _ in 0..20_000 {
-                let x = [rng.range(0.5, 11.5), rng.range(0.5, 11.5)];
-                worst = worst.max(fast_vs_reference(&sys, &x));
-                count += 1;
-            }
-            assert!(sys.eval2(f64::NAN, 3.0).is_nan() && sys.eval2(3.0, f64::NAN).is_nan());
-            eprintln!(
-                "{name} ({aggregation:?}): {count} points, max |fast - reference| = {worst:.2e}"
-            );
-        }
-    }
-}
-
-/// A random input variable over [lo, hi] whose sets cover it: set k spans (p_{k-1}, p_{k+1}) of a
-/// random partition (the first and last with a vertical outer edge), with random tops, vertical edges
-/// and triangles, plus `extra` random trapezoids anywhere.
-fn random_input(rng: &mut Rng, name: &str, n_sets: usize, extra: usize) -> RawVariable {
-    let (lo, hi) = (rng.range(-5.0, 5.0), 0.0);
-    let hi = lo + rng.range(0.5, 20.0) + hi;
-    let mut p: Vec<f64> = (0..n_sets).map(|_| rng.range(lo, hi)).collect();
-    p.push(lo);
-    p.push(hi);
-    p.sort_by(f64::total_cmp);
-    p.dedup();
-    let mut sets = Vec::new();
-    for k in 1..p.len() - 1 {
-        let (a, d) = (p[k - 1], p[k + 1]);
-        let mut bc = [rng.range(a, d), rng.range(a, d)];
-        bc.sort_by(f64::total_cmp);
-        let [mut b, mut c] = bc;
-        match (rng.next() * 5.0) as u32 {
-            0 => b = a,
-            1 => c = d,
-            2 => c = b,
-            _ => {}
-        }
-        if k == 1 {
-            b = a;
-        }
-        if k == p.len() - 2 {
-            c = d;
-        }
-        sets.push(if b == c {
-            set(Shape::Triangle, &[a, b, d])
-        } else {
-            set(Shape::Trapezoid, &[a, b, c, d])
-        });
-    }
-    for _ in 0..extra {
-        let mut k = [0.0; 4];
-        for v in &mut k {
-            *v = rng.range(lo, hi);
-        }
-        k.sort_by(f64::total_cmp);
-        sets.push(set(Shape::Trapezoid, &k));
-    }
-    var(name, lo, hi, sets)
-}
-
-/// Random output sets: trapezoids, triangles, vertical edges, shoulders, over [0, 10].
-fn random_output(rng: &mut Rng, n_sets: usize) -> RawVariable {
-    let sets = (0..n_sets)
-        .map(|_| {
-            let mut k = [0.0; 4];
-            for v in &mut k {
-                *v = (rng.range(0.0, 10.0) * 8.0).round() / 8.0; // shared corners are likely
-            }
-            k.sort_by(f64::total_cmp);
-            if k[3] == k[0] {
-                k[3] = k[0] + 0.5;
-            }
-            match (rng.next() * 6.0) as u32 {
-                0 => set(Shape::Triangle, &[k[0], k[1], k[3]]),
-                1 => set(Shape::LeftShoulder, &[k[2], k[3]]),
-                2 => set(Shape::RightShoulder, &[k[0], k[1]]),
-                3 => set(Shape::Trapezoid, &[k[0], k[0], k[3], k[3]]),
-                _ => set(Shape::Trapezoid, &k),
-            }
-        })
-        .collect();
-    var("u", 0.0, 10.5, sets)
-}
-
-fn random_table(rng: &mut Rng, dims: &[usize], n_out: usize, zeros: f64) -> RuleTable {
-    match dims.split_first() {
-        None => RuleTable::Cell(if rng.next() < zeros {
-            0
-        } else {
-            1 + (rng.next() * n_out as f64) as i64
-        }),
-        Some((&d, rest)) => RuleTable::Table(
-            (0..d)
-                .map(|_| random_table(rng, rest, n_out, zeros))
-                .collect(),
-        ),
-    }
-}
-
-#[test]
-fn fast_path_equals_reference_on_random_systems() {
-    let mut rng = Rng(0x0dd_5eed);
-    let (mut worst, mut count, mut systems) = (0.0f64, 0, 0);
-    let mut max_fired = 0;
-    let mut few = [0usize; 2]; // systems with the large / the small fired-set buffers
-    for case in 0..300 {
-        let n_in = 2 + case % 3;
-        let inputs: Vec<RawVariable> = (0..n_in)
-            .map(|i| {
-                let n = 1 + (rng.next() * 6.0) as usize;
-                let extra = (rng.next() * 3.0) as usize;
-                random_input(&mut rng, &format!("x{i}"), n, extra)
-            })
-            .collect();
-        let n_out = 1 + (rng.next() * 12.0) as usize;
-        let output = random_output(&mut rng, n_out);
-        let dims: Vec<usize> = inputs.iter().map(|v| v.sets.len()).collect();
-        let zeros = [0.0, 0.2, 0.7][case % 3];
-        let mut r = raw(inputs, output, random_table(&mut rng, &dims, n_out, zeros));
-        if case % 4 == 3 {
-            // The same premises as a rule list, plus wildcard rules.
-            let table = r.rules.take().unwrap();
-            let mut list = Vec::new();
-            let mut cells = Vec::new();
-            fn flat(t: &RuleTable, out: &mut Vec<i64>) {
-                match t {
-                    RuleTable::Cell(v) => out.push(*v),
-                    RuleTable::Table(rows) => rows.iter().for_each(|t| flat(t, out)),
-                }
-            }
-            flat(&table, &mut cells);
-            for (c, &v) in cells.iter().enumerate() {
-                if v == 0 {
-                    continue;
-                }
-                let mut when = vec![0u32; n_in];
-                let mut rest = c;
-                for i in (0..n_in).rev() {
-                    when[i] = (rest % dims[i]) as u32 + 1;
-                    rest /= dims[i];
-                }
-                list.push(RawRule {
-                    when,
-                    then: v as u32,
-                });
-            }
-            for _ in 0..3 {
-                let mut when: Vec<u32> = dims
-                    .iter()
-                    .map(|&d| (rng.next() * (d + 1) as f64) as u32)
-                    .collect();
-                when[0] = when[0].max(1);
-                list.push(RawRule {
-                    when,
-                    then: 1 + (rng.next() * n_out as f64) as u32,
-                });
-            }
-            r.rule_list = Some(list);
-        }
-        if case % 2 == 1 {
-            r.aggregation = Aggregation::Sum;
-        }
-        let Ok(sys) = FuzzySystem::new(r) else {
-            continue; // e.g. an all-zero table
-        };
-        systems += 1;
-        few[sys.few_fired as usize] += 1;
-        let probe: Vec<Vec<f64>> = sys.inputs().iter().map(|v| probes(v, 12)).collect();
-        for _ in 0..400 {
-            // Mostly corners and grid points (exact breakpoints), some uniform.
-            let x: Vec<f64> = probe
-                .iter()
-                .zip(sys.inputs())
-                .map(|(p, v)| {
-                    if rng.next() < 0.7 {
-                        p[(rng.next() * p.len() as f64) as usize]
-                    } else {
-                        let [lo, hi] = v.universe();
-                        rng.range(lo, hi)
-                    }
-                })
-                .collect();
-            max_fired = max_fired.max(distinct_fired(&sys, &x));
-            worst = worst.max(fast_vs_reference(&sys, &x));
-            count += 1;
-        }
-    }
-    assert!(systems >= 200, "only {systems} systems built");
-    assert!(few[0] > 20 && few[1] > 20, "buffer sizes used: {few:?}");
-    assert!(
-        max_fired > 4,
-        "the envelope for more than 4 pieces was not exercised"
-    );
-    eprintln!(
-        "{systems} random systems, {count} points, up to {max_fired} output sets fired, \
-         max |fast - reference| = {worst:.2e}"
-    );
-}
-
-/// How many distinct output sets fire at `x` (reference fuzzification).
-fn distinct_fired(sys: &FuzzySystem, x: &[f64]) -> usize {
-    let mut seen = [false; MAX_SETS];
-    let n = sys.inputs().len();
-    let mu = |i: usize, k: usize| sys.inputs()[i].sets()[k].membership(sys.inputs()[i].clamp(x[i]));
-    match &sys.rules {
-        Rules::Table { strides, cells } => {
-            for (c, &out) in cells.iter().enumerate() {
-                if out == 0 {
-                    continue;
-                }
-                let mut rest = c;
-                let mut w = f64::INFINITY;
-                for (i, &stride) in strides[..n].iter().enumerate() {
-                    w = w.min(mu(i, rest / stride));
-                    rest %= stride;
-                }
-                if w > 0.0 {
-                    seen[out as usize - 1] = true;
-                }
-            }
-        }
-        Rules::List(list) => {
-            for r in list {
-                let w = (0..n)
-                    .filter(|&i| r.when[i] != 0)
-                    .map(|i| mu(i, r.when[i] as usize - 1))
-                    .fold(f64::INFINITY, f64::min);
-                if w > 0.0 {
-                    seen[r.then as usize] = true;
-                }
-            }
-        }
-    }
-    seen.iter().filter(|&&s| s).count()
-}
-
-#[test]
-fn fast_envelope_equals_reference_envelope() {
-    let mut rng = Rng(0x0e7e_109e);
-    let mut worst = 0.0f64;
-    for case in 0..2000 {
-        let n = [2, 3, 4, 1 + case % 12][case % 4];
-        let out = random_output(&mut rng, n);
-        let shapes: Vec<OutputShape> = out
-            .sets
-            .into_iter()
-            .map(|s| OutputShape::new(&fuzzy_set(s, 0.0, 10.5).unwrap()))
-            .collect();
-        let mut fired = Vec::new();
-        let mut pieces = Vec::new();
-        for (k, s) in shapes.iter().enumerate() {
-            if rng.next() < 0.8 {
-                let h = if rng.next() < 0.2 {
-                    1.0
-                } else {
-                    rng.range(1e-3, 1.0)
-                };
-                fired.push((k as u8, h));
-                pieces.push((s.corners, h));
-            }
-        }
-        if pieces.is_empty() {
-            continue;
-        }
-        let (ra, rm) = envelope_moments(&pieces);
-        let sweep = if pieces.len() <= FEW {
-            envelope::<FEW, { 4 * FEW }>(&shapes, &fired)
-        } else {
-            envelope::<MAX_SETS, { 4 * MAX_SETS }>(&shapes, &fired)
-        };
-        let tables = PairTables::new(&shapes);
-        assert!(tables.is_some());
-        let (union, tabulated) = match fired[..] {
-            [p, q] => (
-                Some(union2(&shapes, None, p, q)),
-                Some(union2(&shapes, tables.as_ref(), p, q)),
-            ),
-            [p, q, r] => (Some(union3(&shapes, p, q, r)), None),
-            _ => (None, None),
-        };
-        for (method, (fa, fm)) in [
-            ("sweep", Some(sweep)),
-            ("union", union),
-            ("tabulated", tabulated),
-        ]
-        .into_iter()
-        .filter_map(|(m, v)| v.map(|v| (m, v)))
-        {
-            assert!(
-                close(fa, ra, 1e-12 * ra.max(1.0)),
-                "case {case} {method}: area {fa} vs {ra}"
-            );
-            let d = (fm / fa - rm / ra).abs();
-            assert!(
-                d <= FAST_TOL,
-                "case {case} {method}: centroid {} vs {}",
-                fm / fa,
-                rm / ra
-            );
-            worst = worst.max(d);
-        }
-    }
-    eprintln!("max |fast - reference| envelope centroid = {worst:.2e}");
 }
 
 // --------------------------------------------------------------------------------------------
@@ -709,7 +334,7 @@ fn shoulders_saturate_and_inputs_are_clamped() {
         sys.eval2(f64::INFINITY, f64::NEG_INFINITY),
         sys.eval2(11.0, 1.0)
     );
-    assert_eq!(sys.eval(&[0.5, 11.5]), sys.eval(&[1.0, 11.0]));
+    assert_eq!(sys.eval2(0.5, 11.5), sys.eval2(1.0, 11.0));
 }
 
 #[test]
@@ -719,7 +344,7 @@ fn single_fully_fired_rule_gives_the_set_centre() {
     for (name, text) in builtin_rule_bases() {
         let sys = FuzzySystem::builtin(name).unwrap();
         let raw: RawFuzzySystem = serde_yaml::from_str(text).unwrap();
-        let RuleTable::Table(rows) = raw.rules.unwrap() else {
+        let RuleTable::Table(rows) = raw.rules else {
             panic!("{name}: not a table")
         };
         for (i, row) in rows.iter().enumerate() {
@@ -819,7 +444,7 @@ fn sum_aggregation_reproduces_advisor_mfuzzy() {
     for (name, text) in builtin_rule_bases() {
         let mut raw: RawFuzzySystem = serde_yaml::from_str(text).unwrap();
         raw.aggregation = Aggregation::Sum;
-        let RuleTable::Table(rows) = raw.rules.clone().unwrap() else {
+        let RuleTable::Table(rows) = raw.rules.clone() else {
             panic!()
         };
         let rule: Vec<Vec<usize>> = rows
@@ -855,133 +480,6 @@ fn sum_aggregation_reproduces_advisor_mfuzzy() {
 }
 
 #[test]
-fn rule_list_equals_table() {
-    let text = builtin_rule_base("FUZZY_FUEL").unwrap();
-    let table_sys = FuzzySystem::from_yaml(text, "fuzzy_fuel").unwrap();
-    let mut raw: RawFuzzySystem = serde_yaml::from_str(text).unwrap();
-    let RuleTable::Table(rows) = raw.rules.take().unwrap() else {
-        panic!()
-    };
-    let mut list = Vec::new();
-    for (i, row) in rows.iter().enumerate() {
-        let RuleTable::Table(row) = row else { panic!() };
-        for (j, cell) in row.iter().enumerate() {
-            let RuleTable::Cell(k) = cell else { panic!() };
-            list.push(RawRule {
-                when: vec![i as u32 + 1, j as u32 + 1],
-                then: *k as u32,
-            });
-        }
-    }
-    raw.rule_list = Some(list);
-    let list_sys = FuzzySystem::new(raw).unwrap();
-    assert_eq!(list_sys.rule_count(), 121);
-    assert_eq!(table_sys.rule_count(), 121);
-    let mut rng = Rng(7);
-    for _ in 0..1000 {
-        let (x, y) = (rng.range(0.0, 12.0), rng.range(0.0, 12.0));
-        assert!(close(table_sys.eval2(x, y), list_sys.eval2(x, y), 1e-13));
-    }
-}
-
-#[test]
-fn three_inputs_and_wildcards() {
-    let out = var(
-        "u",
-        0.0,
-        1.0,
-        vec![
-            set(Shape::Triangle, &[0.0, 0.0, 0.5]),
-            set(Shape::Triangle, &[0.5, 1.0, 1.0]),
-        ],
-    );
-    // u is high iff at least two of the three inputs are high.
-    let t = |v: [[i64; 2]; 2]| RuleTable::Table(v.iter().map(table_row).collect());
-    fn table_row(r: &[i64; 2]) -> RuleTable {
-        RuleTable::Table(r.iter().map(|&v| RuleTable::Cell(v)).collect())
-    }
-    let rules = RuleTable::Table(vec![t([[1, 1], [1, 2]]), t([[1, 2], [2, 2]])]);
-    let mut r = raw(
-        vec![two_shoulders("a"), two_shoulders("b"), two_shoulders("c")],
-        out,
-        rules,
-    );
-    let sys = FuzzySystem::new(r.clone()).unwrap();
-    // One fully fired rule: centroid of the implied right triangle [0.5, 1, 1] is 5/6.
-    assert!(close(sys.eval(&[1.0, 1.0, 0.0]), 5.0 / 6.0, 1e-14));
-    assert!(close(sys.eval(&[0.0, 1.0, 0.0]), 1.0 / 6.0, 1e-14));
-    assert!(sys.eval(&[1.0, 1.0]).is_nan(), "wrong number of inputs");
-    assert!(sys.eval2(1.0, 1.0).is_nan());
-    // The same idea as a rule list with wildcards: any two inputs high -> high, any two low -> low
-    // (not the same system: a wildcard drops the third input from the premise).
-    r.rules = None;
-    r.rule_list = Some(vec![
-        RawRule {
-            when: vec![2, 2, 0],
-            then: 2,
-        },
-        RawRule {
-            when: vec![2, 0, 2],
-            then: 2,
-        },
-        RawRule {
-            when: vec![0, 2, 2],
-            then: 2,
-        },
-        RawRule {
-            when: vec![1, 1, 0],
-            then: 1,
-        },
-        RawRule {
-            when: vec![1, 0, 1],
-            then: 1,
-        },
-        RawRule {
-            when: vec![0, 1, 1],
-            then: 1,
-        },
-    ]);
-    let list = FuzzySystem::new(r).unwrap();
-    let lo_set = [0.0, 0.0, 0.0, 0.5];
-    let hi_set = [0.5, 1.0, 1.0, 1.0];
-    let expect = |low: f64, high: f64| {
-        let (area, m) = envelope_moments(&[(lo_set, low), (hi_set, high)]);
-        m / area
-    };
-    let mut rng = Rng(3);
-    for _ in 0..300 {
-        let x = [rng.next(), rng.next(), rng.next()];
-        // Shoulders over [0, 1]: μ_high = x, μ_low = 1 - x.
-        let (h, l) = (x, x.map(|v| 1.0 - v));
-        // Table: max over the 8 cells of the min of the three memberships.
-        let (mut t_low, mut t_high) = (0.0f64, 0.0f64);
-        for cell in 0..8 {
-            let bits = [cell & 4 != 0, cell & 2 != 0, cell & 1 != 0];
-            let w = (0..3)
-                .map(|i| if bits[i] { h[i] } else { l[i] })
-                .fold(f64::INFINITY, f64::min);
-            if bits.iter().filter(|&&b| b).count() >= 2 {
-                t_high = t_high.max(w);
-            } else {
-                t_low = t_low.max(w);
-            }
-        }
-        assert!(close(sys.eval(&x), expect(t_low, t_high), 1e-13), "{x:?}");
-        // List with wildcards: max over the pairs of inputs.
-        let pairs = [(0, 1), (0, 2), (1, 2)];
-        let l_high = pairs
-            .iter()
-            .map(|&(i, j)| h[i].min(h[j]))
-            .fold(0.0, f64::max);
-        let l_low = pairs
-            .iter()
-            .map(|&(i, j)| l[i].min(l[j]))
-            .fold(0.0, f64::max);
-        assert!(close(list.eval(&x), expect(l_low, l_high), 1e-13), "{x:?}");
-    }
-}
-
-#[test]
 fn no_rule_fired_and_bad_inputs() {
     // Rules only for (low, low): at (1, 1) nothing fires.
     let sys = FuzzySystem::new(raw(
@@ -991,17 +489,14 @@ fn no_rule_fired_and_bad_inputs() {
     ))
     .unwrap();
     assert_eq!(sys.rule_count(), 1);
-    assert_eq!(sys.try_eval(&[1.0, 1.0]), None);
-    assert_eq!(
-        sys.eval(&[1.0, 1.0]),
-        4.0,
-        "midpoint of the output universe"
-    );
-    assert!(close(sys.eval(&[0.0, 0.0]), 3.0, 1e-15));
-    assert!(sys.eval(&[f64::NAN, 0.0]).is_nan());
-    assert_eq!(sys.try_eval(&[f64::NAN, 0.0]), None);
-    assert!(sys.eval(&[0.0]).is_nan());
-    assert!(sys.eval(&[0.0, 0.0, 0.0]).is_nan());
+    assert_eq!(sys.infer([1.0, 1.0]), Outcome::NoRuleFired);
+    assert_eq!(sys.eval2(1.0, 1.0), 4.0, "midpoint of the output universe");
+    assert!(close(sys.eval2(0.0, 0.0), 3.0, 1e-15));
+    assert!(sys.eval2(f64::NAN, 0.0).is_nan());
+    assert!(sys.eval2(0.0, f64::NAN).is_nan());
+    assert_eq!(sys.infer([f64::NAN, 0.0]), Outcome::BadInput);
+    let builtin = FuzzySystem::builtin("fuzzy_efficiency").unwrap();
+    assert!(builtin.eval2(f64::NAN, 3.0).is_nan() && builtin.eval2(3.0, f64::NAN).is_nan());
 }
 
 // --------------------------------------------------------------------------------------------
@@ -1028,7 +523,7 @@ fn good() -> RawFuzzySystem {
 fn refuses_set_index_out_of_range() {
     assert!(FuzzySystem::new(good()).is_ok());
     let mut r = good();
-    r.rules = Some(table(&[&[1, 1, 2], &[1, 2, 4], &[2, 3, 3]]));
+    r.rules = table(&[&[1, 1, 2], &[1, 2, 4], &[2, 3, 3]]);
     let e = err(r);
     assert_eq!(e.field, "rules[1][2]");
     assert!(
@@ -1036,36 +531,8 @@ fn refuses_set_index_out_of_range() {
         "{e}"
     );
     let mut r = good();
-    r.rules = Some(table(&[&[1, 1, 2], &[1, 2, 3], &[-1, 3, 3]]));
+    r.rules = table(&[&[1, 1, 2], &[1, 2, 3], &[-1, 3, 3]]);
     assert_eq!(err(r).field, "rules[2][0]");
-    let mut r = good();
-    r.rules = None;
-    r.rule_list = Some(vec![RawRule {
-        when: vec![1, 4],
-        then: 1,
-    }]);
-    assert_eq!(err(r).field, "rule_list[0].when[1]");
-    let mut r = good();
-    r.rules = None;
-    r.rule_list = Some(vec![RawRule {
-        when: vec![1, 1],
-        then: 0,
-    }]);
-    assert_eq!(err(r).field, "rule_list[0].then");
-    let mut r = good();
-    r.rules = None;
-    r.rule_list = Some(vec![RawRule {
-        when: vec![0, 0],
-        then: 1,
-    }]);
-    assert_eq!(err(r).field, "rule_list[0].when");
-    let mut r = good();
-    r.rules = None;
-    r.rule_list = Some(vec![RawRule {
-        when: vec![1],
-        then: 1,
-    }]);
-    assert_eq!(err(r).field, "rule_list[0].when");
 }
 
 #[test]
@@ -1090,7 +557,7 @@ fn refuses_uncovered_universe() {
         set(Shape::Trapezoid, &[0.0, 0.0, 0.3, 0.3]),
         set(Shape::Trapezoid, &[0.5, 0.5, 1.0, 1.0]),
     ];
-    r.rules = Some(table(&[&[1, 1], &[1, 2], &[2, 3]]));
+    r.rules = table(&[&[1, 1], &[1, 2], &[2, 3]]);
     let e = err(r);
     assert_eq!(e.field, "inputs[1].sets");
     assert!(e.message.contains("between x = 0.3 and x = 0.5"), "{e}");
@@ -1125,7 +592,7 @@ fn refuses_uncovered_universe() {
 #[test]
 fn refuses_malformed_table_shape() {
     let mut r = good();
-    r.rules = Some(table(&[&[1, 1, 2], &[1, 2, 3]]));
+    r.rules = table(&[&[1, 1, 2], &[1, 2, 3]]);
     let e = err(r);
     assert_eq!(e.field, "rules");
     assert!(
@@ -1134,41 +601,32 @@ fn refuses_malformed_table_shape() {
         "{e}"
     );
     let mut r = good();
-    r.rules = Some(table(&[&[1, 1, 2], &[1, 2, 3, 3], &[2, 3, 3]]));
+    r.rules = table(&[&[1, 1, 2], &[1, 2, 3, 3], &[2, 3, 3]]);
     let e = err(r);
     assert_eq!(e.field, "rules[1]");
     assert!(e.message.contains("input 1 `y`, got 4"), "{e}");
     let mut r = good();
-    r.rules = Some(RuleTable::Table(vec![
+    r.rules = RuleTable::Table(vec![
         RuleTable::Cell(1),
         RuleTable::Cell(2),
         RuleTable::Cell(3),
-    ]));
+    ]);
     assert_eq!(err(r).field, "rules[0]");
     let mut r = good();
-    r.rules = Some(RuleTable::Cell(1));
+    r.rules = RuleTable::Cell(1);
     assert_eq!(err(r).field, "rules");
     let mut r = good();
-    r.rules = Some(RuleTable::Table(vec![
+    r.rules = RuleTable::Table(vec![
         table(&[&[1], &[1], &[1]]),
         table(&[&[1], &[1], &[1]]),
         table(&[&[1], &[1], &[1]]),
-    ]));
+    ]);
     let e = err(r);
     assert_eq!(e.field, "rules[0][0]");
     assert!(e.message.contains("got a list"), "{e}");
     let mut r = good();
-    r.rules = Some(table(&[&[0, 0, 0], &[0, 0, 0], &[0, 0, 0]]));
+    r.rules = table(&[&[0, 0, 0], &[0, 0, 0], &[0, 0, 0]]);
     assert_eq!(err(r).field, "rules");
-    let mut r = good();
-    r.rule_list = Some(vec![RawRule {
-        when: vec![1, 1],
-        then: 1,
-    }]);
-    assert_eq!(err(r).field, "rules", "both forms");
-    let mut r = good();
-    r.rules = None;
-    assert_eq!(err(r).field, "rules", "neither form");
 }
 
 #[test]
@@ -1215,7 +673,12 @@ fn refuses_bad_sets_and_variables() {
                 r.inputs.pop();
             }),
             "inputs",
-            "2 to 8 inputs",
+            "exactly 2 inputs, got 1",
+        ),
+        (
+            Box::new(|r| r.inputs.push(three_sets("z"))),
+            "inputs",
+            "exactly 2 inputs, got 3",
         ),
         (Box::new(|r| r.version = 2), "version", "must be 1"),
         (Box::new(|r| r.output.name.clear()), "output.name", "empty"),
@@ -1301,10 +764,12 @@ fn builtins_parse_with_provenance() {
         // Everywhere defined and inside the output universe.
         let mut rng = Rng(99);
         for _ in 0..1000 {
-            let u = sys
-                .try_eval(&[rng.range(0.0, 12.0), rng.range(0.0, 12.0)])
-                .unwrap();
+            let x = [rng.range(0.0, 12.0), rng.range(0.0, 12.0)];
+            let Outcome::Value(u) = sys.infer(x) else {
+                panic!("{name} {x:?}: no rule fired")
+            };
             assert!((0.0..=12.0).contains(&u));
+            assert_eq!(sys.eval2(x[0], x[1]), u);
         }
     }
     assert!(builtin_rule_base("nope").is_none());
