@@ -173,6 +173,297 @@ fn agrees_with_scikit_fuzzy_on_every_builtin() {
 }
 
 // --------------------------------------------------------------------------------------------
+// Random systems against a brute-force evaluation
+
+/// The neighbours of `x` one ulp away (x ≠ 0).
+fn ulp_neighbours(x: f64) -> [f64; 2] {
+    let b = x.to_bits();
+    [f64::from_bits(b - 1), f64::from_bits(b + 1)]
+}
+/// Probe values for one input: a grid, the universe edges and beyond, every set corner and its ulp
+/// neighbours.
+fn probes(v: &Variable, grid: usize) -> Vec<f64> {
+    let [lo, hi] = v.universe();
+    let w = hi - lo;
+    let mut p: Vec<f64> = (0..=grid)
+        .map(|i| lo - 0.05 * w + 1.1 * w * i as f64 / grid as f64)
+        .collect();
+    p.extend([lo, hi, f64::NEG_INFINITY, f64::INFINITY, lo - 1.0, hi + 1.0]);
+    for s in v.sets() {
+        for c in s.corners() {
+            p.push(c);
+            if c != 0.0 {
+                p.extend(ulp_neighbours(c));
+            }
+        }
+    }
+    p
+}
+/// A random input variable over [lo, hi] whose sets cover it: set k spans (p_{k-1}, p_{k+1}) of a
+/// random partition (the first and last with a vertical outer edge), with random tops, vertical edges
+/// and triangles, plus `extra` random trapezoids anywhere.
+fn random_input(rng: &mut Rng, name: &str, n_sets: usize, extra: usize) -> RawVariable {
+    let (lo, hi) = (rng.range(-5.0, 5.0), 0.0);
+    let hi = lo + rng.range(0.5, 20.0) + hi;
+    let mut p: Vec<f64> = (0..n_sets).map(|_| rng.range(lo, hi)).collect();
+    p.push(lo);
+    p.push(hi);
+    p.sort_by(f64::total_cmp);
+    p.dedup();
+    let mut sets = Vec::new();
+    for k in 1..p.len() - 1 {
+        let (a, d) = (p[k - 1], p[k + 1]);
+        let mut bc = [rng.range(a, d), rng.range(a, d)];
+        bc.sort_by(f64::total_cmp);
+        let [mut b, mut c] = bc;
+        match (rng.next() * 5.0) as u32 {
+            0 => b = a,
+            1 => c = d,
+            2 => c = b,
+            _ => {}
+        }
+        if k == 1 {
+            b = a;
+        }
+        if k == p.len() - 2 {
+            c = d;
+        }
+        sets.push(if b == c {
+            set(Shape::Triangle, &[a, b, d])
+        } else {
+            set(Shape::Trapezoid, &[a, b, c, d])
+        });
+    }
+    for _ in 0..extra {
+        let mut k = [0.0; 4];
+        for v in &mut k {
+            *v = rng.range(lo, hi);
+        }
+        k.sort_by(f64::total_cmp);
+        sets.push(set(Shape::Trapezoid, &k));
+    }
+    var(name, lo, hi, sets)
+}
+/// Random output sets: trapezoids, triangles, vertical edges, shoulders, over [0, 10].
+fn random_output(rng: &mut Rng, n_sets: usize) -> RawVariable {
+    let sets = (0..n_sets)
+        .map(|_| {
+            let mut k = [0.0; 4];
+            for v in &mut k {
+                *v = (rng.range(0.0, 10.0) * 8.0).round() / 8.0; // shared corners are likely
+            }
+            k.sort_by(f64::total_cmp);
+            if k[3] == k[0] {
+                k[3] = k[0] + 0.5;
+            }
+            match (rng.next() * 6.0) as u32 {
+                0 => set(Shape::Triangle, &[k[0], k[1], k[3]]),
+                1 => set(Shape::LeftShoulder, &[k[2], k[3]]),
+                2 => set(Shape::RightShoulder, &[k[0], k[1]]),
+                3 => set(Shape::Trapezoid, &[k[0], k[0], k[3], k[3]]),
+                _ => set(Shape::Trapezoid, &k),
+            }
+        })
+        .collect();
+    var("u", 0.0, 10.5, sets)
+}
+/// A random rule table of shape `dims`, a fraction `zeros` of its cells 0 (no rule).
+fn random_table(rng: &mut Rng, dims: &[usize], n_out: usize, zeros: f64) -> RuleTable {
+    match dims.split_first() {
+        None => RuleTable::Cell(if rng.next() < zeros {
+            0
+        } else {
+            1 + (rng.next() * n_out as f64) as i64
+        }),
+        Some((&d, rest)) => RuleTable::Table(
+            (0..d)
+                .map(|_| random_table(rng, rest, n_out, zeros))
+                .collect(),
+        ),
+    }
+}
+
+/// The crisp output by brute force, independently of the inference code: every cell of the table fires
+/// at min of the two memberships, the aggregated membership μ(x) is evaluated pointwise, and μ is
+/// linear between the sorted corners of the clipped sets and the points where two of their edges
+/// cross, so on each such stretch two interior samples give its area and moment exactly. `None` if
+/// nothing fires.
+fn brute_force(sys: &FuzzySystem, x: [f64; 2]) -> Option<f64> {
+    let mu = |i: usize| -> Vec<f64> {
+        let v = &sys.inputs()[i];
+        let [lo, hi] = v.universe();
+        let x = x[i].clamp(lo, hi);
+        v.sets().iter().map(|s| s.membership(x)).collect()
+    };
+    let (mu0, mu1) = (mu(0), mu(1));
+    let n1 = mu1.len();
+    let outputs = sys.output().sets();
+    // (output set, strength) of every fired rule; for max, one entry per set at its strongest.
+    let mut fired: Vec<(usize, f64)> = Vec::new();
+    for (c, &out) in sys.rules.iter().enumerate() {
+        let w = mu0[c / n1].min(mu1[c % n1]);
+        if out == 0 || w <= 0.0 {
+            continue;
+        }
+        let k = out as usize - 1;
+        match (sys.aggregation(), fired.iter_mut().find(|(j, _)| *j == k)) {
+            (Aggregation::Max, Some(entry)) => entry.1 = entry.1.max(w),
+            _ => fired.push((k, w)),
+        }
+    }
+    if fired.is_empty() {
+        return None;
+    }
+    let piece = |&(k, h): &(usize, f64), x: f64| outputs[k].membership(x).min(h);
+    let aggregated = |x: f64| match sys.aggregation() {
+        Aggregation::Max => fired.iter().map(|p| piece(p, x)).fold(0.0, f64::max),
+        Aggregation::Sum => fired.iter().map(|p| piece(p, x)).sum(),
+    };
+    // Each clipped set's edges as lines y = m·x + q: rise, top, fall (vertical edges have none).
+    let mut xs = Vec::new();
+    let mut lines = Vec::new();
+    for &(k, h) in &fired {
+        let [a, b, c, d] = outputs[k].corners();
+        xs.extend([a, a + h * (b - a), d - h * (d - c), d]);
+        let mut edges = vec![(0.0, h)];
+        if b > a {
+            edges.push((1.0 / (b - a), -a / (b - a)));
+        }
+        if d > c {
+            edges.push((-1.0 / (d - c), d / (d - c)));
+        }
+        lines.push(edges);
+    }
+    for (p, lp) in lines.iter().enumerate() {
+        for lq in &lines[p + 1..] {
+            for &(m1, q1) in lp {
+                for &(m2, q2) in lq {
+                    if m1 != m2 {
+                        xs.push((q2 - q1) / (m1 - m2));
+                    }
+                }
+            }
+        }
+    }
+    let [lo, hi] = sys.output().universe();
+    xs.retain(|&x| x > lo && x < hi);
+    xs.extend([lo, hi]);
+    xs.sort_by(f64::total_cmp);
+    xs.dedup();
+    let (mut area, mut moment) = (0.0, 0.0);
+    for w in xs.windows(2) {
+        let (l, r) = (w[0], w[1]);
+        let (x1, x2) = (l + 0.25 * (r - l), l + 0.75 * (r - l));
+        let (y1, y2) = (aggregated(x1), aggregated(x2));
+        let (width, mid, y_mid) = (r - l, 0.5 * (l + r), 0.5 * (y1 + y2));
+        // (Stretches a few ulps wide have no room for two samples; their moment term is negligible.)
+        let slope = if x2 > x1 { (y2 - y1) / (x2 - x1) } else { 0.0 };
+        area += width * y_mid;
+        moment += width * (mid * y_mid + slope * width * width / 12.0);
+    }
+    (area > 0.0).then(|| moment / area)
+}
+
+#[test]
+fn builtins_agree_with_brute_force() {
+    for (name, text) in builtin_rule_bases() {
+        for aggregation in [Aggregation::Max, Aggregation::Sum] {
+            let mut raw: RawFuzzySystem = serde_yaml::from_str(text).unwrap();
+            raw.aggregation = aggregation;
+            let sys = FuzzySystem::new(raw).unwrap();
+            // 110 steps over [0.5, 11.5]: every integer (set corner) and every tenth exactly, with the
+            // edges, the points beyond, the corners and their ulp neighbours of both inputs.
+            let grid: Vec<f64> = (0..=110).map(|i| (5 + i) as f64 / 10.0).collect();
+            let (p0, p1) = (probes(&sys.inputs()[0], 0), probes(&sys.inputs()[1], 0));
+            let mut worst = 0.0f64;
+            for (xs, ys) in [(&grid, &grid), (&p0, &p1), (&grid, &p1), (&p0, &grid)] {
+                for &x in xs.iter() {
+                    for &y in ys.iter() {
+                        if x.is_nan() || y.is_nan() {
+                            // probes(_, 0) divides by its grid size: one NaN probe.
+                            assert!(sys.eval2(x, y).is_nan());
+                            continue;
+                        }
+                        let want = brute_force(&sys, [x, y]).unwrap();
+                        let d = (sys.eval2(x, y) - want).abs();
+                        assert!(d <= 1e-12, "{name} ({aggregation:?}) ({x}, {y}): {d:e}");
+                        worst = worst.max(d);
+                    }
+                }
+            }
+            eprintln!("{name} ({aggregation:?}): max |eval2 - brute force| = {worst:.2e}");
+        }
+    }
+}
+
+#[test]
+fn random_systems_agree_with_brute_force() {
+    let mut rng = Rng(0x0dd_5eed);
+    let (mut worst, mut count, mut systems, mut most_fired) = (0.0f64, 0, 0, 0);
+    for case in 0..300 {
+        let inputs: Vec<RawVariable> = (0..2)
+            .map(|i| {
+                let n = 1 + (rng.next() * 6.0) as usize;
+                let extra = (rng.next() * 3.0) as usize;
+                random_input(&mut rng, &format!("x{i}"), n, extra)
+            })
+            .collect();
+        let n_out = 1 + (rng.next() * 12.0) as usize;
+        let output = random_output(&mut rng, n_out);
+        let dims: Vec<usize> = inputs.iter().map(|v| v.sets.len()).collect();
+        let zeros = [0.0, 0.2, 0.7][case % 3];
+        let mut r = raw(inputs, output, random_table(&mut rng, &dims, n_out, zeros));
+        if case % 2 == 1 {
+            r.aggregation = Aggregation::Sum;
+        }
+        let Ok(sys) = FuzzySystem::new(r) else {
+            continue; // e.g. an all-zero table
+        };
+        systems += 1;
+        let probe: Vec<Vec<f64>> = sys.inputs().iter().map(|v| probes(v, 12)).collect();
+        for _ in 0..200 {
+            // Mostly corners and grid points (exact breakpoints), some uniform.
+            let x: [f64; 2] = [0, 1].map(|i| {
+                let p = &probe[i];
+                if rng.next() < 0.7 {
+                    p[(rng.next() * p.len() as f64) as usize]
+                } else {
+                    let [lo, hi] = sys.inputs()[i].universe();
+                    rng.range(lo, hi)
+                }
+            });
+            let n_fired = {
+                let on = |i: usize| {
+                    let v = &sys.inputs()[i];
+                    let [lo, hi] = v.universe();
+                    let xc = x[i].clamp(lo, hi);
+                    v.sets().iter().filter(|s| s.membership(xc) > 0.0).count()
+                };
+                on(0) * on(1)
+            };
+            most_fired = most_fired.max(n_fired);
+            match (sys.infer(x), brute_force(&sys, x)) {
+                (Outcome::Value(u), Some(want)) => {
+                    let d = (u - want).abs();
+                    assert!(d <= 1e-12, "case {case} {x:?}: {u} vs brute force {want}");
+                    assert_eq!(sys.eval2(x[0], x[1]), u);
+                    worst = worst.max(d);
+                }
+                (Outcome::NoRuleFired, None) => {}
+                (got, want) => panic!("case {case} {x:?}: {got:?} vs brute force {want:?}"),
+            }
+            count += 1;
+        }
+    }
+    assert!(systems >= 200, "only {systems} systems built");
+    assert!(most_fired > 4, "never more than 4 rule premises on at once");
+    eprintln!(
+        "{systems} random systems, {count} points, up to {most_fired} premises on, \
+         max |eval2 - brute force| = {worst:.2e}"
+    );
+}
+
+// --------------------------------------------------------------------------------------------
 // Hand-computed cases
 
 #[test]
@@ -726,6 +1017,12 @@ fn yaml_errors_name_the_file_and_field() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("smoothing"), "{e}");
+    // The rule-list form is gone: refused as an unknown key.
+    let listed = text.replacen("\nrules:", "\nrule_list: []\nrules:", 1);
+    let e = FuzzySystem::from_yaml(&listed, "eff.yaml")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("rule_list"), "{e}");
     // Through serde's try_from as well.
     assert!(serde_yaml::from_str::<FuzzySystem>(text).is_ok());
     let e = serde_yaml::from_str::<FuzzySystem>(&bad)
