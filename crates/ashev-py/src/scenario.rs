@@ -2,7 +2,8 @@
 //! path, and re-checked by the core's loader after every edit (so an edited scenario is always runnable).
 
 use crate::errors::Failure;
-use crate::yaml::{self, Seg};
+use crate::yaml;
+use ashev_core::scenario::path::FieldPath;
 use ashev_core::scenario::{self, Scenario as CoreScenario};
 use ashev_core::Error;
 use pyo3::exceptions::PyKeyError;
@@ -160,17 +161,15 @@ impl PyScenario {
     }
 
     fn get_value(&self, path: &str, variant: Option<&str>) -> Result<Value, GetError> {
-        let segs = yaml::parse_path(path).map_err(GetError::Path)?;
+        let segs = FieldPath::parse(path).map_err(|e| GetError::Path(e.to_string()))?;
         let d = &self.data;
         if let Some(name) = variant {
             let i = d.variant_index(name).map_err(GetError::Failure)?;
-            return yaml::lookup(&d.effective(i), &segs)
-                .cloned()
-                .ok_or_else(|| {
-                    GetError::Missing(format!("variant `{name}` has no setting `{path}`"))
-                });
+            return segs.get(&d.effective(i)).cloned().ok_or_else(|| {
+                GetError::Missing(format!("variant `{name}` has no setting `{path}`"))
+            });
         }
-        if let Some(v) = yaml::lookup(&d.doc, &segs) {
+        if let Some(v) = segs.get(&d.doc) {
             return Ok(v.clone());
         }
         let missing = || {
@@ -179,14 +178,14 @@ impl PyScenario {
                 d.path.display()
             ))
         };
-        if matches!(segs.first(), Some(Seg::Key(k)) if k == "variants") {
+        if segs.starts_with_key("variants") {
             return Err(missing());
         }
         let values: Vec<(String, Option<Value>)> = (0..d.core.variants.len())
             .map(|i| {
                 (
                     d.core.variants[i].name.clone(),
-                    yaml::lookup(&d.effective(i), &segs).cloned(),
+                    segs.get(&d.effective(i)).cloned(),
                 )
             })
             .collect();
@@ -217,18 +216,17 @@ impl PyScenario {
         variant: Option<&str>,
     ) -> Result<(), Failure> {
         let d = &self.data;
-        let mut segs = yaml::parse_path(path).map_err(|m| Failure::scenario(&d.path, path, m))?;
+        let mut segs =
+            FieldPath::parse(path).map_err(|e| Failure::scenario(&d.path, path, e.to_string()))?;
         if let Some(name) = variant {
             let i = d.variant_index(name)?;
             if d.declares_variants() {
-                let mut full = vec![Seg::Key("variants".into()), Seg::Index(i)];
-                full.append(&mut segs);
-                segs = full;
+                segs = FieldPath::root().key("variants").index(i).join(&segs);
             }
         }
         let mut doc = d.doc.clone();
-        yaml::assign(&mut doc, &segs, value)
-            .map_err(|m| Failure::scenario(&d.path, &yaml::path_string(&segs), m))?;
+        segs.set(&mut doc, value)
+            .map_err(|m| Failure::scenario(&d.path, &segs.to_string(), m))?;
         self.data = d.with_doc(doc)?;
         Ok(())
     }

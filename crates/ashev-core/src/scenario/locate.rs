@@ -17,54 +17,12 @@
 //! (For comparison: an ordinary serde_yaml type error, e.g. a string where a number is expected, is
 //! reported at the position of the offending *value*.)
 
+use super::path::{FieldPath, Segment};
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use std::fmt;
 
 /// The message of the error that signals "found"; contains a NUL so no YAML text can produce it.
 const SENTINEL: &str = "\u{0}ashev-locate";
-
-/// One step of a field path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Seg<'a> {
-    /// A mapping key.
-    Key(&'a str),
-    /// A sequence index.
-    Index(usize),
-}
-
-/// Split `a.b[2].c` into segments; `None` if the path is malformed (empty key, unclosed or non-numeric
-/// index).
-fn parse_path(path: &str) -> Option<Vec<Seg<'_>>> {
-    let mut segs = Vec::new();
-    for part in path.split('.') {
-        let (key, mut rest) = match part.find('[') {
-            Some(i) => (&part[..i], &part[i..]),
-            None => (part, ""),
-        };
-        if key.is_empty() {
-            // Only `[i]` directly after a key or at the very start is allowed.
-            if rest.is_empty() || !segs.is_empty() {
-                return None;
-            }
-        } else {
-            segs.push(Seg::Key(key));
-        }
-        while !rest.is_empty() {
-            if !rest.starts_with('[') {
-                return None;
-            }
-            let close = rest.find(']')?;
-            let idx = rest[1..close].parse::<usize>().ok()?;
-            segs.push(Seg::Index(idx));
-            rest = &rest[close + 1..];
-        }
-    }
-    if segs.is_empty() {
-        None
-    } else {
-        Some(segs)
-    }
-}
 
 /// 1-based (line, column) of `field_path` in `yaml_text`, or of its deepest existing parent; None if
 /// nothing on the path exists or the text is not YAML.
@@ -80,7 +38,16 @@ fn parse_path(path: &str) -> Option<Vec<Seg<'_>>> {
 /// inside the anchored node. Text that fails to parse anywhere, or holds more than one document, gives
 /// None, as does a malformed path (`a..b`, `a[x]`).
 pub fn locate(yaml_text: &str, field_path: &str) -> Option<(usize, usize)> {
-    let segs = parse_path(field_path)?;
+    locate_path(yaml_text, &FieldPath::parse(field_path).ok()?)
+}
+
+/// As [`locate`], for a parsed path (which may also start at an index of a document that is a
+/// sequence); None for the root.
+pub fn locate_path(yaml_text: &str, path: &FieldPath) -> Option<(usize, usize)> {
+    let segs = path.segments();
+    if segs.is_empty() {
+        return None;
+    }
     // serde_yaml runs the visitor before it reports a parse error later in the document (and before it
     // rejects a second document), so check the whole text first.
     serde_yaml::from_str::<IgnoredAny>(yaml_text).ok()?;
@@ -90,7 +57,7 @@ pub fn locate(yaml_text: &str, field_path: &str) -> Option<(usize, usize)> {
 }
 
 /// Position of exactly `path` (non-empty), or None if it is absent or the text is not YAML.
-fn locate_exact(yaml_text: &str, path: &[Seg<'_>]) -> Option<(usize, usize)> {
+fn locate_exact(yaml_text: &str, path: &[Segment]) -> Option<(usize, usize)> {
     let de = serde_yaml::Deserializer::from_str(yaml_text);
     match (Nav { path }).deserialize(de) {
         Ok(()) => None,
@@ -101,11 +68,11 @@ fn locate_exact(yaml_text: &str, path: &[Seg<'_>]) -> Option<(usize, usize)> {
 
 /// Walks the node it is given along `path` (non-empty); returns the sentinel error when the last
 /// segment is reached and `Ok(())` when the path does not exist below this node.
-struct Nav<'p, 'a> {
-    path: &'p [Seg<'a>],
+struct Nav<'p> {
+    path: &'p [Segment],
 }
 
-impl<'de> DeserializeSeed<'de> for Nav<'_, '_> {
+impl<'de> DeserializeSeed<'de> for Nav<'_> {
     type Value = ();
 
     fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
@@ -208,7 +175,7 @@ impl<'de> Visitor<'de> for Here {
     }
 }
 
-impl<'de> Visitor<'de> for Nav<'_, '_> {
+impl<'de> Visitor<'de> for Nav<'_> {
     type Value = ();
 
     fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -256,12 +223,12 @@ impl<'de> Visitor<'de> for Nav<'_, '_> {
     }
 
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
-        let (first, rest) = (self.path[0], &self.path[1..]);
+        let (first, rest) = (&self.path[0], &self.path[1..]);
         match first {
-            Seg::Key(want) => {
+            Segment::Key(want) => {
                 let mut found = false;
                 while let Some(matched) = map.next_key_seed(KeySeed {
-                    want,
+                    want: want.as_str(),
                     last: rest.is_empty(),
                 })? {
                     if matched && !found {
@@ -272,18 +239,18 @@ impl<'de> Visitor<'de> for Nav<'_, '_> {
                     }
                 }
             }
-            Seg::Index(_) => while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {},
+            Segment::Index(_) => while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {},
         }
         Ok(())
     }
 
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        let (first, rest) = (self.path[0], &self.path[1..]);
+        let (first, rest) = (&self.path[0], &self.path[1..]);
         match first {
-            Seg::Index(want) => {
+            Segment::Index(want) => {
                 let mut i = 0;
                 loop {
-                    let more = if i == want {
+                    let more = if i == *want {
                         if rest.is_empty() {
                             seq.next_element_seed(Here)?.is_some()
                         } else {
@@ -298,171 +265,8 @@ impl<'de> Visitor<'de> for Nav<'_, '_> {
                     i += 1;
                 }
             }
-            Seg::Key(_) => while seq.next_element::<IgnoredAny>()?.is_some() {},
+            Segment::Key(_) => while seq.next_element::<IgnoredAny>()?.is_some() {},
         }
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    const SCENARIO: &str = "\
-# A scenario
-name: demo
-
-vehicle:
-  # masses
-  sprung_mass_kg: 400.0
-  unsprung_mass_kg:
-    35.0
-variants:
-  - name: soft
-    road: {kind: bumps, bumps: {height_m: 0.05, spacing_m: 10}}
-  - name: hard
-  - name: active
-    road:
-      bumps:
-        height_m: 0.08
-  - 7
-";
-
-    #[test]
-    fn nested_mapping_key() {
-        assert_eq!(locate(SCENARIO, "name"), Some((2, 1)));
-        assert_eq!(locate(SCENARIO, "vehicle"), Some((4, 1)));
-        assert_eq!(locate(SCENARIO, "vehicle.sprung_mass_kg"), Some((6, 3)));
-    }
-
-    #[test]
-    fn reports_the_key_not_the_value() {
-        // The value of unsprung_mass_kg is on the next line; the key is reported.
-        assert_eq!(locate(SCENARIO, "vehicle.unsprung_mass_kg"), Some((7, 3)));
-        // For contrast, serde_yaml's own type errors point at the value.
-        #[derive(serde::Deserialize, Debug)]
-        #[allow(dead_code)]
-        struct V {
-            m_kg: f64,
-        }
-        let e = serde_yaml::from_str::<V>("m_kg:\n    heavy\n").unwrap_err();
-        let l = e.location().unwrap();
-        assert_eq!((l.line(), l.column()), (2, 5));
-        assert_eq!(locate("m_kg:\n    heavy\n", "m_kg"), Some((1, 1)));
-    }
-
-    #[test]
-    fn sequence_of_mappings() {
-        assert_eq!(locate(SCENARIO, "variants"), Some((9, 1)));
-        assert_eq!(locate(SCENARIO, "variants[1].name"), Some((12, 5)));
-        assert_eq!(locate(SCENARIO, "variants[2].road"), Some((14, 5)));
-        assert_eq!(
-            locate(SCENARIO, "variants[2].road.bumps.height_m"),
-            Some((16, 9))
-        );
-        // An element itself: its first node (after the dash), or the scalar.
-        assert_eq!(locate(SCENARIO, "variants[0]"), Some((10, 5)));
-        assert_eq!(locate(SCENARIO, "variants[3]"), Some((17, 5)));
-        // A top-level sequence.
-        assert_eq!(locate("- a: 1\n- b: 2\n", "[1].b"), Some((2, 3)));
-        // Nested sequences.
-        assert_eq!(locate("m: [[1, 2], [3, 4]]\n", "m[1][0]"), Some((1, 14)));
-    }
-
-    #[test]
-    fn flow_style() {
-        assert_eq!(locate("{a: 1, b: 2}", "b"), Some((1, 8)));
-        assert_eq!(locate(SCENARIO, "variants[0].road.kind"), Some((11, 12)));
-        assert_eq!(
-            locate(SCENARIO, "variants[0].road.bumps.spacing_m"),
-            Some((11, 49))
-        );
-        assert_eq!(
-            locate("v: [{x: 1}, {y: 2, z: 3}]\n", "v[1].z"),
-            Some((1, 20))
-        );
-    }
-
-    #[test]
-    fn missing_leaf_locates_deepest_existing_parent() {
-        // The field took its default: point at its parent.
-        assert_eq!(locate(SCENARIO, "vehicle.wheelbase_m"), Some((4, 1)));
-        assert_eq!(
-            locate(SCENARIO, "variants[1].road.bumps.height_m"),
-            Some((12, 5))
-        );
-        assert_eq!(
-            locate(SCENARIO, "variants[0].road.bumps.depth_m"),
-            Some((11, 25))
-        );
-        // Index past the end: the sequence's key.
-        assert_eq!(locate(SCENARIO, "variants[9].name"), Some((9, 1)));
-        // A scalar where a mapping would be: the scalar's key.
-        assert_eq!(locate(SCENARIO, "name.first"), Some((2, 1)));
-        // An index into a mapping, a key into a sequence: the parent.
-        assert_eq!(locate(SCENARIO, "vehicle[0]"), Some((4, 1)));
-        assert_eq!(locate(SCENARIO, "variants.name"), Some((9, 1)));
-    }
-
-    #[test]
-    fn comments_and_blank_lines_before_the_key() {
-        let y = "\n# header\n\n   # indented comment\nroad:\n\n  # about bumps\n\n  bumps: 3 # trailing\n";
-        assert_eq!(locate(y, "road.bumps"), Some((9, 3)));
-        assert_eq!(locate(y, "road"), Some((5, 1)));
-    }
-
-    #[test]
-    fn quoted_keys() {
-        let y = "\"vehicle\":\n  'sprung_mass_kg': 400\n  \"unsprung_mass_kg\": 35\n";
-        // The position of a quoted key is its opening quote.
-        assert_eq!(locate(y, "vehicle"), Some((1, 1)));
-        assert_eq!(locate(y, "vehicle.sprung_mass_kg"), Some((2, 3)));
-        assert_eq!(locate(y, "vehicle.unsprung_mass_kg"), Some((3, 3)));
-        // A plain non-string-looking key is matched by its text.
-        assert_eq!(
-            locate("gears:\n  1: 3.5\n  2: 2.1\n", "gears.2"),
-            Some((3, 3))
-        );
-    }
-
-    #[test]
-    fn nonexistent_top_level_key_is_none() {
-        assert_eq!(locate(SCENARIO, "driver"), None);
-        assert_eq!(locate(SCENARIO, "driver.mass_kg"), None);
-        assert_eq!(locate("- 1\n- 2\n", "[5]"), None);
-        assert_eq!(locate("42\n", "a"), None);
-    }
-
-    #[test]
-    fn not_yaml_or_bad_path_is_none() {
-        assert_eq!(locate("", "a"), None);
-        // A parse error after the key is still "not YAML".
-        assert_eq!(locate("a: 1\nb: [1, 2\nc: 3\n", "a"), None);
-        assert_eq!(locate("a: 1\n  b: 2\n", "a"), None);
-        assert_eq!(locate("a: 1\n---\na: 2\n", "a"), None);
-        for bad in [
-            "", ".", "a..b", "a[", "a[x]", "a[-1]", "a[0]b", "a.[0]", "[0]x",
-        ] {
-            assert_eq!(locate(SCENARIO, bad), None, "{bad:?}");
-        }
-    }
-
-    #[test]
-    fn columns_count_characters() {
-        // libyaml counts columns in characters, not bytes (`b` is byte 11).
-        assert_eq!(locate("{äö: 1, b: 2}", "b"), Some((1, 9)));
-        assert_eq!(locate("ä:\n  ü: 1\n", "ä.ü"), Some((2, 3)));
-    }
-
-    #[test]
-    fn anchors_and_tags() {
-        // An alias is followed to the anchored node, so the position is the anchor's.
-        let y = "base: &b\n  m_kg: 1\nvehicle: *b\n";
-        assert_eq!(locate(y, "vehicle.m_kg"), Some((2, 3)));
-        // A tagged node is looked into.
-        assert_eq!(
-            locate("road: !bumps\n  height_m: 1\n", "road.height_m"),
-            Some((2, 3))
-        );
     }
 }

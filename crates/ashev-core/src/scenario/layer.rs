@@ -1,0 +1,278 @@
+//! Layering: the base scenario and its variants' overrides merged into one document per variant, the
+//! vehicle resolved with the scenario's overrides, and the checks that span sections or need the model.
+
+use super::locate::locate_path;
+use super::path::FieldPath;
+use super::{
+    invalid_path, serde_failure, short, strip_location, valid_name, ScenarioSpec, Source, Variant,
+    VehicleSelection,
+};
+use crate::error::{Error, Invalid, Result};
+use crate::resources::{self, ResourceKind};
+use crate::ride::RideModel;
+use crate::vehicle::Vehicle;
+use serde_yaml::{Mapping, Value};
+use std::path::{Path, PathBuf};
+
+/// The base document (without `variants`) and each variant's (name, overrides); one variant `base`
+/// without overrides when the file declares none.
+pub(super) fn split_variants(
+    src: &Source<'_>,
+    map: &Mapping,
+) -> Result<(Mapping, Vec<(String, Value)>)> {
+    let mut base = map.clone();
+    let overlays: Vec<(String, Value)> = match base.remove("variants") {
+        None => vec![("base".to_string(), Value::Mapping(Mapping::new()))],
+        Some(Value::Sequence(seq)) => {
+            let mut out: Vec<(String, Value)> = Vec::new();
+            if seq.is_empty() {
+                return Err(src.error(
+                    None,
+                    &FieldPath::root().key("variants"),
+                    "must list at least one variant".into(),
+                ));
+            }
+            for (i, v) in seq.iter().enumerate() {
+                let at = FieldPath::root().key("variants").index(i);
+                let Value::Mapping(m) = v else {
+                    return Err(src.error(
+                        None,
+                        &at,
+                        "each variant must be a mapping with a `name`".into(),
+                    ));
+                };
+                let mut m = m.clone();
+                let name = match m.remove("name") {
+                    Some(Value::String(s)) if valid_name(&s) => s,
+                    Some(other) => {
+                        return Err(src.error(
+                            None,
+                            &at.clone().key("name"),
+                            format!(
+                                "must be a name of letters, digits, '_' or '-', got {}",
+                                short(&other)
+                            ),
+                        ));
+                    }
+                    None => return Err(src.error(None, &at, "missing field `name`".into())),
+                };
+                if out.iter().any(|(n, _)| *n == name) {
+                    return Err(src.error(
+                        None,
+                        &at.clone().key("name"),
+                        format!("variant name `{name}` is used twice"),
+                    ));
+                }
+                if m.contains_key("variants") || m.contains_key("version") {
+                    return Err(src.error(
+                        None,
+                        &at,
+                        "a variant cannot set `variants` or `version`".into(),
+                    ));
+                }
+                out.push((name, Value::Mapping(m)));
+            }
+            out
+        }
+        Some(_) => {
+            return Err(src.error(
+                None,
+                &FieldPath::root().key("variants"),
+                "must be a list of mappings".into(),
+            ));
+        }
+    };
+    Ok((base, overlays))
+}
+
+pub(super) fn load_variant(
+    src: &Source<'_>,
+    base: &Mapping,
+    vi: Option<usize>,
+    name: &str,
+    overlay: &Value,
+    base_dir: &Path,
+) -> Result<Variant> {
+    let mut doc = Value::Mapping(base.clone());
+    deep_merge(&mut doc, overlay, "");
+    let spec: ScenarioSpec = serde_path_to_error::deserialize(doc).map_err(|e| {
+        let (segs, msg) = serde_failure(e);
+        src.error(vi, &segs, msg)
+    })?;
+    let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi)?;
+    check_spec(&spec, &vehicle).map_err(|inv| src.error(vi, &invalid_path(&inv), inv.message))?;
+    Ok(Variant {
+        name: name.to_string(),
+        spec,
+        vehicle,
+    })
+}
+
+pub(super) fn check_spec(spec: &ScenarioSpec, vehicle: &Vehicle) -> Result<(), Invalid> {
+    if let Some(n) = &spec.name {
+        if !valid_name(n) {
+            return Err(Invalid::new(
+                "name",
+                format!("must be letters, digits, '_' or '-', got `{n}`"),
+            ));
+        }
+    }
+    spec.suspension
+        .validate()
+        .map_err(|e| e.within("suspension"))?;
+    if spec.road.is_none() && spec.powertrain.is_none() {
+        return Err(Invalid::new(
+            "road",
+            "a scenario needs a `road` (to simulate the ride), a `powertrain`, or both; it has neither",
+        ));
+    }
+    if let Some(road) = &spec.road {
+        road.validate().map_err(|e| e.within("road"))?;
+    }
+    if let Some(p) = &spec.powertrain {
+        p.validate().map_err(|e| e.within("powertrain"))?;
+    }
+    spec.cycle.validate().map_err(|e| e.within("cycle"))?;
+    spec.simulation
+        .validate()
+        .map_err(|e| e.within("simulation"))?;
+    if spec.road.is_some() {
+        let model = RideModel::with_gravity(
+            &vehicle.ride,
+            &spec.suspension,
+            vehicle.road_load.gravity_m_per_s2,
+        );
+        let max_dt = model.max_step_s();
+        if spec.simulation.dt_s > max_dt {
+            let f_max = model.max_eigen_rad_per_s() / (2.0 * std::f64::consts::PI);
+            return Err(Invalid::new(
+                "simulation.dt_s",
+                format!(
+                    "must be in (0, {max_dt:.6}] s to resolve the fastest (wheel-hop) mode at {f_max:.2} Hz, got {}",
+                    spec.simulation.dt_s
+                ),
+            ));
+        }
+        crate::record::iso2631::WkFilter::new(spec.simulation.dt_s)
+            .map_err(|e| e.within("simulation"))?;
+    }
+    Ok(())
+}
+
+fn resolve_vehicle(
+    sel: &VehicleSelection,
+    base_dir: &Path,
+    src: &Source<'_>,
+    vi: Option<usize>,
+) -> Result<Vehicle> {
+    let (file_path, text) = match resources::find(ResourceKind::Vehicle, &sel.base) {
+        Some(r) => (
+            PathBuf::from(format!("<built-in vehicle {}>", sel.base)),
+            r.text.to_string(),
+        ),
+        None => {
+            let p = base_dir.join(&sel.base);
+            if !p.is_file() {
+                return Err(src.error(
+                    vi,
+                    &FieldPath::root().key("vehicle").key("base"),
+                    format!(
+                        "`{}` is neither a built-in vehicle ({}) nor a file ({} not found)",
+                        sel.base,
+                        resources::names(ResourceKind::Vehicle),
+                        p.display()
+                    ),
+                ));
+            }
+            let t = std::fs::read_to_string(&p).map_err(|source| Error::Io {
+                path: p.clone(),
+                source,
+            })?;
+            (p, t)
+        }
+    };
+    let file_err = |line: Option<usize>, column: Option<usize>, field: String, message: String| {
+        Error::Scenario {
+            path: file_path.clone(),
+            line,
+            column,
+            field,
+            message,
+        }
+    };
+    let mut doc: Value = serde_yaml::from_str(&text).map_err(|e| {
+        file_err(
+            e.location().map(|l| l.line()),
+            e.location().map(|l| l.column()),
+            String::new(),
+            strip_location(&e.to_string()),
+        )
+    })?;
+    let mut over = Mapping::new();
+    if let Some(r) = &sel.ride {
+        over.insert("ride".into(), r.clone());
+    }
+    if let Some(r) = &sel.road_load {
+        over.insert("road_load".into(), r.clone());
+    }
+    deep_merge(&mut doc, &Value::Mapping(over.clone()), "");
+    let over = Value::Mapping(over);
+    // A value the scenario overrides is reported in the scenario; any other in the vehicle file.
+    let report = |segs: FieldPath, msg: String| {
+        if !segs.is_empty() && segs.depth_in(&over) == segs.len() {
+            src.error(vi, &FieldPath::root().key("vehicle").join(&segs), msg)
+        } else {
+            let loc = locate_path(&text, &segs);
+            file_err(loc.map(|l| l.0), loc.map(|l| l.1), segs.to_string(), msg)
+        }
+    };
+    let vehicle = serde_path_to_error::deserialize::<_, Vehicle>(doc).map_err(|e| {
+        let (segs, msg) = serde_failure(e);
+        report(segs, msg)
+    })?;
+    vehicle
+        .validate()
+        .map_err(|inv| report(invalid_path(&inv), inv.message))?;
+    Ok(vehicle)
+}
+
+/// Keys of mappings where exactly one kind may be present: an override naming another kind replaces.
+const ONE_OF: &[(&str, &[&str])] = &[
+    ("road", &["flat", "bumps", "sine", "iso8608", "csv"]),
+    ("cycle", &["builtin", "constant", "csv"]),
+    ("powertrain", &["conventional", "parallel_hev"]),
+];
+
+/// Merge `over` into `base`, key by key for mappings; anything else replaces.
+pub(super) fn deep_merge(base: &mut Value, over: &Value, at: &str) {
+    match (base, over) {
+        (Value::Mapping(b), Value::Mapping(o)) => {
+            if let Some((_, kinds)) = ONE_OF.iter().find(|(k, _)| *k == at) {
+                let new_kind = o
+                    .keys()
+                    .filter_map(Value::as_str)
+                    .find(|k| kinds.contains(k));
+                if let Some(nk) = new_kind {
+                    for k in kinds.iter().filter(|k| **k != nk) {
+                        b.remove(*k);
+                    }
+                }
+            }
+            for (k, v) in o {
+                let key = k.as_str().unwrap_or_default().to_string();
+                let child = if at.is_empty() {
+                    key
+                } else {
+                    format!("{at}.{key}")
+                };
+                match b.get_mut(k) {
+                    Some(existing) => deep_merge(existing, v, &child),
+                    None => {
+                        b.insert(k.clone(), v.clone());
+                    }
+                }
+            }
+        }
+        (b, o) => *b = o.clone(),
+    }
+}
