@@ -1,5 +1,6 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
+use ashev_core::batch;
 use ashev_core::output::{write_result_with, Format};
 use ashev_core::scenario::{self, Scenario, Variant};
 use ashev_core::sim::{Prepared, Summary};
@@ -8,8 +9,7 @@ use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicU64, Ordering};
 
 #[derive(Parser)]
 #[command(
@@ -223,13 +223,13 @@ fn run(
         .iter()
         .flat_map(|s| s.variants.iter().map(move |v| (s, v)))
         .collect();
-    let built = parallel_map(&todo, n_threads, |(s, v)| {
+    let built = batch::map(&todo, n_threads, |(s, v)| {
         Prepared::new(&s.name, v, &s.base_dir)
     });
     let mut jobs = Vec::new();
     for ((s, v), p) in todo.iter().zip(built) {
         match p {
-            Some(Ok(mut p)) => {
+            Ok(Ok(mut p)) => {
                 if let Some(n) = decimate {
                     p.set_decimation(n);
                 }
@@ -241,11 +241,11 @@ fn run(
                     progress: AtomicU64::new(0),
                 });
             }
-            Some(Err(e)) => {
+            Ok(Err(e)) => {
                 eprintln!("error: {} [{}]: {e}", s.path.display(), v.name);
                 return ExitCode::from(EXIT_BAD_INPUT);
             }
-            None => {
+            Err(_) => {
                 eprintln!(
                     "error: {} [{}]: building the variant did not finish",
                     s.path.display(),
@@ -268,14 +268,13 @@ fn run(
             return ExitCode::from(EXIT_BAD_INPUT);
         }
     }
-    let n_threads = n_threads.min(jobs.len()).max(1);
     let show_progress = !quiet && std::io::stderr().is_terminal();
     let all_done = std::sync::atomic::AtomicBool::new(false);
     let results = std::thread::scope(|scope| {
         if show_progress {
             scope.spawn(|| draw_progress(&jobs, &all_done));
         }
-        let r = parallel_map(&jobs, n_threads, |job| {
+        let r = batch::map(&jobs, n_threads, |job| {
             run_job(job, formats).map_err(|e| e.to_string())
         });
         all_done.store(true, Ordering::Relaxed);
@@ -285,12 +284,12 @@ fn run(
     let mut done = Vec::new();
     for (job, slot) in jobs.iter().zip(results) {
         match slot {
-            Some(Ok(s)) => done.push((job, s)),
-            Some(Err(e)) => {
+            Ok(Ok(s)) => done.push((job, s)),
+            Ok(Err(e)) => {
                 failed += 1;
                 eprintln!("error: {} / {}: {e}", job.scenario, job.variant);
             }
-            None => {
+            Err(_) => {
                 failed += 1;
                 eprintln!(
                     "error: {} / {}: the run did not finish",
@@ -312,33 +311,6 @@ fn run(
     } else {
         ExitCode::SUCCESS
     }
-}
-
-/// `f` of every item on `n_threads` worker threads taking the next item from a shared counter; the
-/// results in item order (None where a worker panicked).
-fn parallel_map<T: Sync, R: Send>(
-    items: &[T],
-    n_threads: usize,
-    f: impl Fn(&T) -> R + Sync,
-) -> Vec<Option<R>> {
-    let results: Vec<Mutex<Option<R>>> = items.iter().map(|_| Mutex::new(None)).collect();
-    let next = AtomicUsize::new(0);
-    std::thread::scope(|scope| {
-        for _ in 0..n_threads.min(items.len()).max(1) {
-            scope.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                let Some(item) = items.get(i) else { break };
-                let r = f(item);
-                if let Ok(mut slot) = results[i].lock() {
-                    *slot = Some(r);
-                }
-            });
-        }
-    });
-    results
-        .into_iter()
-        .map(|m| m.into_inner().ok().flatten())
-        .collect()
 }
 
 fn run_job(job: &Job, formats: &[ChannelFormat]) -> ashev_core::Result<Summary> {

@@ -7,6 +7,7 @@
 //! → simulation loop ([`sim`]) → recorder ([`metrics`]) → writers ([`output`]).
 #![warn(missing_docs)]
 
+pub mod batch;
 pub mod check;
 pub mod cycle;
 pub mod error;

@@ -1,16 +1,16 @@
 //! Running scenarios from Python: `ashev.run` (one scenario, serially) and `ashev.run_many` (many, on
-//! worker threads). Everything between reading the arguments and building the results runs with the
+//! worker threads of `ashev_core::batch`). Everything between reading the arguments and building the results runs with the
 //! GIL released.
 
 use crate::errors::{guarded, Failure, RunId};
 use crate::result::PyRunResult;
 use crate::scenario::{variant_index, PyScenario, ScenarioData};
+use ashev_core::batch;
 use ashev_core::sim::{MemorySink, Prepared, Summary};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Where a scenario comes from.
 enum Source {
@@ -105,46 +105,6 @@ fn execute(job: &Job) -> Output {
     })
 }
 
-/// `f` of every item on up to `threads` worker threads, in item order; None where a worker stopped
-/// early (it cannot: every `f` here catches panics, but the caller says what that would mean).
-fn parallel_map<T: Sync, R: Send>(
-    items: &[T],
-    threads: usize,
-    f: impl Fn(&T) -> R + Sync,
-) -> Vec<Option<R>> {
-    let threads = threads.min(items.len());
-    if threads <= 1 {
-        return items.iter().map(|x| Some(f(x))).collect();
-    }
-    let next = AtomicUsize::new(0);
-    let mut out: Vec<Option<R>> = items.iter().map(|_| None).collect();
-    std::thread::scope(|scope| {
-        let workers: Vec<_> = (0..threads)
-            .map(|_| {
-                scope.spawn(|| {
-                    let mut mine = Vec::new();
-                    loop {
-                        let i = next.fetch_add(1, Ordering::Relaxed);
-                        let Some(x) = items.get(i) else { break };
-                        mine.push((i, f(x)));
-                    }
-                    mine
-                })
-            })
-            .collect();
-        for w in workers {
-            if let Ok(mine) = w.join() {
-                for (i, r) in mine {
-                    out[i] = Some(r);
-                }
-            }
-        }
-    });
-    out
-}
-
-const WORKER_STOPPED: &str = "a worker thread stopped before finishing this work";
-
 /// Check and build every request on up to `threads` threads; the jobs in request order, or the first
 /// failure in request order.
 fn plan_all(
@@ -152,20 +112,18 @@ fn plan_all(
     threads: usize,
     decimate: Option<u64>,
 ) -> Result<Vec<(Vec<Job>, bool)>, Failure> {
-    parallel_map(requests, threads, |r| plan(r, decimate))
+    batch::map(requests, threads, |r| plan(r, decimate))
         .into_iter()
-        .map(|p| p.unwrap_or_else(|| Err(Failure::panic(WORKER_STOPPED, None))))
+        .map(|p| p.unwrap_or_else(|p| Err(Failure::panic(p.message, None))))
         .collect()
 }
 
 /// Run every job on up to `threads` worker threads; outputs in job order.
 fn execute_all(jobs: &[Job], threads: usize) -> Vec<Output> {
-    parallel_map(jobs, threads, execute)
+    batch::map(jobs, threads, execute)
         .into_iter()
         .zip(jobs)
-        .map(|(o, job)| {
-            o.unwrap_or_else(|| Err(Failure::panic(WORKER_STOPPED, Some(job.id.clone()))))
-        })
+        .map(|(o, job)| o.unwrap_or_else(|p| Err(Failure::panic(p.message, Some(job.id.clone())))))
         .collect()
 }
 
