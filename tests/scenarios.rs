@@ -164,3 +164,86 @@ fn the_channels_end_with_the_last_step_whatever_the_decimation() {
         t[13]
     );
 }
+
+/// A Rust user makes a runnable variant without YAML: the `ride_bump` scenario's passive variant built
+/// by hand gives the same summary, number for number, as the one loaded from scenarios/ride_bump.yaml.
+#[test]
+fn a_scenario_built_in_rust_runs_as_the_same_scenario_loaded_from_yaml() {
+    use ashev_core::cycle::CycleSpec;
+    use ashev_core::ride::{SuspensionMode, SuspensionSpec};
+    use ashev_core::road::{BumpTracks, BumpsSpec, RoadSpec};
+    use ashev_core::scenario::{ScenarioBuilder, SimulationSpec, VehicleSelection};
+
+    let built = ScenarioBuilder::new("ride_bump", VehicleSelection::new("small_car"))
+        .description("Repeated 1-cos road humps at 40 km/h, passive vs skyhook")
+        .road(RoadSpec::Bumps(BumpsSpec {
+            height_m: 0.05,
+            length_m: 5.0,
+            spacing_m: 25.0,
+            first_at_m: 25.0,
+            count: None,
+            tracks: BumpTracks::Both,
+        }))
+        .cycle(CycleSpec::constant(40.0, 30.0))
+        .suspension(SuspensionSpec {
+            mode: SuspensionMode::Passive,
+            ..SuspensionSpec::default()
+        })
+        .simulation(SimulationSpec {
+            dt_s: 0.001,
+            output_decimation: 10,
+            ..SimulationSpec::default()
+        })
+        .variant("passive")
+        .build()
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(built.name, "ride_bump");
+    assert_eq!(built.variants.len(), 1);
+    let loaded = scenario::load(shipped("ride_bump.yaml")).unwrap();
+    let (from_rust, _) = run_variant(&built, "passive");
+    let (from_yaml, _) = run_variant(&loaded, "passive");
+    assert_eq!(from_rust, from_yaml);
+}
+
+/// The builder goes through the loader's checks: a bad value is a scenario error naming its field.
+#[test]
+fn a_scenario_built_in_rust_is_checked_as_a_loaded_one() {
+    use ashev_core::cycle::CycleSpec;
+    use ashev_core::road::{BumpsSpec, RoadSpec};
+    use ashev_core::scenario::{ScenarioBuilder, SimulationSpec, VehicleSelection};
+    use ashev_core::Error;
+
+    let bad_dt = ScenarioBuilder::new("demo", VehicleSelection::new("small_car"))
+        .road(RoadSpec::Bumps(BumpsSpec::default()))
+        .cycle(CycleSpec::constant(40.0, 2.0))
+        .simulation(SimulationSpec {
+            dt_s: 0.05,
+            ..SimulationSpec::default()
+        })
+        .build();
+    match bad_dt {
+        Err(Error::Scenario {
+            field,
+            message,
+            line,
+            ..
+        }) => {
+            assert_eq!(field, "simulation.dt_s");
+            assert!(message.contains("wheel-hop"), "{message}");
+            assert_eq!(line, None);
+        }
+        other => panic!("expected a scenario error, got {other:?}"),
+    }
+    let no_car = ScenarioBuilder::new("demo", VehicleSelection::new("no_such_car"))
+        .road(RoadSpec::Flat)
+        .build();
+    assert!(
+        matches!(&no_car, Err(Error::Scenario { field, .. }) if field == "vehicle.base"),
+        "{no_car:?}"
+    );
+    let neither = ScenarioBuilder::new("demo", VehicleSelection::new("small_car")).build();
+    assert!(
+        matches!(&neither, Err(Error::Scenario { field, .. }) if field == "road"),
+        "{neither:?}"
+    );
+}

@@ -199,7 +199,7 @@ pub enum IsoTracks {
 }
 
 /// Random road with G_d(n) = G_d(n0) (n/n0)^-2, n0 = 0.1 cycle/m, synthesised as a sum of cosines with
-/// amplitudes √(2 G_d(n_k) Δn) and seeded random phases on a periodic grid (see [`Road::build`]).
+/// amplitudes √(2 G_d(n_k) Δn) and seeded random phases on a periodic grid (see [`super::Road::build`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Iso8608Spec {
