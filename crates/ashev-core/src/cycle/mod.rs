@@ -56,17 +56,22 @@ impl DriveCycle {
     /// Build from a checked spec; `base_dir` resolves relative CSV paths.
     ///
     /// A malformed CSV gives [`Error::Data`] naming the file, the line and the column; a missing or
-    /// unreadable file gives [`Error::Io`]. The spec is validated again here (an invalid one gives
-    /// [`Error::Data`] with file `scenario` and a field such as `cycle.builtin`).
+    /// unreadable file gives [`Error::Io`]. A spec that did not come through the scenario loader and
+    /// fails [`CycleSpec::validate`] is API misuse: [`Error::Argument`] naming the field (`cycle.builtin`).
     pub fn build(spec: &CycleSpec, base_dir: &Path) -> Result<DriveCycle> {
-        spec.validate()
-            .map_err(|e| e.within("cycle").in_file("scenario"))?;
+        let misuse = |inv: Invalid| {
+            let inv = inv.within("cycle");
+            Error::argument(&inv.field, spec.describe(), inv.message)
+        };
+        spec.validate().map_err(misuse)?;
         let name = spec.describe();
         let (source, base) = match &spec.kind {
             CycleKind::Builtin(id) => {
                 let text = builtin(id).map(|r| r.text).ok_or_else(|| {
-                    Invalid::new("builtin", format!("unknown built-in cycle `{id}`"))
-                        .in_file("scenario")
+                    misuse(Invalid::new(
+                        "builtin",
+                        format!("unknown built-in cycle `{id}`"),
+                    ))
                 })?;
                 let file = format!("built-in cycle {id} (maps/cycles/{id}.csv)");
                 let (t, v) = parse_csv(text, &file)?;
@@ -79,7 +84,7 @@ impl DriveCycle {
             } => {
                 let v = speed_kmh / KMH_PER_M_PER_S;
                 let c = DriveCycle::from_samples(&name, vec![0.0, *duration_s], vec![v, v])
-                    .map_err(|e| e.within("cycle.constant").in_file("scenario"))?;
+                    .map_err(|e| misuse(e.within("constant")))?;
                 ("scenario".to_string(), c)
             }
             CycleKind::Csv { path } => {

@@ -499,10 +499,10 @@ fn validate_names_field_and_allowed_values() {
     assert_eq!(e.field, "repeat");
     let e = csv_spec("").validate().unwrap_err();
     assert_eq!(e.field, "csv.path");
-    // build re-validates instead of panicking
+    // build re-validates instead of panicking; a spec that skipped the loader is API misuse
     assert!(matches!(
         DriveCycle::build(&CycleSpec::builtin("nope"), Path::new(".")),
-        Err(Error::Data { .. })
+        Err(Error::Argument { name, .. }) if name == "cycle.builtin"
     ));
 }
 

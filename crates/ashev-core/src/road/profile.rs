@@ -5,7 +5,7 @@ use super::iso8608::Grid;
 use super::spec::{BumpTracks, BumpsSpec, RoadSpec, SineSpec};
 use super::{ramp, Side};
 use crate::check;
-use crate::error::{Invalid, Result};
+use crate::error::{Error, Invalid, Result};
 use std::f64::consts::PI;
 use std::path::Path;
 
@@ -39,7 +39,8 @@ impl Road {
     /// Build from a checked spec. `length_m` is the longest distance the front wheels will reach (the sim
     /// passes the drive cycle distance + margin); `base_dir` resolves relative CSV paths (the scenario
     /// file's folder). Errors: `Error::Data{file, field, message}` for a bad CSV (naming the line and
-    /// column) or a spec that fails [`RoadSpec::validate`] (file "road"), `Error::Io` for a missing file.
+    /// column), `Error::Io` for a missing file, and for a spec that did not come through the scenario
+    /// loader and fails [`RoadSpec::validate`] (API misuse) `Error::Argument` naming the field.
     ///
     /// ISO 8608: the grid has N = 2^m >= max(2^16, length_m/spacing_m + 1) points (period L = N·spacing_m,
     /// Δn = 1/L) and holds z_j = Re Σ_k A_k e^{i(2π jk/N + φ_k)}, computed with one scalar inverse FFT
@@ -50,9 +51,12 @@ impl Road {
     /// 2^19 (26.2 km at 0.05 m spacing): a longer road is that tile repeated, in bounded memory. Linear
     /// interpolation scales the PSD by sinc⁴(n·spacing_m) (-6 % at 2 cycle/m with 0.05 m).
     pub fn build(spec: &RoadSpec, length_m: f64, base_dir: &Path) -> Result<Road> {
-        let bad = |inv: Invalid| inv.in_file("road");
-        spec.validate().map_err(bad)?;
-        check::non_negative("length_m", length_m, "m").map_err(bad)?;
+        spec.validate().map_err(|inv: Invalid| {
+            let inv = inv.within("road");
+            Error::argument(&inv.field, spec.describe(), inv.message)
+        })?;
+        check::non_negative("length_m", length_m, "m")
+            .map_err(|inv| Error::argument("length_m", length_m, inv.message))?;
         let profile = match spec {
             RoadSpec::Flat => Profile::Flat,
             RoadSpec::Bumps(b) => Profile::Bumps(

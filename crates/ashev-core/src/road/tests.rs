@@ -304,7 +304,7 @@ fn yaml_kinds_round_trip_and_errors() {
     )
     .unwrap_err();
     assert!(
-        matches!(err, Error::Data { ref field, .. } if field == "bumps.height_m"),
+        matches!(err, Error::Argument { ref name, .. } if name == "road.bumps.height_m"),
         "{err}"
     );
 }
