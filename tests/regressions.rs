@@ -97,3 +97,32 @@ fn powertrain_every_n_steps_zero_is_refused() {
         "{e}"
     );
 }
+
+/// A drive-cycle CSV row after a comment line was reported at the comment's line: the csv crate's
+/// record position is where it started looking, before the comments it skipped. Roads and cycles now
+/// share one reader that takes the line of the record itself.
+#[test]
+fn a_bad_cycle_row_after_a_comment_names_its_own_line() {
+    use ashev_core::cycle::{CycleKind, CycleSpec, DriveCycle};
+    let dir = std::env::temp_dir().join(format!("ashev-regression-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("c.csv"),
+        "time_s,speed_kmh\n0,0\n# a comment\n\n5,fast\n",
+    )
+    .unwrap();
+    let spec = CycleSpec {
+        kind: CycleKind::Csv {
+            path: "c.csv".into(),
+        },
+        repeat: 1,
+    };
+    match DriveCycle::build(&spec, &dir) {
+        Err(Error::Data { field, message, .. }) => {
+            assert_eq!(field, "line 5, column speed_kmh");
+            assert!(message.contains("fast"), "{message}");
+        }
+        other => panic!("expected a data error, got {other:?}"),
+    }
+    std::fs::remove_dir_all(dir).ok();
+}
