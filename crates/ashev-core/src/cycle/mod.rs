@@ -20,7 +20,9 @@
 mod csv;
 mod spec;
 
-pub use spec::{CycleKind, CycleSpec, MAX_CONSTANT_DURATION_S, MAX_CONSTANT_SPEED_KMH, MAX_REPEAT};
+pub use spec::{
+    CycleKind, CycleSpec, CYCLE_KINDS, MAX_CONSTANT_DURATION_S, MAX_CONSTANT_SPEED_KMH, MAX_REPEAT,
+};
 
 use crate::check;
 use crate::error::{Error, Invalid, Result};

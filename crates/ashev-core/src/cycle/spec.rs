@@ -6,6 +6,9 @@ use crate::resources::{self, Resource, ResourceKind};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
+/// The keys naming a cycle's kind: `cycle:` holds exactly one of them, beside an optional `repeat`.
+pub const CYCLE_KINDS: [&str; 3] = ["builtin", "constant", "csv"];
+
 /// Largest allowed `repeat`.
 pub const MAX_REPEAT: u32 = 1000;
 
@@ -124,9 +127,9 @@ impl TryFrom<RawCycleSpec> for CycleSpec {
                 } else {
                     given.join(" and ")
                 };
+                let keys = CYCLE_KINDS.map(|k| format!("`{k}`")).join(", ");
                 return Err(format!(
-                    "a cycle needs exactly one of the keys `builtin`, `constant`, `csv` \
-                     (plus an optional `repeat`), got {got}"
+                    "a cycle needs exactly one of the keys {keys} (plus an optional `repeat`), got {got}"
                 ));
             }
         };

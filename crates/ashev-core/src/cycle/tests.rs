@@ -705,3 +705,15 @@ fn csv_errors_name_line_and_column() {
     }
     std::fs::remove_dir_all(dir).ok();
 }
+
+#[test]
+fn every_kind_name_is_a_key_of_the_yaml_form() {
+    for kind in CYCLE_KINDS {
+        let e = parse(&format!("{kind}: ~")).unwrap_err().to_string();
+        assert!(!e.contains("unknown field"), "{kind}: {e}");
+    }
+    assert!(parse("hills: ~")
+        .unwrap_err()
+        .to_string()
+        .contains("unknown field"));
+}

@@ -16,7 +16,7 @@ mod spec;
 pub use profile::Road;
 pub use spec::{
     BumpTracks, BumpsSpec, CsvRoadSpec, FlatSpec, Iso8608Spec, IsoClass, IsoTracks, RawRoadSpec,
-    RoadSpec, SineSpec,
+    RoadSpec, SineSpec, ROAD_KINDS,
 };
 
 use std::f64::consts::PI;

@@ -49,7 +49,8 @@ pub struct RawRoadSpec {
     pub csv: Option<CsvRoadSpec>,
 }
 
-pub(super) const KINDS: &str = "flat, bumps, sine, iso8608, csv";
+/// The keys naming a road's kind: `road:` holds exactly one of them (the fields of [`RawRoadSpec`]).
+pub const ROAD_KINDS: [&str; 5] = ["flat", "bumps", "sine", "iso8608", "csv"];
 
 impl TryFrom<RawRoadSpec> for RoadSpec {
     type Error = String;
@@ -75,7 +76,8 @@ impl TryFrom<RawRoadSpec> for RoadSpec {
         match <[_; 1]>::try_from(kinds) {
             Ok([(_, spec)]) => Ok(spec),
             Err(_) => Err(format!(
-                "road needs exactly one kind, one of: {KINDS}; got {}",
+                "road needs exactly one kind, one of: {}; got {}",
+                ROAD_KINDS.join(", "),
                 if given.is_empty() {
                     "none".to_string()
                 } else {

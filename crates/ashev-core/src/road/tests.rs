@@ -1,6 +1,5 @@
 use super::iso8608::MAX_GRID;
 use super::profile::Profile;
-use super::spec::KINDS;
 use super::*;
 use crate::error::{Error, Result};
 use rustfft::num_complex::Complex;
@@ -272,7 +271,16 @@ fn yaml_kinds_round_trip_and_errors() {
         "{flat: {}, sine: {amplitude_m: 0.01, wavelength_m: 10.0}}",
         "{}",
     ] {
-        assert!(msg(two).contains(KINDS), "{}", msg(two));
+        assert!(
+            msg(two).contains("one of: flat, bumps, sine, iso8608, csv;"),
+            "{}",
+            msg(two)
+        );
+        // Every kind name is a key of the raw form (and no other key is).
+        for kind in ROAD_KINDS {
+            serde_yaml::from_str::<RawRoadSpec>(&format!("{kind}: ~")).unwrap();
+        }
+        assert!(serde_yaml::from_str::<RawRoadSpec>("hills: ~").is_err());
         assert!(msg(two).ends_with(if two == "{}" {
             "none"
         } else {

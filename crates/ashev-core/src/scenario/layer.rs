@@ -7,9 +7,11 @@ use super::{
     invalid_path, serde_failure, short, strip_location, valid_name, ScenarioSpec, Source, Variant,
     VehicleSelection,
 };
+use crate::cycle::CYCLE_KINDS;
 use crate::error::{Error, Invalid, Result};
 use crate::resources::{self, ResourceKind};
 use crate::ride::RideModel;
+use crate::road::ROAD_KINDS;
 use crate::vehicle::Vehicle;
 use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};
@@ -238,8 +240,8 @@ fn resolve_vehicle(
 
 /// Keys of mappings where exactly one kind may be present: an override naming another kind replaces.
 const ONE_OF: &[(&str, &[&str])] = &[
-    ("road", &["flat", "bumps", "sine", "iso8608", "csv"]),
-    ("cycle", &["builtin", "constant", "csv"]),
+    ("road", &ROAD_KINDS),
+    ("cycle", &CYCLE_KINDS),
     ("powertrain", &["conventional", "parallel_hev"]),
 ];
 
