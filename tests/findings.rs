@@ -11,8 +11,9 @@
 //! `cargo test --release -p ashev-core --test findings -- --nocapture` prints the findings table
 //! (`findings_table`); docs/reproduce.sh runs exactly that.
 
+use ashev_core::record::{MemorySink, Summary};
 use ashev_core::scenario;
-use ashev_core::sim::{MemorySink, Prepared, Summary};
+use ashev_core::sim::Prepared;
 use rustfft::num_complex::Complex;
 use rustfft::FftPlanner;
 use std::path::Path;

@@ -4,8 +4,9 @@
 //! meant to move a result re-records them with `tests/golden/update.sh` in a commit that says what moved,
 //! by how much and why.
 
+use ashev_core::record::NullSink;
 use ashev_core::scenario;
-use ashev_core::sim::{NullSink, Prepared};
+use ashev_core::sim::Prepared;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 

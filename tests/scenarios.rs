@@ -1,8 +1,9 @@
 //! Whole-run checks on shipped and purpose-built scenarios: equilibrium at rest, tyre lift-off, the
 //! active suspension's effect, and determinism.
 
+use ashev_core::record::{MemorySink, NullSink, Summary, BASE_CHANNELS, RIDE_CHANNELS};
 use ashev_core::scenario::{self, Scenario};
-use ashev_core::sim::{MemorySink, NullSink, Prepared, Summary, BASE_CHANNELS, RIDE_CHANNELS};
+use ashev_core::sim::Prepared;
 use std::path::{Path, PathBuf};
 
 fn shipped(name: &str) -> PathBuf {
@@ -36,9 +37,11 @@ fn a_car_at_rest_on_a_flat_road_stays_exactly_at_rest() {
     );
     for variant in ["passive", "active"] {
         let (summary, sink) = run_variant(&s, variant);
+        let ride = RIDE_CHANNELS.iter().map(|(name, _)| name);
         for name in BASE_CHANNELS
             .iter()
-            .chain(RIDE_CHANNELS)
+            .map(|(name, _)| name)
+            .chain(ride)
             .filter(|c| **c != "time_s" && !c.starts_with("tyre_force"))
         {
             assert!(

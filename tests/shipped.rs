@@ -2,8 +2,9 @@
 //! closes, and the active suspension's energy crosses the ride/powertrain coupling unchanged (checked
 //! against the state integral and, independently, against the integrated power channels).
 
+use ashev_core::record::{NullSink, Summary};
 use ashev_core::scenario::{self, Scenario};
-use ashev_core::sim::{NullSink, Prepared, Summary};
+use ashev_core::sim::Prepared;
 use std::path::{Path, PathBuf};
 
 fn scenario_files() -> Vec<PathBuf> {
@@ -97,7 +98,7 @@ fn the_as_energy_the_powertrain_received_is_the_integral_of_the_ride_supply_powe
     // A second method for the coupling: integrate the ride's instantaneous supply power channel (every
     // step written) by the trapezoid rule, and the powertrain's per-step AS power channel (held over each
     // powertrain step) by its steps, and compare both with the energy the powertrain reports.
-    use ashev_core::sim::MemorySink;
+    use ashev_core::record::MemorySink;
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/bumpy_ece.yaml");
     let s = scenario::load(file).unwrap();
     for (variant, every) in [

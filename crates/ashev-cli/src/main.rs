@@ -1,8 +1,9 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
 use ashev_core::output::{write_result_with, Format};
+use ashev_core::record::Summary;
 use ashev_core::scenario::{self, Scenario, Variant};
-use ashev_core::sim::{Prepared, Summary};
+use ashev_core::sim::Prepared;
 use clap::{Parser, Subcommand};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use std::io::IsTerminal;

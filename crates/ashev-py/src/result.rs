@@ -2,7 +2,7 @@
 //! arrays.
 
 use ashev_core::output::{self, Format};
-use ashev_core::sim::{channel_unit, MemorySink, Summary};
+use ashev_core::record::{channel_unit, MemorySink, Summary};
 use numpy::PyArray1;
 use pyo3::exceptions::{PyImportError, PyKeyError, PyValueError};
 use pyo3::prelude::*;

@@ -5,7 +5,8 @@
 use crate::errors::{guarded, Failure, RunId};
 use crate::result::PyRunResult;
 use crate::scenario::{variant_index, PyScenario, ScenarioData};
-use ashev_core::sim::{MemorySink, Prepared, Summary};
+use ashev_core::record::{MemorySink, Summary};
+use ashev_core::sim::Prepared;
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};

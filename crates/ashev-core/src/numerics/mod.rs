@@ -4,3 +4,6 @@
 pub mod lag;
 pub mod rk4;
 pub mod table;
+
+#[cfg(test)]
+mod tests;

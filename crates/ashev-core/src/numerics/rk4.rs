@@ -27,31 +27,14 @@ pub fn step_with_k1<const N: usize, F>(
 where
     F: FnMut(f64, &SVector<f64, N>) -> SVector<f64, N>,
 {
-    // Element by element, in the order of `x + k1 * half` ... `x + (k1 + (k2 + k3) * 2 + k4) * (h / 6)`
-    // (the same numbers), into stack vectors without temporaries.
+    // Element by element (`zip_map`: no index checks, so the loops vectorise), in the order of
+    // `x + k1 * half` ... `x + (k1 + (k2 + k3) * 2 + k4) * (h / 6)` (the same numbers).
     let half = 0.5 * h;
-    let stage = |k: &SVector<f64, N>, c: f64| SVector::<f64, N>::from_fn(|i, _| x[i] + k[i] * c);
+    let stage = |k: &SVector<f64, N>, c: f64| x.zip_map(k, |x, k| x + k * c);
     let k2 = f(t + half, &stage(k1, half));
     let k3 = f(t + half, &stage(&k2, half));
     let k4 = f(t + h, &stage(&k3, h));
     let sixth = h / 6.0;
-    SVector::<f64, N>::from_fn(|i, _| x[i] + (k1[i] + (k2[i] + k3[i]) * 2.0 + k4[i]) * sixth)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use nalgebra::Vector2;
-
-    #[test]
-    fn exponential_decay_is_accurate() {
-        let mut f = |_t: f64, x: &Vector2<f64>| Vector2::new(-x[0], -2.0 * x[1]);
-        let mut x = Vector2::new(1.0, 1.0);
-        let h = 0.01;
-        for i in 0..100 {
-            x = step(&mut f, i as f64 * h, &x, h);
-        }
-        assert!((x[0] - (-1.0f64).exp()).abs() < 1e-9);
-        assert!((x[1] - (-2.0f64).exp()).abs() < 1e-8);
-    }
+    let slope = k1.zip_zip_map(&k2, &k3, |k1, k2, k3| k1 + (k2 + k3) * 2.0);
+    x.zip_zip_map(&slope, &k4, |x, s, k4| x + (s + k4) * sixth)
 }

@@ -1,16 +1,22 @@
-//! Writers: `summary.json` and the channels CSV, into an output folder that appears only when complete.
+//! Writers: `summary.json` and the channel files (CSV in `csv`, MCAP in `mcap`), into an output folder that appears only when complete.
 //!
 //! A variant's files are written into a hidden staging folder beside the target (`.NAME.partial-PID`) and
 //! moved into place by renames once everything is written, so a reader never sees a half-written result
 //! and an existing result is replaced whole or not at all. A staging folder left by an interrupted run is
 //! plainly marked as partial.
 
+mod csv;
+mod mcap;
+
+pub use csv::CsvSink;
+pub use mcap::McapSink;
+
 use crate::error::{Error, Result};
-use crate::sim::{MemorySink, Sink, Summary};
-use std::fs::{self, File};
-use std::io::{BufWriter, Write};
+use crate::record::{MemorySink, Sink, Summary};
+use std::fs;
 use std::path::{Path, PathBuf};
 
+/// An [`Error::Io`] at `path`.
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
     move |source| Error::Io {
         path: path.to_path_buf(),
@@ -95,55 +101,6 @@ impl Drop for StagedDir {
     }
 }
 
-/// Streams channel rows into a CSV file whose header names each channel with its unit.
-pub struct CsvSink {
-    out: BufWriter<File>,
-    path: PathBuf,
-    buf: String,
-    num: ryu::Buffer,
-}
-
-impl CsvSink {
-    /// Create `path`; the header is written when the run names its channels.
-    pub fn create(path: impl Into<PathBuf>) -> Result<Self> {
-        let path = path.into();
-        let file = File::create(&path).map_err(io(&path))?;
-        let out = BufWriter::with_capacity(1 << 16, file);
-        Ok(Self {
-            out,
-            path,
-            buf: String::with_capacity(1024),
-            num: ryu::Buffer::new(),
-        })
-    }
-
-    /// Flush and close.
-    pub fn finish(mut self) -> Result<()> {
-        self.out.flush().map_err(io(&self.path))?;
-        self.out.get_ref().sync_all().map_err(io(&self.path))
-    }
-}
-
-impl Sink for CsvSink {
-    fn begin(&mut self, channels: &[&str]) -> Result<()> {
-        writeln!(self.out, "{}", channels.join(",")).map_err(io(&self.path))
-    }
-
-    fn row(&mut self, values: &[f64]) -> Result<()> {
-        self.buf.clear();
-        for (i, v) in values.iter().enumerate() {
-            if i > 0 {
-                self.buf.push(',');
-            }
-            self.buf.push_str(self.num.format(*v));
-        }
-        self.buf.push('\n');
-        self.out
-            .write_all(self.buf.as_bytes())
-            .map_err(io(&self.path))
-    }
-}
-
 /// The summary as the JSON text of `summary.json` (stable key order, shortest round-trip numbers).
 pub fn summary_json(s: &Summary) -> String {
     let mut t = serde_json::to_string_pretty(s).unwrap_or_default();
@@ -155,140 +112,6 @@ pub fn summary_json(s: &Summary) -> String {
 pub fn write_summary(dir: &Path, s: &Summary) -> Result<()> {
     let p = dir.join("summary.json");
     fs::write(&p, summary_json(s)).map_err(io(&p))
-}
-
-/// A number as JSON: shortest round-trip digits; a non-finite value (never produced by a healthy run)
-/// as `null` so the message stays valid JSON.
-fn push_json_number(buf: &mut String, num: &mut ryu::Buffer, v: f64) {
-    if v.is_finite() {
-        buf.push_str(num.format_finite(v));
-    } else {
-        buf.push_str("null");
-    }
-}
-
-/// Streams channel rows into an MCAP file: one JSON-encoded topic per subsystem (`/ride`, `/powertrain`),
-/// each with a JSON Schema naming its fields, log time = simulated time. Readable by Foxglove and the
-/// `mcap` tools and libraries.
-pub struct McapSink {
-    writer: mcap::Writer<BufWriter<File>>,
-    path: PathBuf,
-    groups: Vec<(String, std::ops::Range<usize>)>,
-    channels: Vec<u16>,
-    names: Vec<String>,
-    sequence: u32,
-    buf: String,
-    num: ryu::Buffer,
-}
-
-fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> Error + '_ {
-    move |e| Error::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::other(e.to_string()),
-    }
-}
-
-impl McapSink {
-    /// Create `path` (uncompressed, chunked, with summary and indexes).
-    pub fn create(path: impl Into<PathBuf>) -> Result<Self> {
-        let path = path.into();
-        let file = File::create(&path).map_err(io(&path))?;
-        let writer = mcap::WriteOptions::new()
-            .compression(None)
-            .profile("")
-            .library(concat!("ashev ", env!("CARGO_PKG_VERSION")))
-            .create(BufWriter::with_capacity(1 << 16, file))
-            .map_err(mcap_err(&path))?;
-        Ok(Self {
-            writer,
-            path,
-            groups: Vec::new(),
-            channels: Vec::new(),
-            names: Vec::new(),
-            sequence: 0,
-            buf: String::with_capacity(2048),
-            num: ryu::Buffer::new(),
-        })
-    }
-
-    /// Write the summary section and close.
-    pub fn finish(mut self) -> Result<()> {
-        self.writer.finish().map_err(mcap_err(&self.path))?;
-        Ok(())
-    }
-}
-
-impl Sink for McapSink {
-    fn groups(&mut self, groups: &[(&str, std::ops::Range<usize>)]) -> Result<()> {
-        self.groups = groups
-            .iter()
-            .map(|(t, r)| (t.to_string(), r.clone()))
-            .collect();
-        Ok(())
-    }
-
-    fn begin(&mut self, channels: &[&str]) -> Result<()> {
-        self.names = channels.iter().map(|c| c.to_string()).collect();
-        if self.groups.is_empty() {
-            self.groups = vec![("/channels".to_string(), 1..channels.len())];
-        }
-        for (topic, range) in &self.groups {
-            let mut props = serde_json::Map::new();
-            for name in std::iter::once(channels[0]).chain(channels[range.clone()].iter().copied())
-            {
-                props.insert(
-                    name.to_string(),
-                    serde_json::json!({"type": "number", "description": crate::sim::channel_unit(name)}),
-                );
-            }
-            let schema = serde_json::json!({"type": "object", "title": topic.trim_start_matches('/'), "properties": props});
-            let schema_id = self
-                .writer
-                .add_schema(
-                    &format!("ashev{}", topic.replace('/', ".")),
-                    "jsonschema",
-                    schema.to_string().as_bytes(),
-                )
-                .map_err(mcap_err(&self.path))?;
-            let id = self
-                .writer
-                .add_channel(schema_id, topic, "json", &Default::default())
-                .map_err(mcap_err(&self.path))?;
-            self.channels.push(id);
-        }
-        Ok(())
-    }
-
-    fn row(&mut self, values: &[f64]) -> Result<()> {
-        let t_ns = (values[0] * 1e9).round().max(0.0) as u64;
-        for (k, (_, range)) in self.groups.iter().enumerate() {
-            self.buf.clear();
-            self.buf.push_str("{\"");
-            self.buf.push_str(&self.names[0]);
-            self.buf.push_str("\":");
-            push_json_number(&mut self.buf, &mut self.num, values[0]);
-            for i in range.clone() {
-                self.buf.push_str(",\"");
-                self.buf.push_str(&self.names[i]);
-                self.buf.push_str("\":");
-                push_json_number(&mut self.buf, &mut self.num, values[i]);
-            }
-            self.buf.push('}');
-            self.writer
-                .write_to_known_channel(
-                    &mcap::records::MessageHeader {
-                        channel_id: self.channels[k],
-                        sequence: self.sequence,
-                        log_time: t_ns,
-                        publish_time: t_ns,
-                    },
-                    self.buf.as_bytes(),
-                )
-                .map_err(mcap_err(&self.path))?;
-        }
-        self.sequence = self.sequence.wrapping_add(1);
-        Ok(())
-    }
 }
 
 /// Output formats of a variant's folder.
@@ -403,33 +226,4 @@ pub fn write_result(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn staged_dir_replaces_whole_or_not_at_all() {
-        let root = std::env::temp_dir().join(format!("ashev-staged-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&root);
-        let target = root.join("result");
-        // First result.
-        let s = StagedDir::new(&target).unwrap();
-        fs::write(s.path().join("a.txt"), "one").unwrap();
-        assert!(!target.exists(), "nothing appears before commit");
-        s.commit().unwrap();
-        assert_eq!(fs::read_to_string(target.join("a.txt")).unwrap(), "one");
-        // An abandoned second attempt leaves the first untouched and no staging folder.
-        {
-            let s = StagedDir::new(&target).unwrap();
-            fs::write(s.path().join("a.txt"), "half").unwrap();
-        }
-        assert_eq!(fs::read_to_string(target.join("a.txt")).unwrap(), "one");
-        assert_eq!(fs::read_dir(&root).unwrap().count(), 1);
-        // A committed second attempt replaces it whole.
-        let s = StagedDir::new(&target).unwrap();
-        fs::write(s.path().join("b.txt"), "two").unwrap();
-        s.commit().unwrap();
-        assert!(!target.join("a.txt").exists());
-        assert_eq!(fs::read_to_string(target.join("b.txt")).unwrap(), "two");
-        fs::remove_dir_all(&root).unwrap();
-    }
-}
+mod tests;

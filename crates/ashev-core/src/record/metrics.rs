@@ -1,6 +1,10 @@
 //! The recorder's statistics: running RMS and peak values, and the ride and active-suspension metrics
 //! reported in `summary.json` (their key names are public interface).
 
+use super::channels::RideFrame;
+use super::iso2631::WkFilter;
+use crate::error::Invalid;
+use crate::ride::{I_ACT_NET_J, I_ACT_POS_J, I_BOUNCE_VEL, I_DAMPER_J, I_PITCH_VEL, I_ROLL_VEL};
 use serde::Serialize;
 
 /// Running mean square and peak magnitude of a sampled signal (equal sample weights).
@@ -90,20 +94,105 @@ pub fn mean_over(integral: f64, duration_s: f64) -> f64 {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// The ride's recorder: fed the [`RideFrame`] of every step, it fills the frame's derived channels
+/// (Wk-weighted bounce acceleration, supply power) and keeps the statistics behind [`RideMetrics`] and
+/// [`ActiveSuspensionMetrics`].
+#[derive(Debug, Clone)]
+pub struct RideRecorder {
+    wk: WkFilter,
+    /// Actuator efficiency η: the supply delivers `max(P, 0) / η`.
+    actuator_efficiency: f64,
+    bounce: Stat,
+    pitch: Stat,
+    roll: Stat,
+    wk_stat: Stat,
+    travel: Stat,
+    /// Time with a tyre off the ground, s.
+    lift_s: f64,
+    /// Smallest tyre force seen, N.
+    tyre_min_n: f64,
+    /// Largest supply power seen, W.
+    peak_supply_w: f64,
+}
 
-    #[test]
-    fn rms_and_peak_of_a_sampled_sine() {
-        // RMS of a full-period sampled sine is amplitude/√2 exactly (discrete orthogonality).
-        let mut s = Stat::default();
-        let n = 1000;
-        for k in 0..n {
-            s.push(3.0 * (2.0 * std::f64::consts::PI * k as f64 / n as f64).sin());
+impl RideRecorder {
+    /// A recorder for steps of `dt_s` (the Wk filter's sample interval) and actuator efficiency `η`.
+    pub fn new(dt_s: f64, actuator_efficiency: f64) -> Result<Self, Invalid> {
+        Ok(Self {
+            wk: WkFilter::new(dt_s)?,
+            actuator_efficiency,
+            bounce: Stat::default(),
+            pitch: Stat::default(),
+            roll: Stat::default(),
+            wk_stat: Stat::default(),
+            travel: Stat::default(),
+            lift_s: 0.0,
+            tyre_min_n: f64::INFINITY,
+            peak_supply_w: 0.0,
+        })
+    }
+
+    /// Supply energy drawn up to `frame`, `∫ Σ max(P_i, 0) dt / η`, J.
+    pub fn supply_energy_j(&self, frame: &RideFrame) -> f64 {
+        frame.state[I_ACT_POS_J] / self.actuator_efficiency
+    }
+
+    /// Record the step of length `h_s` that ended in `frame`, filling its Wk-weighted acceleration and
+    /// supply power first.
+    #[inline]
+    pub fn record(&mut self, frame: &mut RideFrame, h_s: f64) {
+        let acc = &frame.derivative;
+        frame.bounce_acc_wk_m_per_s2 = self.wk.step(acc[I_BOUNCE_VEL]);
+        // The derivative's positive-work entry is Σ max(P_i, 0) at the end of the step.
+        frame.as_supply_power_w = acc[I_ACT_POS_J] / self.actuator_efficiency;
+        self.bounce.push(acc[I_BOUNCE_VEL]);
+        self.pitch.push(acc[I_PITCH_VEL]);
+        self.roll.push(acc[I_ROLL_VEL]);
+        self.wk_stat.push(frame.bounce_acc_wk_m_per_s2);
+        for c in &frame.corners {
+            self.travel.push(c.travel_m);
+            if c.tyre_force_n < self.tyre_min_n {
+                self.tyre_min_n = c.tyre_force_n;
+            }
         }
-        assert!((s.rms() - 3.0 / 2f64.sqrt()).abs() < 1e-12);
-        assert!((s.peak() - 3.0).abs() < 1e-12);
-        assert_eq!(Stat::default().rms(), 0.0);
+        if frame.corners.iter().any(|c| c.tyre_force_n <= 0.0) {
+            self.lift_s += h_s;
+        }
+        self.peak_supply_w = self.peak_supply_w.max(frame.as_supply_power_w);
+    }
+
+    /// The metrics of a run of `duration_s` that ended in `frame`.
+    pub fn metrics(
+        &self,
+        frame: &RideFrame,
+        duration_s: f64,
+    ) -> (RideMetrics, ActiveSuspensionMetrics) {
+        let x = &frame.state;
+        (
+            RideMetrics {
+                bounce_acc_rms_m_per_s2: self.bounce.rms(),
+                bounce_acc_peak_m_per_s2: self.bounce.peak(),
+                pitch_acc_rms_rad_per_s2: self.pitch.rms(),
+                pitch_acc_peak_rad_per_s2: self.pitch.peak(),
+                roll_acc_rms_rad_per_s2: self.roll.rms(),
+                roll_acc_peak_rad_per_s2: self.roll.peak(),
+                iso2631_wk_rms_m_per_s2: self.wk_stat.rms(),
+                tyre_contact_loss_s: self.lift_s,
+                tyre_force_min_n: if self.tyre_min_n.is_finite() {
+                    self.tyre_min_n
+                } else {
+                    0.0
+                },
+                suspension_travel_max_m: self.travel.peak(),
+                suspension_travel_rms_m: self.travel.rms(),
+                damper_energy_j: x[I_DAMPER_J],
+            },
+            ActiveSuspensionMetrics {
+                energy_j: self.supply_energy_j(frame),
+                mean_power_w: mean_over(x[I_ACT_NET_J], duration_s),
+                mean_positive_power_w: mean_over(x[I_ACT_POS_J], duration_s),
+                peak_power_w: self.peak_supply_w,
+            },
+        )
     }
 }

@@ -72,25 +72,52 @@ pub struct CornerOutputs {
     pub tyre_force_n: f64,
 }
 
-/// The ride model with its parameters resolved per corner (arrays in corner order).
+/// A value per corner, in corner order ([`FL`], [`FR`], [`RL`], [`RR`]).
+pub type Corners = SVector<f64, 4>;
+
+/// The ride model with its parameters resolved per corner.
 #[derive(Debug, Clone)]
 pub struct RideModel {
     pub(super) m_s: f64,
     pub(super) i_x: f64,
     pub(super) i_y: f64,
-    pub(super) x_c: [f64; 4],
-    pub(super) y_c: [f64; 4],
-    pub(super) m_u: [f64; 4],
-    pub(super) k_t: [f64; 4],
-    pub(super) k_s: [f64; 4],
-    pub(super) c_s: [f64; 4],
+    pub(super) x_c: Corners,
+    pub(super) y_c: Corners,
+    pub(super) m_u: Corners,
+    pub(super) k_t: Corners,
+    pub(super) k_s: Corners,
+    pub(super) c_s: Corners,
     pub(super) c_sky: f64,
-    pub(super) n_static: [f64; 4],
+    pub(super) n_static: Corners,
     /// `1 / m_s`, `1 / I_y`, `1 / I_x`, `1 / m_u`: the derivative multiplies.
     inv_m_s: f64,
     inv_i_y: f64,
     inv_i_x: f64,
-    inv_m_u: [f64; 4],
+    inv_m_u: Corners,
+}
+
+/// Corner positions and velocities of a state.
+struct Kinematics {
+    /// Body corner height `z - x_c θ + y_c φ`, m.
+    body_height_m: Corners,
+    /// Body corner velocity, m/s.
+    body_velocity_m_per_s: Corners,
+    /// Suspension deflection `z_b - z_w`, m.
+    travel_m: Corners,
+    /// `ż_b - ż_w`, m/s.
+    rel_velocity_m_per_s: Corners,
+}
+
+/// Corner forces of a state.
+struct Forces {
+    /// Skyhook actuator force on the body, up positive, N.
+    actuator_force_n: Corners,
+    /// Spring, damper and actuator force on the body, up positive, N.
+    suspension_force_n: Corners,
+    /// Tyre normal force (never negative), N.
+    tyre_force_n: Corners,
+    /// Actuator power, positive when drawn from the supply, W.
+    actuator_power_w: Corners,
 }
 
 /// `max(v, 0)` as compare-and-select (NaN gives 0, as `f64::max(NaN, 0.0)` does).
@@ -103,9 +130,9 @@ fn positive(v: f64) -> f64 {
     }
 }
 
-/// Sum of four corner values, `(fl + fr) + (rl + rr)`.
+/// Sum over the corners, `(fl + fr) + (rl + rr)`.
 #[inline(always)]
-fn sum4(v: [f64; 4]) -> f64 {
+fn sum4(v: &Corners) -> f64 {
     (v[FL] + v[FR]) + (v[RL] + v[RR])
 }
 
@@ -131,14 +158,14 @@ impl RideModel {
         let sprung_rear = 0.5 * p.sprung_mass_kg * g_m_per_s2 * lf / wheelbase;
         let (muf, mur) = (p.unsprung_mass_front_kg, p.unsprung_mass_rear_kg);
         // A front and a rear value as the four corners.
-        let axles = |front: f64, rear: f64| [front, front, rear, rear];
+        let axles = |front: f64, rear: f64| Corners::new(front, front, rear, rear);
         let m_u = axles(muf, mur);
         Self {
             m_s: p.sprung_mass_kg,
             i_x: p.roll_inertia_kg_m2,
             i_y: p.pitch_inertia_kg_m2,
             x_c: axles(lf, -lr),
-            y_c: [half_t, -half_t, half_t, -half_t],
+            y_c: Corners::new(half_t, -half_t, half_t, -half_t),
             m_u,
             k_t: axles(
                 p.tyre_stiffness_front_n_per_m,
@@ -163,7 +190,7 @@ impl RideModel {
 
     /// Static tyre normal force per corner (sprung share plus wheel weight), N.
     pub fn static_tyre_force_n(&self) -> [f64; 4] {
-        self.n_static
+        self.n_static.into()
     }
 
     /// Static tyre deflection per corner: the lift-off threshold, m.
@@ -174,60 +201,89 @@ impl RideModel {
     /// Body corner heights `z - x_i θ + y_i φ` of a state, m.
     #[inline]
     pub fn corner_body_heights_m(&self, x: &State) -> [f64; 4] {
-        std::array::from_fn(|c| x[I_BOUNCE] - self.x_c[c] * x[I_PITCH] + self.y_c[c] * x[I_ROLL])
+        self.kinematics(x).body_height_m.into()
     }
 
     /// Time derivative of the state for road heights `z_road_m` under the four tyres (corner order).
     #[inline]
     pub fn derivative(&self, x: &State, z_road_m: &[f64; 4]) -> State {
-        self.derivative_and_corners(x, z_road_m).0
+        let k = self.kinematics(x);
+        let c = self.forces(x, &k, z_road_m);
+        self.rates(x, &k, &c)
+    }
+
+    /// Body corner heights and velocities, suspension travel and relative velocity of a state.
+    #[inline(always)]
+    fn kinematics(&self, x: &State) -> Kinematics {
+        let body = |q: usize| {
+            Corners::repeat(x[I_BOUNCE + q]) - self.x_c * x[I_PITCH + q] + self.y_c * x[I_ROLL + q]
+        };
+        let body_height_m = body(0);
+        let body_velocity_m_per_s = body(N_DOF);
+        Kinematics {
+            travel_m: body_height_m - x.fixed_rows::<4>(I_WHEEL[FL]),
+            rel_velocity_m_per_s: body_velocity_m_per_s - x.fixed_rows::<4>(I_WHEEL_VEL[FL]),
+            body_height_m,
+            body_velocity_m_per_s,
+        }
+    }
+
+    /// Actuator, suspension and tyre forces and the actuator power at the corners.
+    #[inline(always)]
+    fn forces(&self, x: &State, k: &Kinematics, z_road_m: &[f64; 4]) -> Forces {
+        let actuator_force_n = k.body_velocity_m_per_s * -self.c_sky;
+        let suspension_force_n = -self.k_s.component_mul(&k.travel_m)
+            - self.c_s.component_mul(&k.rel_velocity_m_per_s)
+            + actuator_force_n;
+        let tyre_deflection_m = Corners::from(*z_road_m) - x.fixed_rows::<4>(I_WHEEL[FL]);
+        Forces {
+            suspension_force_n,
+            tyre_force_n: (self.n_static + self.k_t.component_mul(&tyre_deflection_m))
+                .map(positive),
+            actuator_power_w: actuator_force_n.component_mul(&k.rel_velocity_m_per_s),
+            actuator_force_n,
+        }
+    }
+
+    /// The state's time derivative from the corner forces.
+    #[inline(always)]
+    fn rates(&self, x: &State, k: &Kinematics, c: &Forces) -> State {
+        let f = &c.suspension_force_n;
+        let mut d = State::zeros();
+        d.fixed_rows_mut::<N_DOF>(0)
+            .copy_from(&x.fixed_rows::<N_DOF>(N_DOF));
+        d[I_BOUNCE_VEL] = sum4(f) * self.inv_m_s;
+        d[I_PITCH_VEL] = -sum4(&self.x_c.component_mul(f)) * self.inv_i_y;
+        d[I_ROLL_VEL] = sum4(&self.y_c.component_mul(f)) * self.inv_i_x;
+        d.fixed_rows_mut::<4>(I_WHEEL_VEL[FL])
+            .copy_from(&(c.tyre_force_n - self.n_static - f).component_mul(&self.inv_m_u));
+        let rel_v = &k.rel_velocity_m_per_s;
+        d[I_DAMPER_J] = sum4(&self.c_s.component_mul(rel_v).component_mul(rel_v));
+        d[I_ACT_NET_J] = sum4(&c.actuator_power_w);
+        d[I_ACT_POS_J] = sum4(&c.actuator_power_w.map(positive));
+        d
     }
 
     /// [`RideModel::derivative`] and [`RideModel::corner_outputs`] of one state in one pass (the corner
-    /// quantities are the derivative's intermediate results): the formulas of the module docs, corner by
-    /// corner.
-    #[inline]
+    /// quantities are the derivative's intermediate results): the formulas of the module docs on the
+    /// four corners at once.
+    #[inline(always)]
     pub fn derivative_and_corners(
         &self,
         x: &State,
         z_road_m: &[f64; 4],
     ) -> (State, [CornerOutputs; 4]) {
-        let mut d = State::zeros();
-        let mut corners = [CornerOutputs::default(); 4];
-        // Suspension force on the body, up positive, N, and power dissipated in the damper, W, per corner.
-        let mut force = [0.0; 4];
-        let mut damper_w = [0.0; 4];
-        for c in 0..4 {
-            let (x_c, y_c) = (self.x_c[c], self.y_c[c]);
-            let z_w = x[I_WHEEL[c]];
-            let body_height_m = x[I_BOUNCE] - x_c * x[I_PITCH] + y_c * x[I_ROLL];
-            let body_velocity_m_per_s =
-                x[I_BOUNCE_VEL] - x_c * x[I_PITCH_VEL] + y_c * x[I_ROLL_VEL];
-            let rel_v = body_velocity_m_per_s - x[I_WHEEL_VEL[c]];
-            let actuator_force_n = -self.c_sky * body_velocity_m_per_s;
-            let travel_m = body_height_m - z_w;
-            force[c] = -self.k_s[c] * travel_m - self.c_s[c] * rel_v + actuator_force_n;
-            damper_w[c] = self.c_s[c] * rel_v * rel_v;
-            let tyre_force_n = positive(self.n_static[c] + self.k_t[c] * (z_road_m[c] - z_w));
-            d[I_WHEEL_VEL[c]] = (tyre_force_n - self.n_static[c] - force[c]) * self.inv_m_u[c];
-            corners[c] = CornerOutputs {
-                body_height_m,
-                body_velocity_m_per_s,
-                travel_m,
-                actuator_force_n,
-                actuator_power_w: actuator_force_n * rel_v,
-                tyre_force_n,
-            };
-        }
-        d.fixed_rows_mut::<N_DOF>(0)
-            .copy_from(&x.fixed_rows::<N_DOF>(N_DOF));
-        d[I_BOUNCE_VEL] = sum4(force) * self.inv_m_s;
-        d[I_PITCH_VEL] = -sum4(std::array::from_fn(|c| self.x_c[c] * force[c])) * self.inv_i_y;
-        d[I_ROLL_VEL] = sum4(std::array::from_fn(|c| self.y_c[c] * force[c])) * self.inv_i_x;
-        let power = corners.map(|c| c.actuator_power_w);
-        d[I_DAMPER_J] = sum4(damper_w);
-        d[I_ACT_NET_J] = sum4(power);
-        d[I_ACT_POS_J] = sum4(power.map(positive));
+        let k = self.kinematics(x);
+        let c = self.forces(x, &k, z_road_m);
+        let d = self.rates(x, &k, &c);
+        let corners = std::array::from_fn(|i| CornerOutputs {
+            body_height_m: k.body_height_m[i],
+            body_velocity_m_per_s: k.body_velocity_m_per_s[i],
+            travel_m: k.travel_m[i],
+            actuator_force_n: c.actuator_force_n[i],
+            actuator_power_w: c.actuator_power_w[i],
+            tyre_force_n: c.tyre_force_n[i],
+        });
         (d, corners)
     }
 
@@ -246,10 +302,17 @@ impl RideModel {
         z_road_end_m: &[f64; 4],
     ) {
         // Stage times from 0: h/2, h/2, h.
-        let mut f =
-            |t: f64, s: &State| self.derivative(s, if t < h { z_road_mid_m } else { z_road_end_m });
+        let mut f = |t: f64, s: &State| {
+            self.stage_derivative(s, if t < h { z_road_mid_m } else { z_road_end_m })
+        };
         *x = rk4::step_with_k1(&mut f, 0.0, x, k, h);
         (*k, *corners) = self.derivative_and_corners(x, z_road_end_m);
+    }
+
+    /// The derivative at one RK4 stage (kept out of line: three inlined copies in the step cost more).
+    #[inline(never)]
+    fn stage_derivative(&self, x: &State, z_road_m: &[f64; 4]) -> State {
+        self.derivative(x, z_road_m)
     }
 
     /// Per-corner outputs of a state on road heights `z_road_m`.

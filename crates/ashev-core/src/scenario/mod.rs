@@ -148,6 +148,9 @@ pub struct Variant {
     pub spec: ScenarioSpec,
     /// The vehicle with the scenario's overrides applied.
     pub vehicle: Vehicle,
+    /// The ride model of `vehicle.ride` and `spec.suspension`, built once when the variant was checked
+    /// (None without a road). A caller that edits those fields afterwards builds it again.
+    pub ride_model: Option<RideModel>,
 }
 
 /// A loaded scenario file.
@@ -518,12 +521,13 @@ fn load_variant(
         src.error(vi, &segs, msg)
     })?;
     let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi)?;
-    check_spec(&spec, &vehicle)
+    let ride_model = check_spec(&spec, &vehicle)
         .map_err(|inv| src.error(vi, &parse_path(&inv.field), inv.message))?;
     Ok(Variant {
         name: name.to_string(),
         spec,
         vehicle,
+        ride_model,
     })
 }
 
@@ -546,8 +550,8 @@ fn strip_location(msg: &str) -> String {
     }
 }
 
-/// The checks that span sections or need the model.
-fn check_spec(spec: &ScenarioSpec, vehicle: &Vehicle) -> Result<(), Invalid> {
+/// The checks that span sections or need the model; returns the ride model (built here, once).
+fn check_spec(spec: &ScenarioSpec, vehicle: &Vehicle) -> Result<Option<RideModel>, Invalid> {
     if let Some(n) = &spec.name {
         if !valid_name(n) {
             return Err(Invalid::new(
@@ -594,8 +598,9 @@ fn check_spec(spec: &ScenarioSpec, vehicle: &Vehicle) -> Result<(), Invalid> {
         }
         crate::record::iso2631::WkFilter::new(spec.simulation.dt_s)
             .map_err(|e| e.within("simulation"))?;
+        return Ok(Some(model));
     }
-    Ok(())
+    Ok(None)
 }
 
 /// The vehicle named by `sel`, with the scenario's overrides merged in.

@@ -1,0 +1,219 @@
+//! The run loop of a [`Prepared`] variant: each base step advances the ride by one RK4 step and hands
+//! it to the recorder, steps the powertrain every n ride steps with the supply energy of those steps,
+//! and streams every `decimation`-th row to the sink.
+
+use super::prepare::{Prepared, RidePart};
+use crate::cycle::{Cursor, DriveCycle};
+use crate::error::{Error, Result};
+use crate::powertrain::{AsLoad, PowertrainStep};
+use crate::record::metrics::RideRecorder;
+use crate::record::{
+    write_channels, BaseFrame, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS, RIDE_CHANNELS,
+};
+use crate::ride::{State, N_MECH};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The ride's running state during a run: the frame of the last step and its recorder.
+struct RideRun {
+    frame: RideFrame,
+    recorder: RideRecorder,
+    /// Supply energy at the last powertrain hand-over, J.
+    supply_handed_j: f64,
+    /// The cycle segment of the last distance query.
+    cursor: Cursor,
+}
+
+impl RideRun {
+    /// At rest in static equilibrium at the start of the road.
+    fn new(part: &RidePart, dt_s: f64) -> Result<Self> {
+        let state = State::zeros();
+        let road_m = part.road_at(0.0);
+        let (derivative, corners) = part.model.derivative_and_corners(&state, &road_m);
+        Ok(Self {
+            frame: RideFrame {
+                road_m,
+                state,
+                derivative,
+                corners,
+                ..RideFrame::default()
+            },
+            recorder: RideRecorder::new(dt_s, part.actuator_efficiency).map_err(|inv| {
+                Error::Diverged {
+                    t_s: 0.0,
+                    channel: inv.to_string(),
+                }
+            })?,
+            supply_handed_j: 0.0,
+            cursor: Cursor::default(),
+        })
+    }
+
+    /// Advance one step to `t` (the end of the step) and record it.
+    #[inline]
+    fn advance(&mut self, part: &RidePart, cycle: &DriveCycle, t: f64, h: f64) -> Result<()> {
+        let road_mid = part.road_at(cycle.distance_m_from((t - h) + 0.5 * h, &mut self.cursor));
+        let f = &mut self.frame;
+        f.road_m = part.road_at(cycle.distance_m_from(t, &mut self.cursor));
+        part.model.rk4_step(
+            &mut f.state,
+            &mut f.derivative,
+            &mut f.corners,
+            h,
+            &road_mid,
+            &f.road_m,
+        );
+        // A non-finite entry makes the sum non-finite (inf - inf is NaN): one test per step, the search
+        // for the entry only when it fails.
+        let (x, k) = (&f.state, &f.derivative);
+        let sum: f64 = (0..N_MECH).map(|i| x[i] + k[i]).sum();
+        if !sum.is_finite() {
+            let i = (0..N_MECH)
+                .find(|&i| !x[i].is_finite() || !k[i].is_finite())
+                .unwrap_or(0);
+            return Err(Error::Diverged {
+                t_s: t,
+                channel: format!("ride state {i}"),
+            });
+        }
+        self.recorder.record(f, h);
+        Ok(())
+    }
+
+    /// The supply energy drawn since the last hand-over, J (nothing lost or invented between two).
+    fn hand_over_supply_j(&mut self) -> f64 {
+        let now = self.recorder.supply_energy_j(&self.frame);
+        let e = now - self.supply_handed_j;
+        self.supply_handed_j = now;
+        e
+    }
+}
+
+impl Prepared {
+    /// Run from static equilibrium at rest; stream rows to `sink`; return the summary.
+    pub fn run(&self, sink: &mut dyn Sink) -> Result<Summary> {
+        self.run_observed(sink, None)
+    }
+
+    /// As [`Prepared::run`], counting finished steps into `progress` (every 4096 steps and at the end)
+    /// so another thread can show how far the run is.
+    pub fn run_observed(
+        &self,
+        sink: &mut dyn Sink,
+        progress: Option<&AtomicU64>,
+    ) -> Result<Summary> {
+        let h = self.dt_s;
+        let cycle = &self.cycle;
+        let mut pt = self.powertrain.clone();
+        let mut ride = match &self.ride {
+            Some(part) => Some((part, RideRun::new(part, h)?)),
+            None => None,
+        };
+        // Channel layout: base, ride, powertrain.
+        let mut names: Vec<&str> = BASE_CHANNELS.iter().map(|(name, _)| *name).collect();
+        let mut groups: Vec<(&str, std::ops::Range<usize>)> =
+            vec![("/vehicle", 1..BASE_CHANNELS.len())];
+        if ride.is_some() {
+            groups.push(("/ride", names.len()..names.len() + RIDE_CHANNELS.len()));
+            names.extend(RIDE_CHANNELS.iter().map(|(name, _)| *name));
+        }
+        let pt_start = names.len();
+        if let Some(p) = &pt {
+            let pn = p.channel_names();
+            groups.push(("/powertrain", pt_start..pt_start + pn.len()));
+            names.extend(pn);
+        }
+        sink.groups(&groups)?;
+        sink.begin(&names)?;
+        let mut row = vec![0.0; names.len()];
+        let ride_start = BASE_CHANNELS.len();
+        let mut pt_values: Vec<f64> = Vec::with_capacity(names.len() - pt_start);
+        let mut last_step = PowertrainStep::default();
+        let mut pt_t0 = 0.0;
+        let mut pt_cursor = Cursor::default();
+        let mut row_cursor = Cursor::default();
+        // Countdowns instead of `n % k` (a 64-bit division per test and step).
+        let (mut to_pt, mut to_row) = (self.powertrain_every, 0u64);
+        for n in 0..=self.steps {
+            if n & 4095 == 0 {
+                if let Some(p) = progress {
+                    p.store(n, Ordering::Relaxed);
+                }
+            }
+            let t = n as f64 * h;
+            if n > 0 {
+                if let Some((part, run)) = ride.as_mut() {
+                    run.advance(part, cycle, t, h)?;
+                }
+                if let Some(p) = pt.as_mut() {
+                    to_pt -= 1;
+                    if to_pt == 0 || n == self.steps {
+                        // Hand over the AS supply energy of exactly these ride steps.
+                        let supply_j = ride
+                            .as_mut()
+                            .map_or(0.0, |(_, run)| run.hand_over_supply_j());
+                        last_step = p.step(
+                            t - pt_t0,
+                            cycle.speed_m_per_s_from(pt_t0, &mut pt_cursor),
+                            cycle.speed_m_per_s_from(t, &mut pt_cursor),
+                            AsLoad {
+                                supply_energy_j: supply_j,
+                            },
+                        )?;
+                        pt_t0 = t;
+                        to_pt = self.powertrain_every;
+                    }
+                }
+            }
+            // Every `decimation`-th step, and the last step whatever the decimation.
+            if to_row == 0 || n == self.steps {
+                to_row = self.decimation;
+                let base = BaseFrame {
+                    time_s: t,
+                    speed_m_per_s: cycle.speed_m_per_s_from(t, &mut row_cursor),
+                    distance_m: cycle.distance_m_from(t, &mut row_cursor),
+                };
+                write_channels(BASE_CHANNELS, &base, &mut row[..ride_start]);
+                if let Some((_, run)) = &ride {
+                    write_channels(RIDE_CHANNELS, &run.frame, &mut row[ride_start..pt_start]);
+                }
+                if let Some(p) = &pt {
+                    // The channels of the last powertrain step, formed only for the rows written.
+                    pt_values.clear();
+                    p.channel_values(&last_step, &mut pt_values);
+                    row[pt_start..].copy_from_slice(&pt_values);
+                }
+                sink.row(&row)?;
+            }
+            to_row -= 1;
+        }
+        if let Some(p) = progress {
+            p.store(self.steps, Ordering::Relaxed);
+        }
+        let duration = self.steps as f64 * h;
+        let (ride_m, as_m) = match &ride {
+            Some((_, run)) => {
+                let (r, a) = run.recorder.metrics(&run.frame, duration);
+                (Some(r), Some(a))
+            }
+            None => (None, None),
+        };
+        Ok(Summary {
+            run: RunInfo {
+                scenario: self.scenario.clone(),
+                variant: self.variant.clone(),
+                road: self.road_desc.clone(),
+                cycle: self.cycle_desc.clone(),
+                suspension: self.suspension_desc.clone(),
+                powertrain: self.powertrain_desc.clone(),
+                duration_s: duration,
+                dt_s: h,
+                powertrain_dt_s: h * self.powertrain_every as f64,
+                steps: self.steps,
+                distance_m: cycle.distance_m(duration),
+            },
+            ride: ride_m,
+            active_suspension: as_m,
+            powertrain: pt.map(|p| p.summary()),
+        })
+    }
+}
