@@ -98,8 +98,8 @@ fn ride_step(c: &mut Criterion) {
     let mut x = State::zeros();
     x[0] = 0.01;
     let mut g = c.benchmark_group("ride");
-    // The step the simulation takes: RideModel::rk4_step (in place, the end derivative and corner
-    // outputs included).
+    // The step the simulation takes: RideModel::rk4_step (rk4::step_with_k1 on the model's derivative,
+    // the end derivative and corner outputs included).
     g.bench_function("ride_rk4_step", |b| {
         let mut k = model.derivative(&x, &road);
         let mut corners = [CornerOutputs::default(); 4];
@@ -108,7 +108,7 @@ fn ride_step(c: &mut Criterion) {
             black_box(&corners);
         })
     });
-    // The generic stepper on the same model, for comparison.
+    // rk4::step on the same model (four derivatives, no corner outputs), for comparison.
     g.bench_function("ride_rk4_step_generic", |b| {
         b.iter(|| {
             let mut f = |_t: f64, s: &State| model.derivative(s, &road);

@@ -2,7 +2,7 @@
 
 use super::io;
 use crate::error::{Error, Result};
-use crate::record::{channel_unit, Sink};
+use crate::record::{channel_unit, Sink, TIME_COLUMN};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -84,7 +84,8 @@ impl Sink for McapSink {
         }
         for (topic, range) in &self.groups {
             let mut props = serde_json::Map::new();
-            for name in std::iter::once(channels[0]).chain(channels[range.clone()].iter().copied())
+            for name in std::iter::once(channels[TIME_COLUMN])
+                .chain(channels[range.clone()].iter().copied())
             {
                 props.insert(
                     name.to_string(),
@@ -110,13 +111,13 @@ impl Sink for McapSink {
     }
 
     fn row(&mut self, values: &[f64]) -> Result<()> {
-        let t_ns = (values[0] * 1e9).round().max(0.0) as u64;
+        let t_ns = (values[TIME_COLUMN] * 1e9).round().max(0.0) as u64;
         for (k, (_, range)) in self.groups.iter().enumerate() {
             self.buf.clear();
             self.buf.push_str("{\"");
-            self.buf.push_str(&self.names[0]);
+            self.buf.push_str(&self.names[TIME_COLUMN]);
             self.buf.push_str("\":");
-            push_json_number(&mut self.buf, &mut self.num, values[0]);
+            push_json_number(&mut self.buf, &mut self.num, values[TIME_COLUMN]);
             for i in range.clone() {
                 self.buf.push_str(",\"");
                 self.buf.push_str(&self.names[i]);

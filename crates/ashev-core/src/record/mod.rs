@@ -14,6 +14,9 @@ use crate::powertrain::PowertrainSummary;
 use metrics::{ActiveSuspensionMetrics, RideMetrics};
 use serde::Serialize;
 
+/// Column of the time (`time_s`) in every row: the first of [`BASE_CHANNELS`].
+pub const TIME_COLUMN: usize = 0;
+
 /// Receives the decimated channel rows as the run goes (so memory does not grow with the run).
 pub trait Sink {
     /// Called once before the first row with the channel names (each ends in its unit, see [`channel_unit`]).
@@ -21,7 +24,7 @@ pub trait Sink {
     /// One row, in the order of the names given to [`Sink::begin`].
     fn row(&mut self, values: &[f64]) -> Result<()>;
     /// Called before [`Sink::begin`] with the channels grouped by subsystem: `(topic, column range)`.
-    /// Column 0 (`time_s`) belongs to every group. Sinks that keep one table ignore it.
+    /// Column [`TIME_COLUMN`] (`time_s`) belongs to every group. Sinks that keep one table ignore it.
     fn groups(&mut self, _groups: &[(&str, std::ops::Range<usize>)]) -> Result<()> {
         Ok(())
     }

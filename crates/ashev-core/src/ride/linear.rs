@@ -66,8 +66,7 @@ impl RideModel {
         m[(I_BOUNCE, I_BOUNCE)] = self.m_s;
         m[(I_PITCH, I_PITCH)] = self.i_y;
         m[(I_ROLL, I_ROLL)] = self.i_x;
-        for corner in 0..4 {
-            let w = I_WHEEL[corner];
+        for (corner, &w) in I_WHEEL.iter().enumerate() {
             m[(w, w)] = self.m_u[corner];
             // Suspension element between body corner (J_c q) and wheel c: coupling vector b = J_c - e_w.
             let s = self.jacobian(corner);

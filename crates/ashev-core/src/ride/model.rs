@@ -29,10 +29,10 @@ pub const I_PITCH_VEL: usize = N_DOF + I_PITCH;
 pub const I_ROLL_VEL: usize = N_DOF + I_ROLL;
 /// Indices of the wheel velocities `ż_w` by corner, m/s.
 pub const I_WHEEL_VEL: [usize; 4] = [
-    N_DOF + I_WHEEL[0],
-    N_DOF + I_WHEEL[1],
-    N_DOF + I_WHEEL[2],
-    N_DOF + I_WHEEL[3],
+    N_DOF + I_WHEEL[FL],
+    N_DOF + I_WHEEL[FR],
+    N_DOF + I_WHEEL[RL],
+    N_DOF + I_WHEEL[RR],
 ];
 /// Index of the damper-dissipated energy in the state, J.
 pub const I_DAMPER_J: usize = N_MECH;
