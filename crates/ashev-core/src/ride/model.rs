@@ -309,7 +309,9 @@ impl RideModel {
         (*k, *corners) = self.derivative_and_corners(x, z_road_end_m);
     }
 
-    /// The derivative at one RK4 stage (kept out of line: three inlined copies in the step cost more).
+    /// The derivative at one RK4 stage, kept out of line: with it inlined three times (and
+    /// [`RideModel::derivative_and_corners`] not forced inline) the bumpy_ece ride-only run took 40 ms of CPU
+    /// instead of 33.
     #[inline(never)]
     fn stage_derivative(&self, x: &State, z_road_m: &[f64; 4]) -> State {
         self.derivative(x, z_road_m)
