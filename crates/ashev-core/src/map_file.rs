@@ -188,7 +188,14 @@ impl MapInfo {
 
     /// Check a file's header: `version` must be [`FORMAT_VERSION`], `name` not empty.
     pub fn from_header(h: MapHeader) -> Result<Self, Invalid> {
-        Self::new(h.version, h.name, h.description, h.source, h.licence, h.notes)
+        Self::new(
+            h.version,
+            h.name,
+            h.description,
+            h.source,
+            h.licence,
+            h.notes,
+        )
     }
 
     /// The file form of this header.

@@ -19,7 +19,8 @@ use std::path::PathBuf;
 /// use ashev_core::cycle::CycleSpec;
 /// use ashev_core::road::{BumpsSpec, RoadSpec};
 /// use ashev_core::scenario::{ScenarioBuilder, VehicleSelection};
-/// use ashev_core::sim::{NullSink, Prepared};
+/// use ashev_core::record::NullSink;
+/// use ashev_core::sim::Prepared;
 ///
 /// let s = ScenarioBuilder::new("demo", VehicleSelection::new("small_car"))
 ///     .road(RoadSpec::Bumps(BumpsSpec::default()))

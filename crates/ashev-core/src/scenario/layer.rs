@@ -102,15 +102,21 @@ pub(super) fn load_variant(
         src.error(vi, &segs, msg)
     })?;
     let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi)?;
-    check_spec(&spec, &vehicle).map_err(|inv| src.error(vi, &invalid_path(&inv), inv.message))?;
+    let ride_model = check_spec(&spec, &vehicle)
+        .map_err(|inv| src.error(vi, &invalid_path(&inv), inv.message))?;
     Ok(Variant {
         name: name.to_string(),
         spec,
         vehicle,
+        ride_model,
     })
 }
 
-pub(super) fn check_spec(spec: &ScenarioSpec, vehicle: &Vehicle) -> Result<(), Invalid> {
+/// The checks that span sections or need the model; returns the ride model (built here, once).
+pub(super) fn check_spec(
+    spec: &ScenarioSpec,
+    vehicle: &Vehicle,
+) -> Result<Option<RideModel>, Invalid> {
     if let Some(n) = &spec.name {
         if !valid_name(n) {
             return Err(Invalid::new(
@@ -157,8 +163,9 @@ pub(super) fn check_spec(spec: &ScenarioSpec, vehicle: &Vehicle) -> Result<(), I
         }
         crate::record::iso2631::WkFilter::new(spec.simulation.dt_s)
             .map_err(|e| e.within("simulation"))?;
+        return Ok(Some(model));
     }
-    Ok(())
+    Ok(None)
 }
 
 fn resolve_vehicle(

@@ -25,7 +25,7 @@ use crate::check;
 use crate::cycle::CycleSpec;
 use crate::error::{Error, Invalid, Result};
 use crate::powertrain::PowertrainSpec;
-use crate::ride::SuspensionSpec;
+use crate::ride::{RideModel, SuspensionSpec};
 use crate::road::RoadSpec;
 use crate::vehicle::Vehicle;
 use locate::locate_path;
@@ -157,6 +157,9 @@ pub struct Variant {
     pub spec: ScenarioSpec,
     /// The vehicle with the scenario's overrides applied.
     pub vehicle: Vehicle,
+    /// The ride model of `vehicle.ride` and `spec.suspension`, built once when the variant was checked
+    /// (None without a road). A caller that edits those fields afterwards builds it again.
+    pub ride_model: Option<RideModel>,
 }
 
 /// A loaded scenario file.

@@ -1,0 +1,324 @@
+//! The ride model's parameters per corner, its state layout and its derivative (the equations of the
+//! module docs of [`crate::ride`]), stepped by the generic RK4 of [`crate::numerics::rk4`].
+
+use super::spec::{SuspensionMode, SuspensionSpec};
+use crate::numerics::rk4;
+use crate::vehicle::{RideParams, DEFAULT_GRAVITY_M_PER_S2};
+use nalgebra::SVector;
+
+/// Degrees of freedom.
+pub const N_DOF: usize = 7;
+/// Entries of the mechanical state `[q, q̇]`.
+pub const N_MECH: usize = 2 * N_DOF;
+/// Entries of the full state: mechanical state plus three energy integrals.
+pub const N_STATE: usize = N_MECH + 3;
+
+/// Index of the body bounce `z` at the CG in the state (and in `q`), m, positive up.
+pub const I_BOUNCE: usize = 0;
+/// Index of the pitch angle `θ` in the state (and in `q`), rad, positive nose down.
+pub const I_PITCH: usize = 1;
+/// Index of the roll angle `φ` in the state (and in `q`), rad, positive left side up.
+pub const I_ROLL: usize = 2;
+/// Indices of the wheel heights `z_w` in the state (and in `q`) by corner ([`FL`]..[`RR`]), m, positive up.
+pub const I_WHEEL: [usize; 4] = [3, 4, 5, 6];
+/// Index of the bounce velocity `ż`, m/s.
+pub const I_BOUNCE_VEL: usize = N_DOF + I_BOUNCE;
+/// Index of the pitch rate `θ̇`, rad/s.
+pub const I_PITCH_VEL: usize = N_DOF + I_PITCH;
+/// Index of the roll rate `φ̇`, rad/s.
+pub const I_ROLL_VEL: usize = N_DOF + I_ROLL;
+/// Indices of the wheel velocities `ż_w` by corner, m/s.
+pub const I_WHEEL_VEL: [usize; 4] = [
+    N_DOF + I_WHEEL[FL],
+    N_DOF + I_WHEEL[FR],
+    N_DOF + I_WHEEL[RL],
+    N_DOF + I_WHEEL[RR],
+];
+/// Index of the damper-dissipated energy in the state, J.
+pub const I_DAMPER_J: usize = N_MECH;
+/// Index of the net actuator work in the state, J.
+pub const I_ACT_NET_J: usize = N_MECH + 1;
+/// Index of the positive actuator work in the state, J.
+pub const I_ACT_POS_J: usize = N_MECH + 2;
+
+/// Corner index of the front-left corner (in every per-corner array).
+pub const FL: usize = 0;
+/// Corner index of the front-right corner.
+pub const FR: usize = 1;
+/// Corner index of the rear-left corner.
+pub const RL: usize = 2;
+/// Corner index of the rear-right corner.
+pub const RR: usize = 3;
+/// Corner names in corner order ([`FL`], [`FR`], [`RL`], [`RR`]).
+pub const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
+
+/// The full state vector (see the module docs of [`crate::ride`] for its layout).
+pub type State = SVector<f64, N_STATE>;
+
+/// Instantaneous quantities at one corner, derived from a state.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CornerOutputs {
+    /// Body corner height, m.
+    pub body_height_m: f64,
+    /// Body corner vertical velocity, m/s.
+    pub body_velocity_m_per_s: f64,
+    /// Suspension deflection `z_b - z_w` (extension positive), m.
+    pub travel_m: f64,
+    /// Actuator force on the body (up positive), N.
+    pub actuator_force_n: f64,
+    /// Actuator power `P = F_act (ż_b - ż_w)`, positive when drawn from the supply, W.
+    pub actuator_power_w: f64,
+    /// Total tyre normal force (static + dynamic, never negative), N.
+    pub tyre_force_n: f64,
+}
+
+/// A value per corner, in corner order ([`FL`], [`FR`], [`RL`], [`RR`]).
+pub type Corners = SVector<f64, 4>;
+
+/// The ride model with its parameters resolved per corner.
+#[derive(Debug, Clone)]
+pub struct RideModel {
+    pub(super) m_s: f64,
+    pub(super) i_x: f64,
+    pub(super) i_y: f64,
+    pub(super) x_c: Corners,
+    pub(super) y_c: Corners,
+    pub(super) m_u: Corners,
+    pub(super) k_t: Corners,
+    pub(super) k_s: Corners,
+    pub(super) c_s: Corners,
+    pub(super) c_sky: f64,
+    pub(super) n_static: Corners,
+    /// `1 / m_s`, `1 / I_y`, `1 / I_x`, `1 / m_u`: the derivative multiplies.
+    inv_m_s: f64,
+    inv_i_y: f64,
+    inv_i_x: f64,
+    inv_m_u: Corners,
+}
+
+/// Corner positions and velocities of a state.
+struct Kinematics {
+    /// Body corner height `z - x_c θ + y_c φ`, m.
+    body_height_m: Corners,
+    /// Body corner velocity, m/s.
+    body_velocity_m_per_s: Corners,
+    /// Suspension deflection `z_b - z_w`, m.
+    travel_m: Corners,
+    /// `ż_b - ż_w`, m/s.
+    rel_velocity_m_per_s: Corners,
+}
+
+/// Corner forces of a state.
+struct Forces {
+    /// Skyhook actuator force on the body, up positive, N.
+    actuator_force_n: Corners,
+    /// Spring, damper and actuator force on the body, up positive, N.
+    suspension_force_n: Corners,
+    /// Tyre normal force (never negative), N.
+    tyre_force_n: Corners,
+    /// Actuator power, positive when drawn from the supply, W.
+    actuator_power_w: Corners,
+}
+
+/// `max(v, 0)` as compare-and-select (NaN gives 0, as `f64::max(NaN, 0.0)` does).
+#[inline(always)]
+fn positive(v: f64) -> f64 {
+    if v > 0.0 {
+        v
+    } else {
+        0.0
+    }
+}
+
+/// Sum over the corners, `(fl + fr) + (rl + rr)`.
+#[inline(always)]
+fn sum4(v: &Corners) -> f64 {
+    (v[FL] + v[FR]) + (v[RL] + v[RR])
+}
+
+impl RideModel {
+    /// Build the model. In `skyhook` mode the springs are scaled by `active_spring_scale` and the
+    /// actuators act with `c_sky_n_s_per_m`; in `passive` mode there is no actuator.
+    pub fn new(p: &RideParams, s: &SuspensionSpec) -> Self {
+        Self::with_gravity(p, s, DEFAULT_GRAVITY_M_PER_S2)
+    }
+
+    /// As [`RideModel::new`] with an explicit gravitational acceleration (for the static tyre loads), m/s².
+    pub fn with_gravity(p: &RideParams, s: &SuspensionSpec, g_m_per_s2: f64) -> Self {
+        let (lf, lr, half_t) = (
+            p.cg_to_front_axle_m,
+            p.cg_to_rear_axle_m,
+            0.5 * p.track_width_m,
+        );
+        let active = s.mode == SuspensionMode::Skyhook;
+        let scale = if active { s.active_spring_scale } else { 1.0 };
+        let wheelbase = lf + lr;
+        // Static sprung load per corner from the moment balance about each axle.
+        let sprung_front = 0.5 * p.sprung_mass_kg * g_m_per_s2 * lr / wheelbase;
+        let sprung_rear = 0.5 * p.sprung_mass_kg * g_m_per_s2 * lf / wheelbase;
+        let (muf, mur) = (p.unsprung_mass_front_kg, p.unsprung_mass_rear_kg);
+        // A front and a rear value as the four corners.
+        let axles = |front: f64, rear: f64| Corners::new(front, front, rear, rear);
+        let m_u = axles(muf, mur);
+        Self {
+            m_s: p.sprung_mass_kg,
+            i_x: p.roll_inertia_kg_m2,
+            i_y: p.pitch_inertia_kg_m2,
+            x_c: axles(lf, -lr),
+            y_c: Corners::new(half_t, -half_t, half_t, -half_t),
+            m_u,
+            k_t: axles(
+                p.tyre_stiffness_front_n_per_m,
+                p.tyre_stiffness_rear_n_per_m,
+            ),
+            k_s: axles(
+                scale * p.spring_stiffness_front_n_per_m,
+                scale * p.spring_stiffness_rear_n_per_m,
+            ),
+            c_s: axles(p.damper_front_n_s_per_m, p.damper_rear_n_s_per_m),
+            c_sky: if active { s.c_sky_n_s_per_m } else { 0.0 },
+            n_static: axles(
+                sprung_front + muf * g_m_per_s2,
+                sprung_rear + mur * g_m_per_s2,
+            ),
+            inv_m_s: 1.0 / p.sprung_mass_kg,
+            inv_i_y: 1.0 / p.pitch_inertia_kg_m2,
+            inv_i_x: 1.0 / p.roll_inertia_kg_m2,
+            inv_m_u: m_u.map(|m| 1.0 / m),
+        }
+    }
+
+    /// Static tyre normal force per corner (sprung share plus wheel weight), N.
+    pub fn static_tyre_force_n(&self) -> [f64; 4] {
+        self.n_static.into()
+    }
+
+    /// Static tyre deflection per corner: the lift-off threshold, m.
+    pub fn static_tyre_deflection_m(&self) -> [f64; 4] {
+        std::array::from_fn(|c| self.n_static[c] / self.k_t[c])
+    }
+
+    /// Body corner heights `z - x_i θ + y_i φ` of a state, m.
+    #[inline]
+    pub fn corner_body_heights_m(&self, x: &State) -> [f64; 4] {
+        self.kinematics(x).body_height_m.into()
+    }
+
+    /// Time derivative of the state for road heights `z_road_m` under the four tyres (corner order).
+    #[inline]
+    pub fn derivative(&self, x: &State, z_road_m: &[f64; 4]) -> State {
+        let k = self.kinematics(x);
+        let c = self.forces(x, &k, z_road_m);
+        self.rates(x, &k, &c)
+    }
+
+    /// Body corner heights and velocities, suspension travel and relative velocity of a state.
+    #[inline(always)]
+    fn kinematics(&self, x: &State) -> Kinematics {
+        let body = |q: usize| {
+            Corners::repeat(x[I_BOUNCE + q]) - self.x_c * x[I_PITCH + q] + self.y_c * x[I_ROLL + q]
+        };
+        let body_height_m = body(0);
+        let body_velocity_m_per_s = body(N_DOF);
+        Kinematics {
+            travel_m: body_height_m - x.fixed_rows::<4>(I_WHEEL[FL]),
+            rel_velocity_m_per_s: body_velocity_m_per_s - x.fixed_rows::<4>(I_WHEEL_VEL[FL]),
+            body_height_m,
+            body_velocity_m_per_s,
+        }
+    }
+
+    /// Actuator, suspension and tyre forces and the actuator power at the corners.
+    #[inline(always)]
+    fn forces(&self, x: &State, k: &Kinematics, z_road_m: &[f64; 4]) -> Forces {
+        let actuator_force_n = k.body_velocity_m_per_s * -self.c_sky;
+        let suspension_force_n = -self.k_s.component_mul(&k.travel_m)
+            - self.c_s.component_mul(&k.rel_velocity_m_per_s)
+            + actuator_force_n;
+        let tyre_deflection_m = Corners::from(*z_road_m) - x.fixed_rows::<4>(I_WHEEL[FL]);
+        Forces {
+            suspension_force_n,
+            tyre_force_n: (self.n_static + self.k_t.component_mul(&tyre_deflection_m))
+                .map(positive),
+            actuator_power_w: actuator_force_n.component_mul(&k.rel_velocity_m_per_s),
+            actuator_force_n,
+        }
+    }
+
+    /// The state's time derivative from the corner forces.
+    #[inline(always)]
+    fn rates(&self, x: &State, k: &Kinematics, c: &Forces) -> State {
+        let f = &c.suspension_force_n;
+        let mut d = State::zeros();
+        d.fixed_rows_mut::<N_DOF>(0)
+            .copy_from(&x.fixed_rows::<N_DOF>(N_DOF));
+        d[I_BOUNCE_VEL] = sum4(f) * self.inv_m_s;
+        d[I_PITCH_VEL] = -sum4(&self.x_c.component_mul(f)) * self.inv_i_y;
+        d[I_ROLL_VEL] = sum4(&self.y_c.component_mul(f)) * self.inv_i_x;
+        d.fixed_rows_mut::<4>(I_WHEEL_VEL[FL])
+            .copy_from(&(c.tyre_force_n - self.n_static - f).component_mul(&self.inv_m_u));
+        let rel_v = &k.rel_velocity_m_per_s;
+        d[I_DAMPER_J] = sum4(&self.c_s.component_mul(rel_v).component_mul(rel_v));
+        d[I_ACT_NET_J] = sum4(&c.actuator_power_w);
+        d[I_ACT_POS_J] = sum4(&c.actuator_power_w.map(positive));
+        d
+    }
+
+    /// [`RideModel::derivative`] and [`RideModel::corner_outputs`] of one state in one pass (the corner
+    /// quantities are the derivative's intermediate results): the formulas of the module docs on the
+    /// four corners at once.
+    #[inline(always)]
+    pub fn derivative_and_corners(
+        &self,
+        x: &State,
+        z_road_m: &[f64; 4],
+    ) -> (State, [CornerOutputs; 4]) {
+        let k = self.kinematics(x);
+        let c = self.forces(x, &k, z_road_m);
+        let d = self.rates(x, &k, &c);
+        let corners = std::array::from_fn(|i| CornerOutputs {
+            body_height_m: k.body_height_m[i],
+            body_velocity_m_per_s: k.body_velocity_m_per_s[i],
+            travel_m: k.travel_m[i],
+            actuator_force_n: c.actuator_force_n[i],
+            actuator_power_w: c.actuator_power_w[i],
+            tyre_force_n: c.tyre_force_n[i],
+        });
+        (d, corners)
+    }
+
+    /// One classical RK4 step of the ride model over `h` ([`rk4::step_with_k1`]), in place: on entry `x`
+    /// is the state and `k` its derivative (on the road at the start of the step); on return `x` is the
+    /// new state, `k` its derivative on `z_road_end_m` (the next step's first stage) and `corners` its
+    /// corner outputs. The two middle stages see `z_road_mid_m`, the last `z_road_end_m`.
+    #[inline]
+    pub fn rk4_step(
+        &self,
+        x: &mut State,
+        k: &mut State,
+        corners: &mut [CornerOutputs; 4],
+        h: f64,
+        z_road_mid_m: &[f64; 4],
+        z_road_end_m: &[f64; 4],
+    ) {
+        // Stage times from 0: h/2, h/2, h.
+        let mut f = |t: f64, s: &State| {
+            self.stage_derivative(s, if t < h { z_road_mid_m } else { z_road_end_m })
+        };
+        *x = rk4::step_with_k1(&mut f, 0.0, x, k, h);
+        (*k, *corners) = self.derivative_and_corners(x, z_road_end_m);
+    }
+
+    /// The derivative at one RK4 stage, kept out of line: with it inlined three times (and
+    /// [`RideModel::derivative_and_corners`] not forced inline) the bumpy_ece ride-only run took 40 ms of CPU
+    /// instead of 33.
+    #[inline(never)]
+    fn stage_derivative(&self, x: &State, z_road_m: &[f64; 4]) -> State {
+        self.derivative(x, z_road_m)
+    }
+
+    /// Per-corner outputs of a state on road heights `z_road_m`.
+    pub fn corner_outputs(&self, x: &State, z_road_m: &[f64; 4]) -> [CornerOutputs; 4] {
+        self.derivative_and_corners(x, z_road_m).1
+    }
+}
