@@ -23,6 +23,12 @@
 
 use serde::Serialize;
 
+use crate::powertrain::driveline::WheelBalance;
+use crate::powertrain::electric::BatteryStep;
+use crate::powertrain::engine::EngineOp;
+use crate::powertrain::roadload::WheelDemand;
+use crate::powertrain::shaft::ShaftOutput;
+
 /// Mean engine efficiency used for the SOC correction when the run burned no fuel.
 pub const FALLBACK_ENGINE_EFFICIENCY: f64 = 0.25;
 /// Charge-path efficiency used for the SOC correction when the run never charged.
@@ -79,7 +85,122 @@ pub struct EnergyAudit {
     pub residual_j: f64,
 }
 
+/// The flows of one step, each from its own quantity: what [`EnergyAudit::book`] and the run's totals
+/// add up. Powers are step means, W; energies J.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct StepFlows {
+    /// Step, s.
+    pub dt_s: f64,
+    /// The engine's operation.
+    pub engine: EngineOp,
+    /// Fuel chemical energy, J.
+    pub fuel_j: f64,
+    /// Engine brake work `T ω dt`, J.
+    pub brake_j: f64,
+    /// Mechanical accessories on the engine (while it runs), J.
+    pub accessories_mech_j: f64,
+    /// Electrical accessories on the bus, W.
+    pub accessories_elec_w: f64,
+    /// Active-suspension supply energy, J (< 0 regenerated to the HEV bus).
+    pub as_supply_j: f64,
+    /// Clutch slip, W.
+    pub clutch_loss_w: f64,
+    /// Aerodynamic drag over the step, J.
+    pub aero_j: f64,
+    /// Rolling resistance over the step, J.
+    pub rolling_j: f64,
+    /// The wheels' side: gearbox loss, friction brakes, surplus, shortage.
+    pub wheels: WheelBalance,
+    /// Engine loads left unsupplied, W.
+    pub load_shortage_w: f64,
+    /// Engine torque beyond its loads with the clutch open, W.
+    pub engine_surplus_w: f64,
+    /// Motor shaft power `T ω`, W (< 0 generating).
+    pub motor_mech_w: f64,
+    /// Motor electrical power, W.
+    pub motor_electrical_w: f64,
+    /// The battery's step.
+    pub battery: BatteryStep,
+    /// Kinetic energy of the speed jumps at the step's start, J.
+    pub speed_jump_j: f64,
+    /// Shortage where it arose: at the shaft, engine loads, bus, W.
+    pub source_shortage_w: f64,
+}
+
+impl StepFlows {
+    /// The flows of a step whose sources gave `out` for the wheel `demand`, ending in `wheels`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn of(
+        dt_s: f64,
+        out: &ShaftOutput,
+        torque_request_n_m: f64,
+        shaft_speed_rad_per_s: f64,
+        demand: &WheelDemand,
+        wheels: &WheelBalance,
+        lhv_j_per_g: f64,
+        accessory_mech_power_w: f64,
+        as_supply_j: f64,
+        speed_jump_j: f64,
+    ) -> Self {
+        let op = out.engine;
+        let w_in = shaft_speed_rad_per_s;
+        let bat = out.battery;
+        let shaft_shortage_w = (torque_request_n_m - out.shaft_torque_n_m).max(0.0) * w_in;
+        Self {
+            dt_s,
+            engine: op,
+            fuel_j: op.fuel_g_per_s * dt_s * lhv_j_per_g,
+            brake_j: op.torque_n_m * op.speed_rad_per_s * dt_s,
+            accessories_mech_j: if op.on {
+                accessory_mech_power_w * dt_s
+            } else {
+                0.0
+            },
+            accessories_elec_w: out.accessory_elec_w,
+            as_supply_j,
+            clutch_loss_w: out.clutch_loss_w,
+            aero_j: demand.aero_j,
+            rolling_j: demand.rolling_j,
+            wheels: *wheels,
+            load_shortage_w: out.load_shortage_w,
+            engine_surplus_w: out.surplus_w,
+            motor_mech_w: out.motor_shaft_torque_n_m * w_in,
+            motor_electrical_w: out.motor_electrical_w,
+            battery: bat,
+            speed_jump_j,
+            source_shortage_w: shaft_shortage_w + out.load_shortage_w + bat.unmet_w,
+        }
+    }
+}
+
 impl EnergyAudit {
+    /// Add one step's flows to the terms.
+    #[inline]
+    pub(crate) fn book(&mut self, f: &StepFlows) {
+        let dt_s = f.dt_s;
+        let bat = &f.battery;
+        self.fuel_energy_j += f.fuel_j;
+        self.engine_brake_work_j += f.brake_j;
+        self.engine_losses_j += f.fuel_j - f.brake_j;
+        self.accessories_mech_j += f.accessories_mech_j;
+        self.accessories_elec_j += f.accessories_elec_w * dt_s;
+        self.as_supply_j += f.as_supply_j;
+        self.clutch_slip_losses_j += f.clutch_loss_w * dt_s;
+        self.gearbox_losses_j += f.wheels.gearbox_loss_w * dt_s;
+        self.aero_j += f.aero_j;
+        self.rolling_j += f.rolling_j;
+        self.friction_braking_j += f.wheels.friction_w * dt_s;
+        self.surplus_j += (f.wheels.surplus_w + f.engine_surplus_w + bat.refused_w) * dt_s;
+        self.shortage_j += (f.wheels.shortage_w + f.load_shortage_w + bat.unmet_w) * dt_s;
+        self.motor_mechanical_j += f.motor_mech_w * dt_s;
+        self.motor_losses_j += (f.motor_electrical_w - f.motor_mech_w) * dt_s;
+        self.battery_chemical_out_j += bat.chemical_w * dt_s;
+        self.battery_losses_j += bat.loss_w * dt_s;
+        self.battery_terminal_j += bat.terminal_w * dt_s;
+        self.speed_jump_energy_j += f.speed_jump_j;
+    }
+
     /// Fill in `sources_j`, `sinks_j` and `residual_j` from the terms.
     pub fn close(mut self) -> Self {
         self.sources_j = self.fuel_energy_j
@@ -199,39 +320,4 @@ pub fn soc_correction_fuel_g(
     let eta_e = ok(engine_efficiency, FALLBACK_ENGINE_EFFICIENCY);
     let eta_p = ok(charge_path_efficiency, FALLBACK_CHARGE_PATH_EFFICIENCY);
     delta_chemical_j / (eta_e * eta_p * lhv_j_per_g)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn residual_is_sources_minus_sinks() {
-        let a = EnergyAudit {
-            fuel_energy_j: 100.0,
-            battery_chemical_out_j: -10.0,
-            shortage_j: 1.0,
-            speed_jump_energy_j: 2.0,
-            engine_losses_j: 70.0,
-            aero_j: 5.0,
-            friction_braking_j: 3.0,
-            kinetic_energy_change_j: 4.0,
-            ..EnergyAudit::default()
-        }
-        .close();
-        assert_eq!(a.sources_j, 93.0);
-        assert_eq!(a.sinks_j, 82.0);
-        assert_eq!(a.residual_j, 11.0);
-    }
-
-    #[test]
-    fn soc_correction_is_zero_without_a_soc_change_and_uses_the_fallbacks() {
-        assert_eq!(soc_correction_fuel_g(0.0, 0.3, 0.8, 42600.0), 0.0);
-        let g = soc_correction_fuel_g(1e6, 0.25, 0.8, 42600.0);
-        assert!((g - 1e6 / (0.2 * 42600.0)).abs() < 1e-9);
-        assert_eq!(
-            soc_correction_fuel_g(-1e6, f64::NAN, 0.0, 42600.0),
-            -1e6 / (0.25 * 0.8 * 42600.0)
-        );
-    }
 }

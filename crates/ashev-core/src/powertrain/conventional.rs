@@ -11,7 +11,7 @@
 
 use crate::powertrain::driveline::ClutchMode;
 use crate::powertrain::engine::EngineUnit;
-use crate::powertrain::{ShaftInput, ShaftOutput};
+use crate::powertrain::shaft::{ShaftInput, ShaftOutput};
 
 /// Meet the shaft request with the engine (see the module docs).
 pub(crate) fn split(

@@ -176,65 +176,43 @@ pub fn output_power(p_in_w: f64, efficiency: f64) -> f64 {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Where the torque the sources gave goes once it has passed the gearbox (stage 5 of a step): to the
+/// wheels as asked, to the friction brakes (more than a braking step needs), surplus (more than a driving
+/// step needs) or short (less). Powers are step means, W.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelBalance {
+    /// Gearbox losses, W (≥ 0 driving).
+    pub gearbox_loss_w: f64,
+    /// Taken by the friction brakes, W (≥ 0).
+    pub friction_w: f64,
+    /// Delivered beyond a driving demand, W (≥ 0).
+    pub surplus_w: f64,
+    /// Missing at the wheels, W (≥ 0).
+    pub shortage_w: f64,
+}
 
-    #[test]
-    fn shifts_follow_the_speed_table_with_hysteresis() {
-        let mut s = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, true);
-        let kmh = |v: f64| v / 3.6;
-        let any = |_: usize| Some(1e9);
-        assert_eq!(s.select(kmh(10.0), 0.0, any), 0);
-        assert_eq!(s.select(kmh(23.9), 0.0, any), 0);
-        assert_eq!(s.select(kmh(24.0), 0.0, any), 1);
-        // Back to 22 km/h: still second (downshift below 19 km/h).
-        assert_eq!(s.select(kmh(22.0), 0.0, any), 1);
-        assert_eq!(s.select(kmh(18.9), 0.0, any), 0);
-        // Skipping gears in one step.
-        assert_eq!(s.select(kmh(80.0), 0.0, any), 4);
-        assert_eq!(s.select(kmh(71.0), 0.0, any), 4);
-        assert_eq!(s.select(kmh(69.0), 0.0, any), 3);
-        assert_eq!(s.select(kmh(30.0), 0.0, any), 1);
-        assert_eq!(s.select(0.0, 0.0, any), 0);
-    }
-
-    #[test]
-    fn kickdown_takes_a_lower_gear_under_full_load_and_releases_with_hysteresis() {
-        let mut s = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, true);
-        let v = 70.0 / 3.6; // scheduled: 4th (index 3)
-                            // Capacity rises in lower gears (faster engine); first gear over-speeds.
-        let cap = |g: usize| [None, Some(32e3), Some(30e3), Some(22e3), Some(17e3)][g];
-        assert_eq!(s.select(v, 10e3, cap), 3);
-        assert_eq!(s.select(v, 25e3, cap), 2);
-        // More than any gear can give: the one that gives most, never the over-speeding one.
-        assert_eq!(s.select(v, 40e3, cap), 1);
-        // Demand falls: back up one gear per step once below 85 % of the next gear's capacity.
-        assert_eq!(s.select(v, 27e3, cap), 1);
-        assert_eq!(s.select(v, 25e3, cap), 2);
-        assert_eq!(s.select(v, 18e3, cap), 3);
-        assert_eq!(s.scheduled_gear_index(), 3);
-        let mut off = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, false);
-        off.select(v, 0.0, cap);
-        assert_eq!(off.select(v, 40e3, cap), 3);
-    }
-
-    #[test]
-    fn gearbox_flow_is_reversible_and_lossy() {
-        let eta = 0.95;
-        let t = input_torque_for(1000.0, 100.0, eta);
-        assert!((output_power(t * 100.0, eta) - 1000.0).abs() < 1e-9);
-        let t = input_torque_for(-1000.0, 100.0, eta);
-        assert!((t * 100.0 - -950.0).abs() < 1e-9);
-        assert!((output_power(t * 100.0, eta) - -1000.0).abs() < 1e-9);
-        assert_eq!(input_torque_for(500.0, 0.0, eta), 0.0);
-    }
-
-    #[test]
-    fn clutch_modes() {
-        assert_eq!(ClutchMode::select(100.0, 84.0, -5.0), ClutchMode::Engaged);
-        assert_eq!(ClutchMode::select(50.0, 84.0, 5.0), ClutchMode::Slipping);
-        assert_eq!(ClutchMode::select(50.0, 84.0, 0.0), ClutchMode::Open);
-        assert_eq!(ClutchMode::select(0.0, 84.0, 0.0), ClutchMode::Open);
+impl WheelBalance {
+    /// For a wheel demand `demand_w` (W) and `torque_n_m` at the gearbox input (the sources' torque less
+    /// the input shaft's inertia) at `input_speed_rad_per_s`, through efficiency `efficiency`.
+    #[inline]
+    pub fn of(demand_w: f64, torque_n_m: f64, input_speed_rad_per_s: f64, efficiency: f64) -> Self {
+        let p_in = torque_n_m * input_speed_rad_per_s;
+        let p_out = output_power(p_in, efficiency);
+        let mismatch_w = p_out - demand_w;
+        let (friction_w, surplus_w, shortage_w) = if mismatch_w >= 0.0 {
+            if demand_w <= 0.0 {
+                (mismatch_w, 0.0, 0.0)
+            } else {
+                (0.0, mismatch_w, 0.0)
+            }
+        } else {
+            (0.0, 0.0, -mismatch_w)
+        };
+        Self {
+            gearbox_loss_w: p_in - p_out,
+            friction_w,
+            surplus_w,
+            shortage_w,
+        }
     }
 }

@@ -18,16 +18,29 @@ use crate::powertrain::conventional::engine_at_shaft;
 use crate::powertrain::driveline::ClutchMode;
 use crate::powertrain::electric::Electric;
 use crate::powertrain::engine::EngineUnit;
-use crate::powertrain::strategy::{EnergyManager, ManagerState, SplitRequest};
-use crate::powertrain::{ShaftInput, ShaftOutput};
+use crate::powertrain::shaft::{ShaftInput, ShaftOutput};
+use crate::powertrain::strategy::{EnergyManager, SplitRequest};
 
 /// The HEV's parts beside the engine.
 #[derive(Debug, Clone)]
 pub(crate) struct HevParts {
+    /// Motor, battery and bus.
     pub electric: Electric,
+    /// The energy manager (with its own memory).
     pub manager: Box<dyn EnergyManager>,
-    pub state: ManagerState,
-    pub soc_start: f64,
+    /// The engine ran in the last step (off at the start).
+    pub engine_was_on: bool,
+}
+
+impl HevParts {
+    /// The HEV's parts at the start of a run: the engine stands still.
+    pub fn new(electric: Electric, manager: Box<dyn EnergyManager>) -> Self {
+        Self {
+            electric,
+            manager,
+            engine_was_on: false,
+        }
+    }
 }
 
 /// Meet the shaft request with engine and motor (see the module docs).
@@ -62,10 +75,11 @@ pub(crate) fn split(
         motor_torque_max_n_m: m_max,
         motor_torque_min_n_m: m_min,
         vehicle_speed_m_per_s: input.vehicle_speed_m_per_s,
+        engine_was_on: hev.engine_was_on,
     };
-    let decision = hev.manager.decide(&request, &mut hev.state);
+    let decision = hev.manager.decide(&request);
     let on = decision.engine_on && !input.standstill;
-    hev.state.engine_on = on;
+    hev.engine_was_on = on;
 
     let mut out = if on {
         let t_cmd = decision

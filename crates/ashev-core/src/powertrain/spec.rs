@@ -23,10 +23,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
+use crate::powertrain::checked::{present_or_default, Checked};
 use crate::powertrain::engine::thermal::{StartCondition, ThermalSpec};
 use crate::powertrain::strategy::StrategySpec;
-
-pub(crate) use crate::units::KMH_PER_M_PER_S;
 
 /// ADVISOR's speed-dependent shift speeds for a 5-speed box (`PTC_CONV.m`, `tx_spd_dep_upshift`), km/h.
 pub const DEFAULT_UPSHIFT_KMH: [f64; 4] = [24.0, 40.0, 64.0, 75.0];
@@ -147,14 +146,14 @@ impl ShiftSpec {
     }
 }
 
-/// The conventional car (DESIGN §5): engine, catalyst, gearbox, mechanical accessories.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct ConventionalSpec {
+/// The engine side both cars share: engine, catalyst, gearbox and shift schedule, thermal start, idle,
+/// the engine's lag, mechanical accessories and the trace tolerance. In YAML its keys sit directly in the
+/// car's mapping (`conventional: {engine: .., idle_speed_rad_per_s: ..}`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct EngineSideSpec {
     /// Engine map: a built-in name or a file relative to the scenario (default `fc_si41_emis`).
     pub engine: String,
     /// Scale the engine by torque to this peak power, kW, in (0, 1000] (default: unscaled, 41 kW).
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub engine_power_kw: Option<f64>,
     /// Catalyst map (default `ex_si_cc`, close-coupled).
     pub catalyst: String,
@@ -168,15 +167,17 @@ pub struct ConventionalSpec {
     pub idle_speed_rad_per_s: f64,
     /// Time constant of the engine's torque response, s, in [0, 10] (default 0.2; 0 = instantaneous).
     pub engine_time_constant_s: f64,
-    /// Mechanical accessory load on the engine, W, in [0, 20000] (default 700, ADVISOR `ACC_CONV`).
+    /// Mechanical accessory load on the engine while it runs, W, in [0, 20000] (default 700 for the
+    /// conventional car, ADVISOR `ACC_CONV`; 0 for the HEV, `ACC_HYBRID`).
     pub accessory_mech_power_w: f64,
     /// Trace-miss tolerance: the estimated speed error above which the car counts as off the trace,
     /// km/h, in (0, 50] (default 2).
     pub trace_tolerance_kmh: f64,
 }
 
-impl Default for ConventionalSpec {
-    fn default() -> Self {
+impl EngineSideSpec {
+    /// The study's engine side with `accessory_mech_power_w` on the crankshaft.
+    fn with_accessories(accessory_mech_power_w: f64) -> Self {
         Self {
             engine: default_engine(),
             engine_power_kw: None,
@@ -186,109 +187,17 @@ impl Default for ConventionalSpec {
             thermal: ThermalSpec::default(),
             idle_speed_rad_per_s: 84.0,
             engine_time_constant_s: 0.2,
-            accessory_mech_power_w: 700.0,
+            accessory_mech_power_w,
             trace_tolerance_kmh: 2.0,
         }
     }
-}
 
-/// The parallel HEV (DESIGN §5, §6): the conventional driveline plus a motor on the engine shaft through
-/// the torque coupler, a battery, an electrical bus and an energy-management strategy.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct HevSpec {
-    /// Engine map (default `fc_si41_emis`).
-    pub engine: String,
-    /// Scale the engine by torque to this peak power, kW, in (0, 1000] (default: unscaled).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub engine_power_kw: Option<f64>,
-    /// Catalyst map (default `ex_si_cc`).
-    pub catalyst: String,
-    /// Gearbox (default `tx_5spd`).
-    pub gearbox: String,
-    /// Shift schedule.
-    pub shift: ShiftSpec,
-    /// Start temperatures and thermal options (default: cold start at 20 °C).
-    pub thermal: ThermalSpec,
-    /// Engine idle speed, rad/s, in (0, 300] (default 84).
-    pub idle_speed_rad_per_s: f64,
-    /// Time constant of the engine's torque response, s, in [0, 10] (default 0.2).
-    pub engine_time_constant_s: f64,
-    /// Mechanical accessory load on the engine while it runs, W, in [0, 20000] (default 0, ADVISOR
-    /// `ACC_HYBRID`).
-    pub accessory_mech_power_w: f64,
-    /// Electrical accessory load on the bus, W, in [0, 20000] (default 700, ADVISOR `ACC_HYBRID`).
-    pub accessory_elec_power_w: f64,
-    /// Trace-miss tolerance, km/h, in (0, 50] (default 2).
-    pub trace_tolerance_kmh: f64,
-    /// Motor map (default `mc_ac75`).
-    pub motor: String,
-    /// Scale the motor by torque to this continuous peak power, kW, in (0, 1000] (default 13.5).
-    pub motor_power_kw: f64,
-    /// Time constant of the motor's torque response, s, in [0, 1] (default 0.01; 0 = instantaneous).
-    pub motor_time_constant_s: f64,
-    /// Motor speed / engine-shaft speed of the lossless torque coupler, in (0, 20] (default 1.7368,
-    /// ADVISOR `TC_DUMMY`).
-    pub torque_coupler_ratio: f64,
-    /// Battery module (default `ess_pb25`).
-    pub battery: String,
-    /// Modules in series, in [1, 1000] (default 14).
-    pub modules: u32,
-    /// State of charge at the start, in [0.05, 0.95] (default 0.65, the middle of the 0.6-0.7 band).
-    pub soc_initial: f64,
-    /// Energy-management strategy (default `{fuzzy: {}}`: the fuzzy controller with ADVISOR's efficiency
-    /// rule base on the peak-efficiency line; `{baseline: {}}` for the simple electric-assist strategy).
-    pub strategy: StrategySpec,
-}
-
-impl Default for HevSpec {
-    fn default() -> Self {
-        let c = ConventionalSpec::default();
-        Self {
-            engine: c.engine,
-            engine_power_kw: None,
-            catalyst: c.catalyst,
-            gearbox: c.gearbox,
-            shift: c.shift,
-            thermal: c.thermal,
-            idle_speed_rad_per_s: c.idle_speed_rad_per_s,
-            engine_time_constant_s: c.engine_time_constant_s,
-            accessory_mech_power_w: 0.0,
-            accessory_elec_power_w: 700.0,
-            trace_tolerance_kmh: c.trace_tolerance_kmh,
-            motor: default_motor(),
-            motor_power_kw: 13.5,
-            motor_time_constant_s: 0.01,
-            torque_coupler_ratio: 1.7368,
-            battery: default_battery(),
-            modules: 14,
-            soc_initial: 0.65,
-            strategy: StrategySpec::default(),
-        }
-    }
-}
-
-/// The engine-side settings both vehicles share (a view, so both specs are checked by the same code).
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct EngineSide<'a> {
-    pub engine: &'a str,
-    pub engine_power_kw: Option<f64>,
-    pub catalyst: &'a str,
-    pub gearbox: &'a str,
-    pub shift: &'a ShiftSpec,
-    pub thermal: &'a ThermalSpec,
-    pub idle_speed_rad_per_s: f64,
-    pub engine_time_constant_s: f64,
-    pub accessory_mech_power_w: f64,
-    pub trace_tolerance_kmh: f64,
-}
-
-impl EngineSide<'_> {
-    fn validate(&self) -> Result<(), Invalid> {
+    /// Range checks; `field` relative to the car's mapping.
+    pub fn validate(&self) -> Result<(), Invalid> {
         for (f, v) in [
-            ("engine", self.engine),
-            ("catalyst", self.catalyst),
-            ("gearbox", self.gearbox),
+            ("engine", &self.engine),
+            ("catalyst", &self.catalyst),
+            ("gearbox", &self.gearbox),
         ] {
             if v.trim().is_empty() {
                 return Err(Invalid::new(
@@ -333,47 +242,82 @@ impl EngineSide<'_> {
     }
 }
 
-impl ConventionalSpec {
-    pub(crate) fn engine_side(&self) -> EngineSide<'_> {
-        EngineSide {
-            engine: &self.engine,
-            engine_power_kw: self.engine_power_kw,
-            catalyst: &self.catalyst,
-            gearbox: &self.gearbox,
-            shift: &self.shift,
-            thermal: &self.thermal,
-            idle_speed_rad_per_s: self.idle_speed_rad_per_s,
-            engine_time_constant_s: self.engine_time_constant_s,
-            accessory_mech_power_w: self.accessory_mech_power_w,
-            trace_tolerance_kmh: self.trace_tolerance_kmh,
+/// The conventional car (DESIGN §5): the engine side alone. Read from YAML through its flat file form
+/// (the engine-side keys directly in `conventional:`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(from = "RawConventionalSpec", into = "RawConventionalSpec")]
+pub struct ConventionalSpec {
+    /// Engine, catalyst, gearbox, thermal start, accessories (default 700 W mechanical).
+    pub engine_side: EngineSideSpec,
+}
+
+impl Default for ConventionalSpec {
+    fn default() -> Self {
+        Self {
+            engine_side: EngineSideSpec::with_accessories(700.0),
         }
     }
+}
 
+/// The parallel HEV (DESIGN §5, §6): the conventional car's engine side plus a motor on the engine shaft
+/// through the torque coupler, a battery, an electrical bus and an energy-management strategy. Read from
+/// YAML through its flat file form.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(from = "RawHevSpec", into = "RawHevSpec")]
+pub struct HevSpec {
+    /// Engine, catalyst, gearbox, thermal start (its ambient is also the battery's temperature); no
+    /// mechanical accessories by default (ADVISOR `ACC_HYBRID`).
+    pub engine_side: EngineSideSpec,
+    /// Electrical accessory load on the bus, W, in [0, 20000] (default 700, ADVISOR `ACC_HYBRID`).
+    pub accessory_elec_power_w: f64,
+    /// Motor map (default `mc_ac75`).
+    pub motor: String,
+    /// Scale the motor by torque to this continuous peak power, kW, in (0, 1000] (default 13.5).
+    pub motor_power_kw: f64,
+    /// Time constant of the motor's torque response, s, in [0, 1] (default 0.01; 0 = instantaneous).
+    pub motor_time_constant_s: f64,
+    /// Motor speed / engine-shaft speed of the lossless torque coupler, in (0, 20] (default 1.7368,
+    /// ADVISOR `TC_DUMMY`).
+    pub torque_coupler_ratio: f64,
+    /// Battery module (default `ess_pb25`).
+    pub battery: String,
+    /// Modules in series, in [1, 1000] (default 14).
+    pub modules: u32,
+    /// State of charge at the start, in [0.05, 0.95] (default 0.65, the middle of the 0.6-0.7 band).
+    pub soc_initial: f64,
+    /// Energy-management strategy (default `{fuzzy: {}}`: the fuzzy controller with ADVISOR's efficiency
+    /// rule base on the peak-efficiency line; `{baseline: {}}` for the simple electric-assist strategy).
+    pub strategy: StrategySpec,
+}
+
+impl Default for HevSpec {
+    fn default() -> Self {
+        Self {
+            engine_side: EngineSideSpec::with_accessories(0.0),
+            accessory_elec_power_w: 700.0,
+            motor: default_motor(),
+            motor_power_kw: 13.5,
+            motor_time_constant_s: 0.01,
+            torque_coupler_ratio: 1.7368,
+            battery: default_battery(),
+            modules: 14,
+            soc_initial: 0.65,
+            strategy: StrategySpec::default(),
+        }
+    }
+}
+
+impl ConventionalSpec {
     /// Range checks; `field` relative to the `conventional` mapping.
     pub fn validate(&self) -> Result<(), Invalid> {
-        self.engine_side().validate()
+        self.engine_side.validate()
     }
 }
 
 impl HevSpec {
-    pub(crate) fn engine_side(&self) -> EngineSide<'_> {
-        EngineSide {
-            engine: &self.engine,
-            engine_power_kw: self.engine_power_kw,
-            catalyst: &self.catalyst,
-            gearbox: &self.gearbox,
-            shift: &self.shift,
-            thermal: &self.thermal,
-            idle_speed_rad_per_s: self.idle_speed_rad_per_s,
-            engine_time_constant_s: self.engine_time_constant_s,
-            accessory_mech_power_w: self.accessory_mech_power_w,
-            trace_tolerance_kmh: self.trace_tolerance_kmh,
-        }
-    }
-
     /// Range checks; `field` relative to the `parallel_hev` mapping.
     pub fn validate(&self) -> Result<(), Invalid> {
-        self.engine_side().validate()?;
+        self.engine_side.validate()?;
         check::in_range(
             "accessory_elec_power_w",
             self.accessory_elec_power_w,
@@ -415,6 +359,144 @@ impl HevSpec {
     }
 }
 
+/// The flat file form of a car: the engine-side keys written once here, with the car's own keys after
+/// `accessory_mech_power_w` (`$mid`) and after `trace_tolerance_kmh` (`$tail`), in the order the
+/// mapping has always listed them. Each form's defaults are its car's.
+macro_rules! raw_car_spec {
+    ($(#[$doc:meta])* $raw:ident for $spec:ident { $($mid:tt)* } { $($tail:tt)* }) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Serialize, Deserialize)]
+        #[serde(default, deny_unknown_fields)]
+        struct $raw {
+            engine: String,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            engine_power_kw: Option<f64>,
+            catalyst: String,
+            gearbox: String,
+            shift: ShiftSpec,
+            thermal: ThermalSpec,
+            idle_speed_rad_per_s: f64,
+            engine_time_constant_s: f64,
+            accessory_mech_power_w: f64,
+            $($mid)*
+            trace_tolerance_kmh: f64,
+            $($tail)*
+        }
+
+        impl Default for $raw {
+            fn default() -> Self {
+                $spec::default().into()
+            }
+        }
+    };
+}
+
+raw_car_spec! {
+    /// The YAML form of [`ConventionalSpec`].
+    RawConventionalSpec for ConventionalSpec {} {}
+}
+
+raw_car_spec! {
+    /// The YAML form of [`HevSpec`].
+    RawHevSpec for HevSpec {
+        accessory_elec_power_w: f64,
+    } {
+        motor: String,
+        motor_power_kw: f64,
+        motor_time_constant_s: f64,
+        torque_coupler_ratio: f64,
+        battery: String,
+        modules: u32,
+        soc_initial: f64,
+        strategy: StrategySpec,
+    }
+}
+
+/// The engine side of a flat file form (the same keys in both).
+macro_rules! engine_side_of {
+    ($r:expr) => {
+        EngineSideSpec {
+            engine: $r.engine,
+            engine_power_kw: $r.engine_power_kw,
+            catalyst: $r.catalyst,
+            gearbox: $r.gearbox,
+            shift: $r.shift,
+            thermal: $r.thermal,
+            idle_speed_rad_per_s: $r.idle_speed_rad_per_s,
+            engine_time_constant_s: $r.engine_time_constant_s,
+            accessory_mech_power_w: $r.accessory_mech_power_w,
+            trace_tolerance_kmh: $r.trace_tolerance_kmh,
+        }
+    };
+}
+
+/// A flat file form from an engine side and the car's own keys.
+macro_rules! raw_of {
+    ($raw:ident, $e:expr, { $($own:tt)* }) => {{
+        let e: EngineSideSpec = $e;
+        $raw {
+            engine: e.engine,
+            engine_power_kw: e.engine_power_kw,
+            catalyst: e.catalyst,
+            gearbox: e.gearbox,
+            shift: e.shift,
+            thermal: e.thermal,
+            idle_speed_rad_per_s: e.idle_speed_rad_per_s,
+            engine_time_constant_s: e.engine_time_constant_s,
+            accessory_mech_power_w: e.accessory_mech_power_w,
+            trace_tolerance_kmh: e.trace_tolerance_kmh,
+            $($own)*
+        }
+    }};
+}
+
+impl From<RawConventionalSpec> for ConventionalSpec {
+    fn from(r: RawConventionalSpec) -> Self {
+        ConventionalSpec {
+            engine_side: engine_side_of!(r),
+        }
+    }
+}
+
+impl From<ConventionalSpec> for RawConventionalSpec {
+    fn from(c: ConventionalSpec) -> Self {
+        raw_of!(RawConventionalSpec, c.engine_side, {})
+    }
+}
+
+impl From<RawHevSpec> for HevSpec {
+    fn from(r: RawHevSpec) -> Self {
+        HevSpec {
+            accessory_elec_power_w: r.accessory_elec_power_w,
+            motor: r.motor,
+            motor_power_kw: r.motor_power_kw,
+            motor_time_constant_s: r.motor_time_constant_s,
+            torque_coupler_ratio: r.torque_coupler_ratio,
+            battery: r.battery,
+            modules: r.modules,
+            soc_initial: r.soc_initial,
+            strategy: r.strategy,
+            engine_side: engine_side_of!(r),
+        }
+    }
+}
+
+impl From<HevSpec> for RawHevSpec {
+    fn from(h: HevSpec) -> Self {
+        raw_of!(RawHevSpec, h.engine_side, {
+            accessory_elec_power_w: h.accessory_elec_power_w,
+            motor: h.motor,
+            motor_power_kw: h.motor_power_kw,
+            motor_time_constant_s: h.motor_time_constant_s,
+            torque_coupler_ratio: h.torque_coupler_ratio,
+            battery: h.battery,
+            modules: h.modules,
+            soc_initial: h.soc_initial,
+            strategy: h.strategy,
+        })
+    }
+}
+
 /// What the user writes under `powertrain:` (see the module docs). Every field has its default, so
 /// `powertrain: {conventional: {}}` is the study's conventional car and `powertrain: {parallel_hev: {}}` its
 /// HEV.
@@ -432,15 +514,6 @@ impl Default for PowertrainSpec {
     fn default() -> Self {
         PowertrainSpec::Conventional(ConventionalSpec::default())
     }
-}
-
-/// Deserialise a key that is present as `Some`, a present null (`conventional:`) as the default.
-pub(crate) fn present_or_default<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
-where
-    D: serde::Deserializer<'de>,
-    T: Deserialize<'de> + Default,
-{
-    Ok(Some(Option::<T>::deserialize(d)?.unwrap_or_default()))
 }
 
 /// The YAML shape of [`PowertrainSpec`]: exactly one of the keys.
@@ -504,6 +577,19 @@ impl PowertrainSpec {
         }
     }
 
+    /// [`PowertrainSpec::validate`], and the spec as checked for [`super::Powertrain::build`].
+    pub fn check(&self) -> Result<Checked<'_, Self>, Invalid> {
+        Checked::after(self, self.validate())
+    }
+
+    /// The engine side of either vehicle.
+    pub fn engine_side(&self) -> &EngineSideSpec {
+        match self {
+            PowertrainSpec::Conventional(c) => &c.engine_side,
+            PowertrainSpec::ParallelHev(h) => &h.engine_side,
+        }
+    }
+
     /// Short description for tables, e.g. `conventional fc_si41_emis, tx_5spd, cold start` or
     /// `parallel HEV fc_si41_emis + mc_ac75 13.5 kW, 14 × ess_pb25, fuzzy fuzzy_efficiency, hot start`.
     pub fn describe(&self) -> String {
@@ -519,201 +605,34 @@ impl PowertrainSpec {
                 None => name.to_string(),
             }
         }
+        let e = self.engine_side();
         match self {
-            PowertrainSpec::Conventional(c) => format!(
+            PowertrainSpec::Conventional(_) => format!(
                 "conventional {}, {}, {}",
-                engine(&c.engine, c.engine_power_kw),
-                c.gearbox,
-                start(&c.thermal)
+                engine(&e.engine, e.engine_power_kw),
+                e.gearbox,
+                start(&e.thermal)
             ),
             PowertrainSpec::ParallelHev(h) => format!(
                 "parallel HEV {} + {} {} kW, {} × {}, {}, {}",
-                engine(&h.engine, h.engine_power_kw),
+                engine(&e.engine, e.engine_power_kw),
                 h.motor,
                 h.motor_power_kw,
                 h.modules,
                 h.battery,
                 h.strategy.describe(),
-                start(&h.thermal)
+                start(&e.thermal)
             ),
         }
     }
 
     /// The thermal settings of either vehicle.
     pub fn thermal(&self) -> &ThermalSpec {
-        match self {
-            PowertrainSpec::Conventional(c) => &c.thermal,
-            PowertrainSpec::ParallelHev(h) => &h.thermal,
-        }
+        &self.engine_side().thermal
     }
 
     /// `true` for the parallel HEV.
     pub fn is_hev(&self) -> bool {
         matches!(self, PowertrainSpec::ParallelHev(_))
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn parse(text: &str) -> Result<PowertrainSpec, serde_yaml::Error> {
-        serde_yaml::from_str(text)
-    }
-
-    #[test]
-    fn empty_mappings_are_the_studys_cars() {
-        let c = parse("conventional: {}").unwrap();
-        assert_eq!(c, PowertrainSpec::Conventional(ConventionalSpec::default()));
-        c.validate().unwrap();
-        assert_eq!(parse("conventional:").unwrap(), c);
-        let h = parse("parallel_hev: {}").unwrap();
-        assert_eq!(h, PowertrainSpec::ParallelHev(HevSpec::default()));
-        assert_eq!(parse("parallel_hev: ~").unwrap(), h);
-        h.validate().unwrap();
-        let PowertrainSpec::ParallelHev(h) = h else {
-            unreachable!()
-        };
-        assert_eq!(h.modules, 14);
-        assert_eq!(h.motor_power_kw, 13.5);
-        assert_eq!(h.soc_initial, 0.65);
-        assert_eq!(h.accessory_elec_power_w, 700.0);
-        assert_eq!(h.torque_coupler_ratio, 1.7368);
-    }
-
-    #[test]
-    fn values_are_read_and_round_trip() {
-        let s = parse(
-            "conventional: {engine: fc_si41_emis, engine_power_kw: 10, thermal: {start: hot}, \
-             shift: {upshift_kmh: [20, 35, 60, 80], hysteresis_kmh: 3}}",
-        )
-        .unwrap();
-        s.validate().unwrap();
-        let PowertrainSpec::Conventional(c) = &s else {
-            panic!()
-        };
-        assert_eq!(c.engine_power_kw, Some(10.0));
-        assert_eq!(c.thermal.start, StartCondition::Hot);
-        assert_eq!(c.shift.hysteresis_kmh, 3.0);
-        let back: PowertrainSpec =
-            serde_yaml::from_str(&serde_yaml::to_string(&s).unwrap()).unwrap();
-        assert_eq!(s, back);
-        let h = parse("parallel_hev: {strategy: {baseline: {soc_low: 0.5}}}").unwrap();
-        let back: PowertrainSpec =
-            serde_yaml::from_str(&serde_yaml::to_string(&h).unwrap()).unwrap();
-        assert_eq!(h, back);
-        assert!(h.describe().contains("parallel HEV"), "{}", h.describe());
-        assert!(s.describe().contains("scaled to 10 kW"), "{}", s.describe());
-    }
-
-    #[test]
-    fn shape_errors_name_the_key() {
-        let e = parse("conventional: {}\nparallel_hev: {}").unwrap_err();
-        assert!(e.to_string().contains("exactly one"), "{e}");
-        let e = parse("{}").unwrap_err();
-        assert!(e.to_string().contains("got none"), "{e}");
-        let e = parse("series_hev: {}").unwrap_err();
-        assert!(e.to_string().contains("series_hev"), "{e}");
-        let e = parse("conventional: {idle_rpm: 800}").unwrap_err();
-        assert!(e.to_string().contains("idle_rpm"), "{e}");
-        let e = parse("conventional: {thermal: {start: lukewarm}}").unwrap_err();
-        assert!(e.to_string().contains("lukewarm"), "{e}");
-        let e = parse("parallel_hev: {modules: -3}").unwrap_err();
-        assert!(e.to_string().contains("modules"), "{e}");
-    }
-
-    #[test]
-    fn out_of_range_values_are_refused_with_their_path() {
-        let cases = [
-            (
-                "conventional: {idle_speed_rad_per_s: -1}",
-                "conventional.idle_speed_rad_per_s",
-                "(0, 300]",
-            ),
-            (
-                "conventional: {engine_time_constant_s: 20}",
-                "conventional.engine_time_constant_s",
-                "[0, 10]",
-            ),
-            (
-                "conventional: {engine_power_kw: 0}",
-                "conventional.engine_power_kw",
-                "(0, 1000]",
-            ),
-            (
-                "conventional: {accessory_mech_power_w: .nan}",
-                "conventional.accessory_mech_power_w",
-                "[0, 20000]",
-            ),
-            (
-                "conventional: {thermal: {ambient_c: 90}}",
-                "conventional.thermal.ambient_c",
-                "[-40, 50]",
-            ),
-            (
-                "conventional: {shift: {upshift_kmh: [24, 20, 64, 75]}}",
-                "conventional.shift.upshift_kmh[1]",
-                "strictly increasing",
-            ),
-            (
-                "conventional: {shift: {hysteresis_kmh: 30}}",
-                "conventional.shift.hysteresis_kmh",
-                "below the first upshift",
-            ),
-            ("conventional: {engine: ''}", "conventional.engine", "empty"),
-            (
-                "parallel_hev: {soc_initial: 1.5}",
-                "parallel_hev.soc_initial",
-                "[0.05, 0.95]",
-            ),
-            (
-                "parallel_hev: {modules: 0}",
-                "parallel_hev.modules",
-                "[1, 1000]",
-            ),
-            (
-                "parallel_hev: {motor_power_kw: -13.5}",
-                "parallel_hev.motor_power_kw",
-                "(0, 1000]",
-            ),
-            (
-                "parallel_hev: {torque_coupler_ratio: 0}",
-                "parallel_hev.torque_coupler_ratio",
-                "(0, 20]",
-            ),
-            (
-                "parallel_hev: {strategy: {baseline: {soc_low: 0.8, soc_high: 0.7}}}",
-                "parallel_hev.strategy.baseline.soc_high",
-                "above soc_low",
-            ),
-            (
-                "parallel_hev: {strategy: {baseline: {min_torque_fraction: 2}}}",
-                "parallel_hev.strategy.baseline.min_torque_fraction",
-                "[0, 1]",
-            ),
-        ];
-        for (text, field, msg) in cases {
-            let e = parse(text)
-                .unwrap_or_else(|e| panic!("{text}: {e}"))
-                .validate()
-                .unwrap_err();
-            assert_eq!(e.field, field, "{text}");
-            assert!(e.message.contains(msg), "{text}: {}", e.message);
-        }
-    }
-
-    #[test]
-    fn shift_speeds_must_match_the_gear_count() {
-        let s = ShiftSpec::default();
-        assert_eq!(s.upshift_for(5).unwrap(), DEFAULT_UPSHIFT_KMH.to_vec());
-        assert_eq!(s.upshift_for(4).unwrap_err().field, "upshift_kmh");
-        let s = ShiftSpec {
-            upshift_kmh: Some(vec![20.0, 40.0]),
-            hysteresis_kmh: 2.0,
-            kickdown: true,
-        };
-        assert_eq!(s.upshift_for(3).unwrap(), vec![20.0, 40.0]);
-        let e = s.upshift_for(5).unwrap_err();
-        assert!(e.message.contains("got 2"), "{}", e.message);
     }
 }

@@ -5,6 +5,30 @@ use std::path::Path;
 
 use super::*;
 use crate::cycle::{CycleSpec, DriveCycle};
+use crate::vehicle::Vehicle;
+
+/// Drive a whole cycle at step `dt_s` (> 0; the last step is shortened to end on the cycle's end) with no
+/// AS load and return the summary: the powertrain-only drive loop of these tests (the library's one drive
+/// loop is the simulation's, which also couples the ride).
+fn run_cycle(pt: &mut Powertrain, cycle: &DriveCycle, dt_s: f64) -> Result<PowertrainSummary> {
+    assert!(dt_s.is_finite() && dt_s > 0.0, "dt_s = {dt_s}");
+    let duration = cycle.duration_s();
+    let n = ((duration / dt_s) - 1e-9).ceil().max(0.0) as u64;
+    for k in 0..n {
+        let t0 = k as f64 * dt_s;
+        let t1 = ((k + 1) as f64 * dt_s).min(duration);
+        if t1 <= t0 {
+            continue;
+        }
+        pt.step(
+            t1 - t0,
+            cycle.speed_m_per_s(t0),
+            cycle.speed_m_per_s(t1),
+            AsLoad::default(),
+        )?;
+    }
+    Ok(pt.summary())
+}
 
 fn vehicle() -> Vehicle {
     serde_yaml::from_str(
@@ -531,7 +555,7 @@ fn bad_input_is_refused_naming_the_field() {
             .step(dt, v0, v1, AsLoad { supply_energy_j: e })
             .unwrap_err()
         {
-            Error::Data { field: f, .. } => assert_eq!(f, field),
+            Error::Argument { name, .. } => assert_eq!(name, field),
             other => panic!("{other}"),
         }
     }
@@ -546,7 +570,6 @@ fn bad_input_is_refused_naming_the_field() {
         )
         .unwrap_err();
     assert!(err.to_string().contains("only the HEV"), "{err}");
-    assert!(run_cycle(&mut pt, &cycle("ece15"), -1.0).is_err());
 }
 
 // ---- The fuzzy HEV strategy (DESIGN §6) ----
@@ -788,5 +811,451 @@ fn validation_fuzzy_figures() {
                 s.fuel_l_per_100km_soc_corrected
             );
         }
+    }
+}
+
+mod roadload_tests {
+    use crate::powertrain::roadload::*;
+    use crate::vehicle::Vehicle;
+
+    fn small_car() -> RoadLoad {
+        let v: Vehicle = serde_yaml::from_str(
+            crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
+                .unwrap()
+                .text,
+        )
+        .unwrap();
+        RoadLoad::of(&v)
+    }
+
+    #[test]
+    fn constant_speed_cruise_is_the_closed_form() {
+        // Truth: P = ½ ρ C_d A v³ + m g c_rr v with the Table 1 / VEH_SMCAR numbers.
+        let r = small_car();
+        for kmh in [15.0, 50.0, 90.0, 120.0] {
+            let v = kmh / 3.6;
+            let want = 0.5 * 1.2 * 0.335 * 2.0 * v * v * v + 1535.9 * 9.81 * 0.009 * v;
+            for dt in [1e-3, 1.0] {
+                let d = r.over_step(dt, v, v);
+                assert!((d.power_w - want).abs() < 1e-9 * want, "{kmh} km/h");
+                assert_eq!(d.translational_j, 0.0);
+            }
+            assert!((r.cruise_power_w(v) - want).abs() < 1e-9 * want);
+        }
+        // 90 km/h: 6281.25 W aero (0.402 kg/m × 25³) + 3390.12 W rolling (1535.9 × 9.81 × 0.009 × 25).
+        assert!((r.cruise_power_w(25.0) - 9671.37).abs() < 0.01);
+    }
+
+    #[test]
+    fn acceleration_work_uses_the_effective_mass_and_exact_integrals() {
+        // Truth: m_eff = m + 4 J_w / r², and the aero integral by composite Simpson over the linear speed.
+        let r = small_car();
+        let m_eff = 1535.9 + 4.0 * 3.26391 / (0.282 * 0.282);
+        assert!((r.effective_mass_kg() - m_eff).abs() < 1e-9);
+        let (dt, v0, v1) = (2.0, 3.0, 8.0);
+        let d = r.over_step(dt, v0, v1);
+        let n = 2000;
+        let h = dt / n as f64;
+        let v = |t: f64| v0 + (v1 - v0) * t / dt;
+        let f = |t: f64| 0.5 * 1.2 * 0.335 * 2.0 * v(t).powi(3);
+        let mut simpson = f(0.0) + f(dt);
+        for i in 1..n {
+            simpson += if i % 2 == 1 { 4.0 } else { 2.0 } * f(i as f64 * h);
+        }
+        simpson *= h / 3.0;
+        assert!((d.aero_j - simpson).abs() < 1e-9 * simpson);
+        let work = d.power_w * dt;
+        let want = 0.5 * m_eff * (v1 * v1 - v0 * v0) + simpson + 1535.9 * 9.81 * 0.009 * 5.5 * dt;
+        assert!((work - want).abs() < 1e-6 * want);
+        assert!((d.distance_m - 11.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coast_down_needs_no_wheel_power() {
+        // Truth: m_eff dv/dt = −(a v² + b) has v(t) = √(b/a) tan(atan(v0 √(a/b)) − √(ab) t / m_eff).
+        // Driven backward along that speed, the wheel power is zero to the discretisation error.
+        let r = small_car();
+        let (a, b) = (r.half_rho_cda_kg_per_m, 1535.9 * 9.81 * 0.009);
+        let m = r.effective_mass_kg();
+        let v = |t: f64| {
+            (b / a).sqrt() * ((25.0 * (a / b).sqrt()).atan() - (a * b).sqrt() * t / m).tan()
+        };
+        let dt = 0.01;
+        let mut worst: f64 = 0.0;
+        for k in 0..3000 {
+            let t = k as f64 * dt;
+            let d = r.over_step(dt, v(t), v(t + dt));
+            worst = worst.max(d.power_w.abs() / r.cruise_power_w(d.speed_mean_m_per_s));
+        }
+        // Cruise power is ~10 kW at 25 m/s; the linear-speed error is O(dt²).
+        assert!(worst < 1e-4, "{worst}");
+        // Without the wheels' inertia the same speed trace would need power: the wheels' share is real.
+        let d = r.over_step(dt, v(0.0), v(dt));
+        let wheel_share = 0.5 * 4.0 * 3.26391 / (0.282 * 0.282) * (v(dt).powi(2) - 25.0 * 25.0);
+        assert!((d.wheel_rotation_j - wheel_share).abs() < 1e-9);
+        let without_wheels = d.power_w - d.wheel_rotation_j / dt;
+        assert!(
+            without_wheels / r.cruise_power_w(25.0) > 0.05,
+            "{without_wheels}"
+        );
+    }
+}
+
+mod trace_tests {
+    use crate::powertrain::trace::*;
+
+    #[test]
+    fn missing_force_integrates_and_spare_force_recovers() {
+        let mut t = TraceEstimator::new(1000.0, 0.5);
+        // 1 kN missing at 10 m/s (10 kW) for 1 s: 1 m/s behind.
+        t.step(1.0, 10.0, 10_000.0, 0.0);
+        assert!((t.error_m_per_s() - 1.0).abs() < 1e-12);
+        assert_eq!(t.miss_time_s(), 1.0);
+        // 5 kW spare at 10 m/s: 0.5 m/s² back.
+        t.step(1.0, 10.0, 0.0, 5000.0);
+        assert!((t.error_m_per_s() - 0.5).abs() < 1e-12);
+        t.step(1.0, 10.0, 0.0, 5000.0);
+        assert_eq!(t.error_m_per_s(), 0.0);
+        assert_eq!(t.worst_m_per_s(), 1.0);
+        t.step(1.0, 10.0, 10_000.0, 0.0);
+        t.step(1.0, 0.0, 0.0, 0.0);
+        assert_eq!(t.error_m_per_s(), 0.0);
+    }
+}
+
+mod audit_tests {
+    use crate::powertrain::audit::*;
+
+    #[test]
+    fn residual_is_sources_minus_sinks() {
+        let a = EnergyAudit {
+            fuel_energy_j: 100.0,
+            battery_chemical_out_j: -10.0,
+            shortage_j: 1.0,
+            speed_jump_energy_j: 2.0,
+            engine_losses_j: 70.0,
+            aero_j: 5.0,
+            friction_braking_j: 3.0,
+            kinetic_energy_change_j: 4.0,
+            ..EnergyAudit::default()
+        }
+        .close();
+        assert_eq!(a.sources_j, 93.0);
+        assert_eq!(a.sinks_j, 82.0);
+        assert_eq!(a.residual_j, 11.0);
+    }
+
+    #[test]
+    fn soc_correction_is_zero_without_a_soc_change_and_uses_the_fallbacks() {
+        assert_eq!(soc_correction_fuel_g(0.0, 0.3, 0.8, 42600.0), 0.0);
+        let g = soc_correction_fuel_g(1e6, 0.25, 0.8, 42600.0);
+        assert!((g - 1e6 / (0.2 * 42600.0)).abs() < 1e-9);
+        assert_eq!(
+            soc_correction_fuel_g(-1e6, f64::NAN, 0.0, 42600.0),
+            -1e6 / (0.25 * 0.8 * 42600.0)
+        );
+    }
+}
+
+mod spec_tests {
+    use crate::powertrain::engine::thermal::StartCondition;
+    use crate::powertrain::spec::*;
+
+    fn parse(text: &str) -> Result<PowertrainSpec, serde_yaml::Error> {
+        serde_yaml::from_str(text)
+    }
+
+    #[test]
+    fn empty_mappings_are_the_studys_cars() {
+        let c = parse("conventional: {}").unwrap();
+        assert_eq!(c, PowertrainSpec::Conventional(ConventionalSpec::default()));
+        c.validate().unwrap();
+        assert_eq!(parse("conventional:").unwrap(), c);
+        let h = parse("parallel_hev: {}").unwrap();
+        assert_eq!(h, PowertrainSpec::ParallelHev(HevSpec::default()));
+        assert_eq!(parse("parallel_hev: ~").unwrap(), h);
+        h.validate().unwrap();
+        let PowertrainSpec::ParallelHev(h) = h else {
+            unreachable!()
+        };
+        assert_eq!(h.modules, 14);
+        assert_eq!(h.motor_power_kw, 13.5);
+        assert_eq!(h.soc_initial, 0.65);
+        assert_eq!(h.accessory_elec_power_w, 700.0);
+        assert_eq!(h.torque_coupler_ratio, 1.7368);
+    }
+
+    #[test]
+    fn values_are_read_and_round_trip() {
+        let s = parse(
+            "conventional: {engine: fc_si41_emis, engine_power_kw: 10, thermal: {start: hot}, \
+             shift: {upshift_kmh: [20, 35, 60, 80], hysteresis_kmh: 3}}",
+        )
+        .unwrap();
+        s.validate().unwrap();
+        let PowertrainSpec::Conventional(c) = &s else {
+            panic!()
+        };
+        assert_eq!(c.engine_side.engine_power_kw, Some(10.0));
+        assert_eq!(c.engine_side.thermal.start, StartCondition::Hot);
+        assert_eq!(c.engine_side.shift.hysteresis_kmh, 3.0);
+        let back: PowertrainSpec =
+            serde_yaml::from_str(&serde_yaml::to_string(&s).unwrap()).unwrap();
+        assert_eq!(s, back);
+        let h = parse("parallel_hev: {strategy: {baseline: {soc_low: 0.5}}}").unwrap();
+        let back: PowertrainSpec =
+            serde_yaml::from_str(&serde_yaml::to_string(&h).unwrap()).unwrap();
+        assert_eq!(h, back);
+        assert!(h.describe().contains("parallel HEV"), "{}", h.describe());
+        assert!(s.describe().contains("scaled to 10 kW"), "{}", s.describe());
+    }
+
+    #[test]
+    fn shape_errors_name_the_key() {
+        let e = parse("conventional: {}\nparallel_hev: {}").unwrap_err();
+        assert!(e.to_string().contains("exactly one"), "{e}");
+        let e = parse("{}").unwrap_err();
+        assert!(e.to_string().contains("got none"), "{e}");
+        let e = parse("series_hev: {}").unwrap_err();
+        assert!(e.to_string().contains("series_hev"), "{e}");
+        let e = parse("conventional: {idle_rpm: 800}").unwrap_err();
+        assert!(e.to_string().contains("idle_rpm"), "{e}");
+        let e = parse("conventional: {thermal: {start: lukewarm}}").unwrap_err();
+        assert!(e.to_string().contains("lukewarm"), "{e}");
+        let e = parse("parallel_hev: {modules: -3}").unwrap_err();
+        assert!(e.to_string().contains("modules"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_values_are_refused_with_their_path() {
+        let cases = [
+            (
+                "conventional: {idle_speed_rad_per_s: -1}",
+                "conventional.idle_speed_rad_per_s",
+                "(0, 300]",
+            ),
+            (
+                "conventional: {engine_time_constant_s: 20}",
+                "conventional.engine_time_constant_s",
+                "[0, 10]",
+            ),
+            (
+                "conventional: {engine_power_kw: 0}",
+                "conventional.engine_power_kw",
+                "(0, 1000]",
+            ),
+            (
+                "conventional: {accessory_mech_power_w: .nan}",
+                "conventional.accessory_mech_power_w",
+                "[0, 20000]",
+            ),
+            (
+                "conventional: {thermal: {ambient_c: 90}}",
+                "conventional.thermal.ambient_c",
+                "[-40, 50]",
+            ),
+            (
+                "conventional: {shift: {upshift_kmh: [24, 20, 64, 75]}}",
+                "conventional.shift.upshift_kmh[1]",
+                "strictly increasing",
+            ),
+            (
+                "conventional: {shift: {hysteresis_kmh: 30}}",
+                "conventional.shift.hysteresis_kmh",
+                "below the first upshift",
+            ),
+            ("conventional: {engine: ''}", "conventional.engine", "empty"),
+            (
+                "parallel_hev: {soc_initial: 1.5}",
+                "parallel_hev.soc_initial",
+                "[0.05, 0.95]",
+            ),
+            (
+                "parallel_hev: {modules: 0}",
+                "parallel_hev.modules",
+                "[1, 1000]",
+            ),
+            (
+                "parallel_hev: {motor_power_kw: -13.5}",
+                "parallel_hev.motor_power_kw",
+                "(0, 1000]",
+            ),
+            (
+                "parallel_hev: {torque_coupler_ratio: 0}",
+                "parallel_hev.torque_coupler_ratio",
+                "(0, 20]",
+            ),
+            (
+                "parallel_hev: {strategy: {baseline: {soc_low: 0.8, soc_high: 0.7}}}",
+                "parallel_hev.strategy.baseline.soc_high",
+                "above soc_low",
+            ),
+            (
+                "parallel_hev: {strategy: {baseline: {min_torque_fraction: 2}}}",
+                "parallel_hev.strategy.baseline.min_torque_fraction",
+                "[0, 1]",
+            ),
+        ];
+        for (text, field, msg) in cases {
+            let e = parse(text)
+                .unwrap_or_else(|e| panic!("{text}: {e}"))
+                .validate()
+                .unwrap_err();
+            assert_eq!(e.field, field, "{text}");
+            assert!(e.message.contains(msg), "{text}: {}", e.message);
+        }
+    }
+
+    #[test]
+    fn shift_speeds_must_match_the_gear_count() {
+        let s = ShiftSpec::default();
+        assert_eq!(s.upshift_for(5).unwrap(), DEFAULT_UPSHIFT_KMH.to_vec());
+        assert_eq!(s.upshift_for(4).unwrap_err().field, "upshift_kmh");
+        let s = ShiftSpec {
+            upshift_kmh: Some(vec![20.0, 40.0]),
+            hysteresis_kmh: 2.0,
+            kickdown: true,
+        };
+        assert_eq!(s.upshift_for(3).unwrap(), vec![20.0, 40.0]);
+        let e = s.upshift_for(5).unwrap_err();
+        assert!(e.message.contains("got 2"), "{}", e.message);
+    }
+}
+
+mod driveline_tests {
+    use crate::powertrain::driveline::*;
+
+    #[test]
+    fn shifts_follow_the_speed_table_with_hysteresis() {
+        let mut s = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, true);
+        let kmh = |v: f64| v / 3.6;
+        let any = |_: usize| Some(1e9);
+        assert_eq!(s.select(kmh(10.0), 0.0, any), 0);
+        assert_eq!(s.select(kmh(23.9), 0.0, any), 0);
+        assert_eq!(s.select(kmh(24.0), 0.0, any), 1);
+        // Back to 22 km/h: still second (downshift below 19 km/h).
+        assert_eq!(s.select(kmh(22.0), 0.0, any), 1);
+        assert_eq!(s.select(kmh(18.9), 0.0, any), 0);
+        // Skipping gears in one step.
+        assert_eq!(s.select(kmh(80.0), 0.0, any), 4);
+        assert_eq!(s.select(kmh(71.0), 0.0, any), 4);
+        assert_eq!(s.select(kmh(69.0), 0.0, any), 3);
+        assert_eq!(s.select(kmh(30.0), 0.0, any), 1);
+        assert_eq!(s.select(0.0, 0.0, any), 0);
+    }
+
+    #[test]
+    fn kickdown_takes_a_lower_gear_under_full_load_and_releases_with_hysteresis() {
+        let mut s = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, true);
+        let v = 70.0 / 3.6; // scheduled: 4th (index 3)
+                            // Capacity rises in lower gears (faster engine); first gear over-speeds.
+        let cap = |g: usize| [None, Some(32e3), Some(30e3), Some(22e3), Some(17e3)][g];
+        assert_eq!(s.select(v, 10e3, cap), 3);
+        assert_eq!(s.select(v, 25e3, cap), 2);
+        // More than any gear can give: the one that gives most, never the over-speeding one.
+        assert_eq!(s.select(v, 40e3, cap), 1);
+        // Demand falls: back up one gear per step once below 85 % of the next gear's capacity.
+        assert_eq!(s.select(v, 27e3, cap), 1);
+        assert_eq!(s.select(v, 25e3, cap), 2);
+        assert_eq!(s.select(v, 18e3, cap), 3);
+        assert_eq!(s.scheduled_gear_index(), 3);
+        let mut off = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, false);
+        off.select(v, 0.0, cap);
+        assert_eq!(off.select(v, 40e3, cap), 3);
+    }
+
+    #[test]
+    fn gearbox_flow_is_reversible_and_lossy() {
+        let eta = 0.95;
+        let t = input_torque_for(1000.0, 100.0, eta);
+        assert!((output_power(t * 100.0, eta) - 1000.0).abs() < 1e-9);
+        let t = input_torque_for(-1000.0, 100.0, eta);
+        assert!((t * 100.0 - -950.0).abs() < 1e-9);
+        assert!((output_power(t * 100.0, eta) - -1000.0).abs() < 1e-9);
+        assert_eq!(input_torque_for(500.0, 0.0, eta), 0.0);
+    }
+
+    #[test]
+    fn clutch_modes() {
+        assert_eq!(ClutchMode::select(100.0, 84.0, -5.0), ClutchMode::Engaged);
+        assert_eq!(ClutchMode::select(50.0, 84.0, 5.0), ClutchMode::Slipping);
+        assert_eq!(ClutchMode::select(50.0, 84.0, 0.0), ClutchMode::Open);
+        assert_eq!(ClutchMode::select(0.0, 84.0, 0.0), ClutchMode::Open);
+    }
+}
+
+mod gearbox_tests {
+    use crate::map_file::{builtin, parse};
+    use crate::powertrain::gearbox::*;
+    use crate::resources::ResourceKind;
+    use std::path::Path;
+
+    fn tx() -> Gearbox {
+        crate::map_file::load::<crate::powertrain::gearbox::Gearbox>("tx_5spd", Path::new("."))
+            .unwrap()
+    }
+
+    fn raw_tx() -> RawGearbox {
+        serde_yaml::from_str(builtin(ResourceKind::Gearbox, "tx_5spd").unwrap()).unwrap()
+    }
+
+    #[test]
+    fn ratios_are_advisors_overall_ratios() {
+        // Truth: reference/advisor/tx_5spd.yaml, gb_ratio = [13.45 7.57 5.01 3.77 3.77*3.77/5.01];
+        // DESIGN.md §1 prints the 5th as 2.84.
+        let g = tx();
+        assert_eq!(g.gear_count(), 5);
+        assert_eq!(&g.ratios()[..4], &[13.45, 7.57, 5.01, 3.77]);
+        assert!((g.ratios()[4] - 3.77 * 3.77 / 5.01).abs() < 1e-15);
+        assert!((g.ratios()[4] - 2.84).abs() < 0.005);
+        assert_eq!(g.efficiency(), 0.95);
+        assert_eq!(g.inertia_kg_m2(), 0.0);
+        assert!((g.mass_kg() - 113.8322).abs() < 1e-4); // tx_mass_kg
+    }
+
+    #[test]
+    fn bad_input_is_refused_naming_the_field() {
+        let mut raw = raw_tx();
+        raw.ratios.swap(1, 2);
+        let e = Gearbox::new(raw).unwrap_err();
+        assert_eq!(e.field, "ratios[2]");
+        assert!(e.message.contains("strictly decreasing"));
+
+        let mut raw = raw_tx();
+        raw.ratios[4] = 3.77;
+        assert_eq!(Gearbox::new(raw).unwrap_err().field, "ratios[4]");
+
+        let mut raw = raw_tx();
+        raw.ratios[4] = -2.84;
+        assert_eq!(Gearbox::new(raw).unwrap_err().field, "ratios[4]");
+
+        let mut raw = raw_tx();
+        raw.ratios.clear();
+        assert_eq!(Gearbox::new(raw).unwrap_err().field, "ratios");
+
+        let mut raw = raw_tx();
+        raw.efficiency = 0.0;
+        assert_eq!(Gearbox::new(raw).unwrap_err().field, "efficiency");
+
+        let mut raw = raw_tx();
+        raw.efficiency = f64::NAN;
+        assert_eq!(Gearbox::new(raw).unwrap_err().field, "efficiency");
+    }
+
+    #[test]
+    fn unknown_key_is_refused() {
+        let text = builtin(ResourceKind::Gearbox, "tx_5spd").unwrap().replace(
+            "efficiency: 0.95",
+            "efficiency: 0.95\nfinal_drive_ratio: 3.9",
+        );
+        let e = parse::<Gearbox>(&text, "g.yaml").unwrap_err();
+        assert!(e.to_string().contains("final_drive_ratio"), "{e}");
+    }
+
+    #[test]
+    fn serde_round_trip() {
+        let g = tx();
+        let back: Gearbox = serde_yaml::from_str(&serde_yaml::to_string(&g).unwrap()).unwrap();
+        assert_eq!(g, back);
     }
 }

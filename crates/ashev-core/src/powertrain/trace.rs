@@ -78,26 +78,3 @@ impl TraceEstimator {
         self.miss_time_s
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn missing_force_integrates_and_spare_force_recovers() {
-        let mut t = TraceEstimator::new(1000.0, 0.5);
-        // 1 kN missing at 10 m/s (10 kW) for 1 s: 1 m/s behind.
-        t.step(1.0, 10.0, 10_000.0, 0.0);
-        assert!((t.error_m_per_s() - 1.0).abs() < 1e-12);
-        assert_eq!(t.miss_time_s(), 1.0);
-        // 5 kW spare at 10 m/s: 0.5 m/s² back.
-        t.step(1.0, 10.0, 0.0, 5000.0);
-        assert!((t.error_m_per_s() - 0.5).abs() < 1e-12);
-        t.step(1.0, 10.0, 0.0, 5000.0);
-        assert_eq!(t.error_m_per_s(), 0.0);
-        assert_eq!(t.worst_m_per_s(), 1.0);
-        t.step(1.0, 10.0, 10_000.0, 0.0);
-        t.step(1.0, 0.0, 0.0, 0.0);
-        assert_eq!(t.error_m_per_s(), 0.0);
-    }
-}

@@ -70,6 +70,8 @@ pub struct Electric {
     at_temperature: PackTemperature,
     capacity_a_s: f64,
     coulombic_efficiency: f64,
+    /// State of charge at the start of the run.
+    soc_initial: f64,
     soc: f64,
     /// Open-circuit voltage and resistances (discharge, charge) at `soc`: refreshed whenever `soc`
     /// changes, so the several uses in a step share one set of lookups.
@@ -143,6 +145,7 @@ impl Electric {
             temperature_c,
             capacity_a_s,
             coulombic_efficiency,
+            soc_initial,
             soc: soc_initial,
             motor_lag: FirstOrderLag::new(motor_time_constant_s, 0.0),
             accessory_elec_power_w,
@@ -153,6 +156,11 @@ impl Electric {
     /// State of charge, fraction.
     pub fn soc(&self) -> f64 {
         self.soc
+    }
+
+    /// State of charge at the start of the run, fraction.
+    pub fn soc_initial(&self) -> f64 {
+        self.soc_initial
     }
 
     /// The battery pack.
@@ -533,249 +541,4 @@ impl PowerAtSpeed<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::path::Path;
-
-    fn electric(soc: f64) -> Electric {
-        let m = crate::map_file::load::<crate::powertrain::electric::motor::MotorMap>(
-            "mc_ac75",
-            Path::new("."),
-        )
-        .unwrap()
-        .scaled_to_max_power(13_500.0)
-        .unwrap();
-        let b = crate::map_file::load::<crate::powertrain::electric::battery::BatteryModule>(
-            "ess_pb25",
-            Path::new("."),
-        )
-        .unwrap()
-        .pack(14, 1.0)
-        .unwrap();
-        Electric::new(m, b, 1.7368, 20.0, soc, 0.0, 700.0)
-    }
-
-    /// Largest `x` in `[lo, hi]` with `ok(x)`, given `ok(lo)` (bisection, 48 halvings): the method the
-    /// exact solve replaced, kept as the reference.
-    fn bisect(lo: f64, hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
-        let (mut a, mut b) = (lo, hi);
-        for _ in 0..48 {
-            let m = 0.5 * (a + b);
-            if ok(m) {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
-        a
-    }
-
-    /// The motor limits as they were computed before the exact solve: by bisection on the lookup.
-    fn limits_by_bisection(e: &Electric, w_shaft: f64, other: f64, dt: f64) -> (f64, f64) {
-        let k = e.coupler_ratio();
-        let w_in = w_shaft.max(0.0);
-        let (p_dis, p_chg) = e.battery_limits_over_w(dt);
-        let t_hi = e.motor().torque_max_n_m(k * w_in) * k;
-        let t_lo = e.motor().torque_min_n_m(k * w_in) * k;
-        let power = |t: f64| e.motor_power_w(w_in, t);
-        let avail = p_dis - other;
-        let t_max = if avail <= 0.0 || t_hi <= 0.0 {
-            0.0
-        } else if power(t_hi) <= avail {
-            t_hi
-        } else {
-            bisect(0.0, t_hi, |t| power(t) <= avail)
-        };
-        let avail_chg = p_chg - other;
-        let t_min = if avail_chg >= 0.0 || t_lo >= 0.0 {
-            0.0
-        } else {
-            let p_lo = power(t_lo);
-            if p_lo >= 0.0 {
-                0.0
-            } else if p_lo >= avail_chg {
-                t_lo
-            } else {
-                -bisect(0.0, -t_lo, |t| power(-t) >= avail_chg)
-            }
-        };
-        (t_max, t_min)
-    }
-
-    #[test]
-    fn exact_motor_limits_agree_with_the_bisection_and_stay_within_the_battery() {
-        // Speeds: every motor-map breakpoint (cell edges), midpoints, zero, the map's maximum and beyond;
-        // loads from none to more than the battery gives; SOCs where the discharge limit, the charge
-        // limit (and at full charge only the accessories) bind.
-        let base = electric(0.65);
-        let k = base.coupler_ratio();
-        let axis = base.motor().speed_axis_rad_per_s().to_vec();
-        let mut speeds: Vec<f64> = axis.iter().map(|w| w / k).collect();
-        speeds.extend(axis.windows(2).map(|w| 0.5 * (w[0] + w[1]) / k));
-        speeds.extend(axis.windows(2).map(|w| (0.9 * w[0] + 0.1 * w[1]) / k));
-        speeds.extend([0.0, 1e-6, 0.5, 3.0, 1.2 * axis[axis.len() - 1] / k]);
-        let mut n_solved = 0;
-        for (soc, dt) in [
-            (0.0, 1e-3),
-            (1e-9, 1e-3),
-            (0.02, 1.0),
-            (0.3, 1e-3),
-            (0.65, 1.0),
-            (0.97, 1e-3),
-            (0.999_999, 1.0),
-            (1.0 - 1e-9, 1e-3),
-            (1.0, 1e-3),
-        ] {
-            let e = electric(soc);
-            let (p_dis, p_chg) = e.battery_limits_over_w(dt);
-            let mut loads = vec![-20_000.0, -5000.0, -700.0, 0.0, 300.0, 700.0, 3000.0];
-            for f in [0.1, 0.5, 0.9, 0.99, 1.0, 1.01] {
-                loads.push(f * p_dis);
-                loads.push(f * p_chg);
-            }
-            for &w in &speeds {
-                for &other in &loads {
-                    let (hi, lo) = e.motor_limits_at_shaft(w, other, dt);
-                    let (hi_b, lo_b) = limits_by_bisection(&e, w, other, dt);
-                    // The bisection stops 2^-48 of the range short, and below 1e-9 N·m (inverter off)
-                    // it still counts a torque as free: agreement to 1e-8 N·m.
-                    assert!(
-                        (hi - hi_b).abs() <= 1e-8,
-                        "soc {soc} w {w} load {other}: {hi} vs {hi_b}"
-                    );
-                    assert!(
-                        (lo - lo_b).abs() <= 1e-8,
-                        "soc {soc} w {w} load {other}: {lo} vs {lo_b}"
-                    );
-                    // Never beyond the battery's headroom (exactly, by the lookup itself).
-                    // Where the battery binds, the bus demand (motor + other loads, as the battery sees
-                    // it) is within its limits exactly.
-                    let t_hi = k * e.motor().torque_max_n_m(k * w.max(0.0));
-                    let t_lo = k * e.motor().torque_min_n_m(k * w.max(0.0));
-                    if hi > 0.0 && hi < t_hi {
-                        assert!(e.motor_power_w(w, hi) + other <= p_dis);
-                    }
-                    if lo < 0.0 && lo > t_lo {
-                        assert!(e.motor_power_w(w, lo) + other >= p_chg);
-                    }
-                    n_solved +=
-                        usize::from(hi > 1e-6 && hi < t_hi) + usize::from(lo < -1e-6 && lo > t_lo);
-                }
-            }
-        }
-        // The battery did bind in many of the cases (the solve is exercised, not only the motor curves).
-        assert!(n_solved > 100, "{n_solved}");
-    }
-
-    #[test]
-    fn located_speed_gives_the_same_power_and_limits() {
-        let e = electric(0.9);
-        for w in [0.0, 1.0, 60.0, 200.0, 602.9, 2000.0] {
-            let s = e.motor_speed(w);
-            assert_eq!(
-                e.motor_limits_at(&s, 700.0, 1e-3),
-                e.motor_limits_at_shaft(w, 700.0, 1e-3)
-            );
-            for t in [-400.0, -100.0, -1e-12, 0.0, 3.0, 47.1, 300.0] {
-                assert_eq!(
-                    e.motor_power_at(&s, t).to_bits(),
-                    e.motor_power_w(w, t).to_bits(),
-                    "{w} {t}"
-                );
-            }
-        }
-    }
-
-    #[test]
-    fn a_charging_step_just_below_full_stops_at_full_and_refuses_the_rest() {
-        // Regression: the 10 h run ended at SOC 1 + 7.8e-10, the whole last charging step accepted.
-        for (soc0, demand) in [
-            (1.0 - 1e-9, -5000.0),
-            (1.0 - 3e-8, -1e9),
-            (1.0 - 1e-15, -10.0),
-        ] {
-            let mut e = electric(soc0);
-            let (_, p_chg) = e.battery_limits_w();
-            // The motor is told: it generates no more than the pack can still take (with the accessories).
-            let (_, p_full) = e.battery_limits_over_w(1e-3);
-            assert!(p_full > p_chg && p_full < 0.0);
-            let (_, lo) = e.motor_limits_at_shaft(300.0, 700.0, 1e-3);
-            assert!(lo < 0.0 && e.motor_power_w(300.0, lo) + 700.0 >= p_full);
-            let s = e.battery_step(1e-3, demand);
-            assert_eq!(e.soc(), 1.0, "{soc0}");
-            // Only the charge that fills the pack: I = −(1 − SOC₀) Q / (η dt), at the R-int terminal power.
-            let want_i = -(1.0 - soc0) * e.capacity_a_s() / (0.9 * 1e-3);
-            assert!(
-                (s.current_a - want_i).abs() <= 1e-9 * want_i.abs(),
-                "{soc0}"
-            );
-            assert!(s.terminal_w > demand.max(p_chg));
-            // Bus balance: accepted + refused = demand; cell balance: chemical = terminal + loss.
-            assert!((s.terminal_w - s.refused_w - demand).abs() <= 1e-9 * demand.abs());
-            assert!((s.chemical_w - s.terminal_w - s.loss_w).abs() <= 1e-9);
-            assert!(s.loss_w >= 0.0);
-            // Chemical energy in = V_oc × charge stored.
-            let stored_j = (1.0 - soc0) * e.capacity_a_s() * e.voc_v(soc0);
-            assert!((-s.chemical_w * 1e-3 - stored_j).abs() <= 1e-6 * stored_j.max(1e-9));
-            // Full: nothing more goes in.
-            let s = e.battery_step(1e-3, demand);
-            assert_eq!((e.soc(), s.terminal_w, s.current_a), (1.0, 0.0, 0.0));
-        }
-        // The same at empty.
-        let mut e = electric(1e-9);
-        let s = e.battery_step(1e-3, 5000.0);
-        assert!((0.0..1e-18).contains(&e.soc()), "{}", e.soc());
-        assert!(s.unmet_w > 0.0 && (s.terminal_w + s.unmet_w - 5000.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn battery_current_solves_the_r_int_quadratic_and_charge_is_counted() {
-        let mut e = electric(0.65);
-        let voc = e.voc_v(0.65);
-        let step = e.battery_step(10.0, 5000.0);
-        let r = e.pack().resistance_discharge_ohm(0.65, 20.0);
-        // Truth: P = V_oc I − R I².
-        let i = step.current_a;
-        assert!((voc * i - r * i * i - 5000.0).abs() < 1e-6);
-        assert!((step.voltage_v * i - 5000.0).abs() < 1e-6);
-        assert!((e.soc() - (0.65 - i * 10.0 / (25.0 * 3600.0))).abs() < 1e-15);
-        let soc0 = e.soc();
-        let step = e.battery_step(10.0, -3000.0);
-        assert!(step.current_a < 0.0);
-        assert!((e.soc() - (soc0 - 0.9 * step.current_a * 10.0 / (25.0 * 3600.0))).abs() < 1e-15);
-        assert!((step.chemical_w - step.terminal_w - step.loss_w).abs() < 1e-9);
-        assert!(step.loss_w > 0.0);
-    }
-
-    #[test]
-    fn power_limits_keep_the_terminal_voltage_within_the_module_limits() {
-        for soc in [0.05, 0.3, 0.65, 0.95] {
-            let mut e = electric(soc);
-            let (dis, chg) = e.battery_limits_w();
-            assert!(dis > 0.0 && chg < 0.0, "{soc}");
-            let s = e.battery_step(1e-3, 1e9);
-            assert!(s.voltage_v >= 14.0 * 9.5 - 1e-6, "{soc}: {}", s.voltage_v);
-            assert!(s.unmet_w > 0.0);
-            let s = e.battery_step(1e-3, -1e9);
-            assert!(s.voltage_v <= 14.0 * 16.5 + 1e-6, "{soc}: {}", s.voltage_v);
-            assert!(s.refused_w > 0.0);
-        }
-    }
-
-    #[test]
-    fn motor_limits_respect_the_battery_and_do_not_regenerate_at_standstill() {
-        let e = electric(0.65);
-        let k = 1.7368;
-        let (hi, lo) = e.motor_limits_at_shaft(200.0, 700.0, 1e-3);
-        assert!((hi - k * e.motor().torque_max_n_m(k * 200.0)).abs() < 1e-9);
-        assert!((lo - k * e.motor().torque_min_n_m(k * 200.0)).abs() < 1e-9);
-        // A large other load leaves less for the motor.
-        let (dis, _) = e.battery_limits_w();
-        let (hi2, _) = e.motor_limits_at_shaft(200.0, dis - 2000.0, 1e-3);
-        assert!(hi2 < hi);
-        assert!(e.motor_power_w(200.0, hi2) <= 2000.0 + 1e-6);
-        let (_, lo0) = e.motor_limits_at_shaft(0.0, 700.0, 1e-3);
-        assert_eq!(lo0, 0.0);
-        assert_eq!(e.motor_power_w(100.0, 0.0), 0.0);
-    }
-}
+mod tests;

@@ -13,30 +13,7 @@ use crate::check;
 use crate::error::Invalid;
 use crate::map_file::{self, check_each, MapInfo, Source};
 use crate::numerics::table::Table1;
-use crate::powertrain::engine::map::Species;
-
-/// One value per species (HC, CO, NOx).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PerSpecies {
-    /// Hydrocarbons.
-    pub hc: f64,
-    /// Carbon monoxide.
-    pub co: f64,
-    /// Nitrogen oxides.
-    pub nox: f64,
-}
-
-impl PerSpecies {
-    /// The value for `species`.
-    pub fn get(&self, species: Species) -> f64 {
-        match species {
-            Species::Hc => self.hc,
-            Species::Co => self.co,
-            Species::Nox => self.nox,
-        }
-    }
-}
+use crate::powertrain::engine::species::{PerSpecies, Species};
 
 /// Masses of the exhaust system parts at the reference engine size, kg (each ≥ 0).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -330,8 +307,9 @@ impl CatalystMap {
             curve("nox_conversion", raw.nox_conversion)?,
         ];
         let l = &raw.breakthrough_limit_g_per_s;
-        for (f, v) in [("hc", l.hc), ("co", l.co), ("nox", l.nox)] {
-            check::positive(f, v, "g/s").map_err(|e| e.within("breakthrough_limit_g_per_s"))?;
+        for (s, v) in l.iter() {
+            check::positive(s.name(), v, "g/s")
+                .map_err(|e| e.within("breakthrough_limit_g_per_s"))?;
         }
         let (monolith_cell_resistance, mat_resistance) = check_thermal(&raw.thermal)?;
         Ok(Self {
@@ -359,7 +337,7 @@ impl CatalystMap {
             hc_conversion: hc.y().to_vec(),
             co_conversion: co.y().to_vec(),
             nox_conversion: nox.y().to_vec(),
-            breakthrough_limit_g_per_s: self.breakthrough_limit_g_per_s.clone(),
+            breakthrough_limit_g_per_s: self.breakthrough_limit_g_per_s,
             thermal: self.thermal.clone(),
         }
     }
@@ -393,7 +371,7 @@ impl CatalystMap {
 
     /// Engine-out rate above which the converter breaks through, g/s (ADVISOR's `ex_cat_lim`).
     pub fn breakthrough_limit_g_per_s(&self, species: Species) -> f64 {
-        self.breakthrough_limit_g_per_s.get(species)
+        self.breakthrough_limit_g_per_s[species]
     }
 
     /// Thermal data at the reference size.
@@ -441,131 +419,5 @@ impl CatalystMap {
     /// Manifold surface area, m²: ADVISOR's `π · 0.06 · (6 · 0.15 + L_manifold→catalyst)` (not scaled).
     pub fn manifold_area_m2(&self) -> f64 {
         std::f64::consts::PI * 0.06 * (6.0 * 0.15 + self.thermal.manifold_to_catalyst_length_m)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::map_file::{builtin, parse};
-    use crate::resources::ResourceKind;
-    use std::path::Path;
-
-    fn cc() -> CatalystMap {
-        crate::map_file::load::<crate::powertrain::engine::catalyst::CatalystMap>(
-            "ex_si_cc",
-            Path::new("."),
-        )
-        .unwrap()
-    }
-
-    fn raw_cc() -> RawCatalystMap {
-        serde_yaml::from_str(builtin(ResourceKind::Catalyst, "ex_si_cc").unwrap()).unwrap()
-    }
-
-    #[test]
-    fn conversion_matches_the_reference_at_breakpoints() {
-        // Truth: reference/advisor/ex_si_cc.yaml, data.*_conversion (shape × multiplier).
-        let c = cc();
-        assert_eq!(c.conversion(Species::Hc, 240.0), 0.0);
-        assert!((c.conversion(Species::Hc, 310.0) - 0.51).abs() < 1e-12);
-        assert!((c.conversion(Species::Co, 240.0) - 0.456).abs() < 1e-12);
-        assert!((c.conversion(Species::Co, 415.0) - 0.8835).abs() < 1e-12);
-        assert!((c.conversion(Species::Nox, 220.0) - 0.0819).abs() < 1e-12);
-        assert!((c.conversion(Species::Nox, 1200.0) - 0.91).abs() < 1e-12);
-        assert_eq!(c.breakthrough_limit_g_per_s(Species::Co), 17.0);
-        assert_eq!(c.thermal().specific_heat_j_per_kg_k.monolith, 1070.0);
-    }
-
-    #[test]
-    fn conversion_is_linear_between_breakpoints_and_clamped_outside() {
-        // CO: 0.456 at 240 °C, 0.779 at 310 °C (reference data.co_conversion).
-        let c = cc();
-        let want = 0.456 + (275.0 - 240.0) / (310.0 - 240.0) * (0.779 - 0.456);
-        assert!((c.conversion(Species::Co, 275.0) - want).abs() < 1e-12);
-        assert_eq!(c.conversion(Species::Hc, -100.0), 0.0);
-        assert!((c.conversion(Species::Hc, 2000.0) - 0.85).abs() < 1e-12);
-        assert!((c.tailpipe_g_per_s(Species::Hc, 0.02, 2000.0) - 0.02 * 0.15).abs() < 1e-12);
-    }
-
-    #[test]
-    fn sizes_scale_with_the_engine_as_in_the_reference() {
-        // Truth: reference/advisor/ex_si_cc.yaml `derived` for the 41.007 kW FC_SI41_emis.
-        let c = cc();
-        let p = 41_007.0;
-        assert!((c.size_scale(p) - 0.28477).abs() < 1e-5);
-        assert!((c.total_mass_kg(p) - 4.357).abs() < 1e-3);
-        assert!((c.monolith_outer_area_m2(p) - 0.0431).abs() < 1e-4);
-        // m2i_conductance_W_per_K at m2i_temp_C (-40, 97, 344, 1200); the reference rounds the area first.
-        for (t, g) in [
-            (-40.0, 5.2021),
-            (97.0, 6.8335),
-            (344.0, 8.4333),
-            (1200.0, 9.6611),
-        ] {
-            let got = c.monolith_to_internal_conductance_w_per_k(t, p);
-            assert!((got - g).abs() / g < 2e-4, "{t} °C: {got} vs {g}");
-        }
-    }
-
-    #[test]
-    fn bad_input_is_refused_naming_the_field() {
-        let mut raw = raw_cc();
-        raw.hc_conversion[4] = 1.2;
-        let e = CatalystMap::new(raw).unwrap_err();
-        assert_eq!(e.field, "hc_conversion[4]");
-        assert!(e.message.contains("[0, 1]"));
-
-        let mut raw = raw_cc();
-        raw.nox_conversion[2] = -0.1;
-        assert_eq!(
-            CatalystMap::new(raw).unwrap_err().field,
-            "nox_conversion[2]"
-        );
-
-        let mut raw = raw_cc();
-        raw.temperature_c[3] = 100.0;
-        assert_eq!(CatalystMap::new(raw).unwrap_err().field, "temperature_c[3]");
-
-        let mut raw = raw_cc();
-        raw.co_conversion.push(0.95);
-        assert_eq!(CatalystMap::new(raw).unwrap_err().field, "co_conversion");
-
-        let mut raw = raw_cc();
-        raw.thermal.mass_kg.monolith = f64::NAN;
-        assert_eq!(
-            CatalystMap::new(raw).unwrap_err().field,
-            "thermal.mass_kg.monolith"
-        );
-
-        let mut raw = raw_cc();
-        raw.thermal.monolith_to_internal.mat_resistance_m2_k_per_w[1] = -1.0;
-        assert_eq!(
-            CatalystMap::new(raw).unwrap_err().field,
-            "thermal.monolith_to_internal.mat_resistance_m2_k_per_w[1]"
-        );
-
-        let mut raw = raw_cc();
-        raw.breakthrough_limit_g_per_s.nox = 0.0;
-        assert_eq!(
-            CatalystMap::new(raw).unwrap_err().field,
-            "breakthrough_limit_g_per_s.nox"
-        );
-    }
-
-    #[test]
-    fn unknown_key_is_refused() {
-        let text = builtin(ResourceKind::Catalyst, "ex_si_cc")
-            .unwrap()
-            .replace("  co: 17.0", "  co: 17.0\n  pm: 0.4");
-        let e = parse::<CatalystMap>(&text, "c.yaml").unwrap_err();
-        assert!(e.to_string().contains("pm"), "{e}");
-    }
-
-    #[test]
-    fn serde_round_trip() {
-        let c = cc();
-        let back: CatalystMap = serde_yaml::from_str(&serde_yaml::to_string(&c).unwrap()).unwrap();
-        assert_eq!(c, back);
     }
 }

@@ -21,11 +21,13 @@
 
 pub mod catalyst;
 pub mod map;
+pub mod species;
 pub mod thermal;
 
 use crate::numerics::lag::FirstOrderLag;
 use crate::powertrain::engine::catalyst::CatalystMap;
-use crate::powertrain::engine::map::{EngineMap, Species};
+use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::engine::species::{PerSpecies, Species};
 use crate::powertrain::engine::thermal::{ThermalModel, ThermalSpec, ThermalStep};
 
 /// What the engine did over one step.
@@ -43,8 +45,8 @@ pub struct EngineOp {
     pub torque_max_n_m: f64,
     /// Fuel rate, g/s.
     pub fuel_g_per_s: f64,
-    /// Engine-out rates [HC, CO, NOx], g/s.
-    pub engine_out_g_per_s: [f64; 3],
+    /// Engine-out rates, g/s.
+    pub engine_out_g_per_s: PerSpecies,
     /// Thermal model output (tailpipe rates, conversion, temperatures at the end of the step).
     pub thermal: ThermalStep,
     /// `∫ max(demand − delivered, 0) ω dt` (the limit and the lag), J.
@@ -109,7 +111,7 @@ impl EngineUnit {
     }
 
     /// Fuel and engine-out rates at `(speed, torque)` for a burning engine, g/s (see the module docs).
-    pub fn rates(&self, speed_rad_per_s: f64, torque_n_m: f64) -> (f64, [f64; 3]) {
+    pub fn rates(&self, speed_rad_per_s: f64, torque_n_m: f64) -> (f64, PerSpecies) {
         let w_min = self.map.speed_min_rad_per_s();
         let (w, scale) = if speed_rad_per_s < w_min {
             (w_min, (speed_rad_per_s / w_min).max(0.0))
@@ -117,19 +119,19 @@ impl EngineUnit {
             (speed_rad_per_s, 1.0)
         };
         let t = torque_n_m.max(0.0);
-        let mut eo = [0.0; 3];
+        let mut eo = PerSpecies::ZERO;
         if self.shared_grid {
             // The same values as the four lookups below, for one search.
             let fuel_map = self.map.fuel_map_g_per_s();
             let cell = fuel_map.locate(w, t);
             for s in Species::ALL {
-                eo[s.index()] = self.map.emission_map_g_per_s(s).eval_at(cell) * scale;
+                eo[s] = self.map.emission_map_g_per_s(s).eval_at(cell) * scale;
             }
             return (fuel_map.eval_at(cell) * scale, eo);
         }
         let fuel = self.map.fuel_g_per_s(w, t) * scale;
         for s in Species::ALL {
-            eo[s.index()] = self.map.emission_g_per_s(s, w, t) * scale;
+            eo[s] = self.map.emission_g_per_s(s, w, t) * scale;
         }
         (fuel, eo)
     }
@@ -144,7 +146,7 @@ impl EngineUnit {
         let torque = lag.average;
         let fuel_cut = torque <= 0.0 && w > self.idle_speed_rad_per_s;
         let (fuel, eo) = if fuel_cut {
-            (0.0, [0.0; 3])
+            (0.0, PerSpecies::ZERO)
         } else {
             self.rates(w, torque)
         };
@@ -166,7 +168,9 @@ impl EngineUnit {
     /// The engine stands still for `dt_s` (HEV engine off): no torque, no fuel; it cools.
     pub fn off(&mut self, dt_s: f64) -> EngineOp {
         self.lag.reset(0.0);
-        let thermal = self.thermal.step(dt_s, false, 0.0, 0.0, 0.0, [0.0; 3]);
+        let thermal = self
+            .thermal
+            .step(dt_s, false, 0.0, 0.0, 0.0, PerSpecies::ZERO);
         EngineOp {
             thermal,
             ..EngineOp::default()
@@ -175,68 +179,4 @@ impl EngineUnit {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use std::path::Path;
-
-    fn unit(tau: f64) -> EngineUnit {
-        let e = crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
-            "fc_si41_emis",
-            Path::new("."),
-        )
-        .unwrap();
-        let c = crate::map_file::load::<crate::powertrain::engine::catalyst::CatalystMap>(
-            "ex_si_cc",
-            Path::new("."),
-        )
-        .unwrap();
-        EngineUnit::new(e, &c, &ThermalSpec::default(), 84.0, tau)
-    }
-
-    #[test]
-    fn idle_fuel_is_the_lowest_torque_column_per_revolution() {
-        // Truth: fc_si41_emis fuel_g_per_s[0][0] = 635.7 g/kWh × 0.7106 kW / 3600 at 104.5 rad/s, 6.8 N·m.
-        let u = unit(0.0);
-        let at_grid = 635.7 * (6.8 * 104.5 / 1000.0) / 3600.0;
-        let (fuel, _) = u.rates(84.0, 700.0 / 84.0);
-        // 8.33 N·m lies between the 6.8 and 13.6 N·m columns (bsfc 635.7 both): g/s linear in torque.
-        let want = at_grid * (700.0 / 84.0) / 6.8 * 84.0 / 104.5;
-        assert!((fuel - want).abs() < 1e-9, "{fuel} vs {want}");
-        assert!((fuel - 635.7 * 0.7 / 3600.0).abs() < 1e-9);
-        let (f0, _) = u.rates(84.0, 0.0);
-        assert!((f0 - at_grid * 84.0 / 104.5).abs() < 1e-12);
-    }
-
-    #[test]
-    fn fuel_is_cut_when_motored_above_idle_but_not_at_idle() {
-        let mut u = unit(0.0);
-        let op = u.run(1.0, 300.0, -10.0);
-        assert_eq!(op.fuel_g_per_s, 0.0);
-        assert_eq!(op.engine_out_g_per_s, [0.0; 3]);
-        assert_eq!(op.torque_n_m, -10.0);
-        let op = u.run(1.0, 84.0, 0.0);
-        assert!(op.fuel_g_per_s > 0.09);
-        // Demand beyond wide-open throttle: delivered at the limit, the rest is a deficit.
-        let op = u.run(1.0, 364.1, 100.0);
-        assert_eq!(op.torque_n_m, 80.9);
-        assert!((op.deficit_j - (100.0 - 80.9) * 364.1).abs() < 1e-9);
-        // Below closed throttle: held at closed throttle, no deficit (the brakes take the rest).
-        let op = u.run(1.0, 364.1, -500.0);
-        assert!((op.torque_n_m - u.map().closed_throttle_torque_n_m(364.1)).abs() < 1e-12);
-        assert_eq!(op.deficit_j, 0.0);
-    }
-
-    #[test]
-    fn lagged_response_deficit_is_the_analytic_integral() {
-        let mut u = unit(0.2);
-        u.run(1.0, 200.0, 0.0);
-        let mut deficit = 0.0;
-        for _ in 0..100 {
-            deficit += u.run(0.01, 200.0, 40.0).deficit_j;
-        }
-        let want = 40.0 * 0.2 * (1.0 - (-5.0f64).exp()) * 200.0;
-        assert!((deficit - want).abs() < 1e-9 * want, "{deficit} vs {want}");
-        let off = u.off(1.0);
-        assert!(!off.on && off.fuel_g_per_s == 0.0);
-    }
-}
+mod tests;

@@ -73,7 +73,8 @@ use crate::check;
 use crate::error::Invalid;
 use crate::numerics::table::Table1;
 use crate::powertrain::engine::catalyst::CatalystMap;
-use crate::powertrain::engine::map::{EngineMap, Species};
+use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::engine::species::{PerSpecies, Species};
 
 /// Largest rise above the thermostat, K, at the largest waste heat anywhere on the engine map: sizes the
 /// thermostat conductance.
@@ -160,10 +161,10 @@ impl ThermalSpec {
 /// What one [`ThermalModel::step`] produced.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ThermalStep {
-    /// Tailpipe rates [HC, CO, NOx] over the step, g/s: engine-out × (1 − conversion).
-    pub tailpipe_g_per_s: [f64; 3],
-    /// Conversion fractions [HC, CO, NOx] used over the step (at the step's starting catalyst temperature).
-    pub conversion: [f64; 3],
+    /// Tailpipe rates over the step, g/s: engine-out × (1 − conversion).
+    pub tailpipe_g_per_s: PerSpecies,
+    /// Conversion fractions used over the step (at the step's starting catalyst temperature).
+    pub conversion: PerSpecies,
     /// Engine temperature at the end of the step, °C.
     pub engine_temp_c: f64,
     /// Catalyst temperature at the end of the step, °C.
@@ -175,10 +176,10 @@ pub struct ThermalStep {
 pub struct ThermalModel {
     ambient_c: f64,
     // Engine node.
-    engine_heat_capacity_j_per_k: f64,
-    engine_loss_w_per_k: f64,
+    pub(super) engine_heat_capacity_j_per_k: f64,
+    pub(super) engine_loss_w_per_k: f64,
     thermostat_c: f64,
-    thermostat_w_per_k: f64,
+    pub(super) thermostat_w_per_k: f64,
     lhv_j_per_g: f64,
     air_fuel_ratio: f64,
     exhaust_cp_j_per_kg_k: f64,
@@ -187,10 +188,10 @@ pub struct ThermalModel {
     share_lo: f64,
     share_hi: f64,
     // Catalyst node.
-    catalyst_heat_capacity_j_per_k: f64,
-    catalyst_loss_w_per_k: f64,
+    pub(super) catalyst_heat_capacity_j_per_k: f64,
+    pub(super) catalyst_loss_w_per_k: f64,
     effectiveness: f64,
-    oxidation_j_per_g: [f64; 3],
+    oxidation_j_per_g: PerSpecies,
     conversion: [Table1; 3],
     /// The three conversion curves share one temperature axis (one search serves all three).
     conversion_shared_axis: bool,
@@ -346,9 +347,13 @@ impl ThermalModel {
             catalyst_loss_w_per_k: 0.0,
             effectiveness,
             oxidation_j_per_g: if spec.exotherm {
-                [lhv_j_per_g, CO_OXIDATION_J_PER_G, 0.0]
+                PerSpecies::from_fn(|s| match s {
+                    Species::Hc => lhv_j_per_g,
+                    Species::Co => CO_OXIDATION_J_PER_G,
+                    Species::Nox => 0.0,
+                })
             } else {
-                [0.0; 3]
+                PerSpecies::ZERO
             },
             conversion: Species::ALL.map(|s| catalyst.conversion_curve(s).clone()),
             conversion_shared_axis: false,
@@ -407,7 +412,7 @@ impl ThermalModel {
 
     /// Warm catalyst temperature of a hot start, °C: the lowest temperature at which every conversion curve
     /// has reached its maximum.
-    fn hot_catalyst_temp_c(&self) -> f64 {
+    pub(super) fn hot_catalyst_temp_c(&self) -> f64 {
         self.conversion
             .iter()
             .filter_map(|c| first_reaching(c, curve_max(c)))
@@ -426,7 +431,12 @@ impl ThermalModel {
     }
 
     /// (heat into the engine node, heat carried by the exhaust above ambient), W.
-    fn heat_split_w(&self, speed_rad_per_s: f64, torque_n_m: f64, fuel_g_per_s: f64) -> (f64, f64) {
+    pub(super) fn heat_split_w(
+        &self,
+        speed_rad_per_s: f64,
+        torque_n_m: f64,
+        fuel_g_per_s: f64,
+    ) -> (f64, f64) {
         let waste_w = (fuel_g_per_s * self.lhv_j_per_g - torque_n_m * speed_rad_per_s).max(0.0);
         let to_exhaust_w = self.exhaust_share(speed_rad_per_s) * waste_w;
         (waste_w - to_exhaust_w, to_exhaust_w)
@@ -438,7 +448,7 @@ impl ThermalModel {
     }
 
     /// Advance `dt_s` with the engine's mean operating point over the step (engine_on false → speed, torque,
-    /// fuel all 0: engine and catalyst cool) and engine-out rates [HC, CO, NOx] g/s.
+    /// fuel all 0: engine and catalyst cool) and engine-out rates, g/s.
     ///
     /// Non-finite or negative `dt_s` is treated as 0; non-finite operating inputs as 0, negative fuel as 0.
     /// The tailpipe rates are `engine_out × (1 − conversion)` with the conversion at the catalyst temperature
@@ -450,7 +460,7 @@ impl ThermalModel {
         speed_rad_per_s: f64,
         torque_n_m: f64,
         fuel_g_per_s: f64,
-        engine_out_g_per_s: [f64; 3],
+        engine_out_g_per_s: PerSpecies,
     ) -> ThermalStep {
         let dt_s = if dt_s.is_finite() && dt_s > 0.0 {
             dt_s
@@ -469,20 +479,21 @@ impl ThermalModel {
         };
 
         let t_cat0 = self.catalyst_temp_c;
-        let mut conversion = [0.0; 3];
-        let mut tailpipe_g_per_s = [0.0; 3];
+        let mut conversion = PerSpecies::ZERO;
+        let mut tailpipe_g_per_s = PerSpecies::ZERO;
         let mut exotherm_w = 0.0;
-        let cell = self.conversion[0].locate(t_cat0);
-        for i in 0..3 {
-            conversion[i] = if self.conversion_shared_axis {
-                self.conversion[i].eval_at(cell)
+        let cell = self.conversion[Species::Hc.index()].locate(t_cat0);
+        for s in Species::ALL {
+            let curve = &self.conversion[s.index()];
+            conversion[s] = if self.conversion_shared_axis {
+                curve.eval_at(cell)
             } else {
-                self.conversion[i].eval(t_cat0)
+                curve.eval(t_cat0)
             };
-            tailpipe_g_per_s[i] = engine_out_g_per_s[i] * (1.0 - conversion[i]);
-            let eo = engine_out_g_per_s[i];
+            let eo = engine_out_g_per_s[s];
+            tailpipe_g_per_s[s] = eo * (1.0 - conversion[s]);
             if eo.is_finite() && eo > 0.0 {
-                exotherm_w += eo * conversion[i] * self.oxidation_j_per_g[i];
+                exotherm_w += eo * conversion[s] * self.oxidation_j_per_g[s];
             }
         }
 
@@ -572,442 +583,5 @@ impl ThermalModel {
     /// Simulated time since the start, s.
     pub fn time_s(&self) -> f64 {
         self.time_s
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use std::path::Path;
-
-    fn geo() -> EngineMap {
-        crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
-            "fc_si41_emis",
-            Path::new("."),
-        )
-        .unwrap()
-    }
-
-    fn cc() -> CatalystMap {
-        crate::map_file::load::<crate::powertrain::engine::catalyst::CatalystMap>(
-            "ex_si_cc",
-            Path::new("."),
-        )
-        .unwrap()
-    }
-
-    fn model(spec: &ThermalSpec) -> ThermalModel {
-        ThermalModel::new(&geo(), &cc(), spec)
-    }
-
-    fn eo(e: &EngineMap, w: f64, t: f64) -> [f64; 3] {
-        Species::ALL.map(|s| e.emission_g_per_s(s, w, t))
-    }
-
-    /// Truth: C = bare mass × c_p, G = series conductances, from the file, written out here.
-    #[test]
-    fn constants_follow_the_files() {
-        let m = model(&ThermalSpec::default());
-        let e = geo();
-        assert!((e.base_mass_kg() - 1.8 * 41.007).abs() < 0.05);
-        assert!((m.engine_heat_capacity_j_per_k - 1.8 * 41.007 * 500.0).abs() < 30.0);
-        let g = 1.0 / (1.0 / 500.0 + 1.0 / 500.0 + 1.0 / 10.0);
-        assert!((m.engine_loss_w_per_k - g).abs() < 1e-12);
-        let s = 41.007 / 144.0;
-        let c_cat = s * (2.2 * 1070.0 + 2.3 * 460.0);
-        assert!((m.catalyst_heat_capacity_j_per_k - c_cat).abs() < 1.0);
-        assert_eq!(m.catalyst_loss_w_per_k, 1.2);
-        // Light-off at 50 % of 0.85 on 240 → 310 °C (0 → 0.51).
-        let t_lo = 240.0 + 70.0 * 0.425 / 0.51;
-        assert!((m.light_off_temp_c().unwrap() - t_lo).abs() < 1e-9);
-        assert_eq!(m.hot_catalyst_temp_c(), 550.0);
-    }
-
-    /// The model's exhaust heat split reproduces the engine map's exhaust temperature at grid points.
-    #[test]
-    fn exhaust_heat_matches_the_engine_exhaust_map_at_grid_points() {
-        let e = geo();
-        let m = model(&ThermalSpec::default());
-        for &w in e.speed_axis_rad_per_s() {
-            for &t in e.torque_axis_n_m() {
-                let fuel = e.fuel_g_per_s(w, t);
-                let (_, q_ex) = m.heat_split_w(w, t, fuel);
-                let mcp = e.exhaust_mass_flow_g_per_s(w, t) / 1000.0 * 1089.0;
-                let t_ex = e.exhaust_temperature_c(w, t);
-                assert!(
-                    (q_ex - mcp * (t_ex - 20.0)).abs() < 1e-9 * q_ex.max(1.0),
-                    "{w} {t}"
-                );
-            }
-        }
-    }
-
-    /// Truth: the analytic solution of C dT/dt = Q − G (T − T_a) for constant input, constants from the
-    /// engine map's own exhaust functions (not the model's split).
-    #[test]
-    fn exact_update_matches_the_analytic_solution() {
-        let e = geo();
-        let (w, t) = (220.9, 20.4);
-        let spec = ThermalSpec {
-            exotherm: false,
-            ..ThermalSpec::default()
-        };
-        let mut m = model(&spec);
-        let fuel = e.fuel_g_per_s(w, t);
-        let mcp = e.exhaust_mass_flow_g_per_s(w, t) / 1000.0 * 1089.0;
-        let t_ex = e.exhaust_temperature_c(w, t);
-        let q_eng = fuel * 42_600.0 - t * w - mcp * (t_ex - 20.0);
-        let (ce, ge) = (m.engine_heat_capacity_j_per_k, m.engine_loss_w_per_k);
-        let (cc_, gc) = (m.catalyst_heat_capacity_j_per_k, 1.2);
-        let te_eq = 20.0 + q_eng / ge;
-        let g_cat = 0.9 * mcp + gc;
-        let tc_eq = (0.9 * mcp * t_ex + gc * 20.0) / g_cat;
-        // Uneven steps, all below the thermostat (engine reaches ~83 °C in 250 s at 10.7 kW).
-        let steps = [0.001, 0.37, 2.5, 0.01, 7.0, 13.3, 1.0];
-        let mut time = 0.0;
-        let mut k = 0;
-        while time < 250.0 {
-            let dt = steps[k % steps.len()];
-            k += 1;
-            m.step(dt, true, w, t, fuel, [0.0; 3]);
-            time += dt;
-            let te = te_eq + (20.0 - te_eq) * (-time * ge / ce).exp();
-            let tc = tc_eq + (20.0 - tc_eq) * (-time * g_cat / cc_).exp();
-            assert!((m.engine_temp_c() - te).abs() < 1e-9, "{time}");
-            assert!((m.catalyst_temp_c() - tc).abs() < 1e-9, "{time}");
-        }
-        assert!(m.engine_temp_c() < 96.0 && m.engine_temp_c() > 50.0);
-        // And a single step over the whole time lands on the same curve.
-        let mut one = model(&spec);
-        one.step(time, true, w, t, fuel, [0.0; 3]);
-        assert!((one.engine_temp_c() - m.engine_temp_c()).abs() < 1e-9);
-        assert!((one.catalyst_temp_c() - m.catalyst_temp_c()).abs() < 1e-9);
-    }
-
-    /// Heat in − heat out = C ΔT for each node; the loss integrated by the trapezoid rule on a 10 ms grid.
-    #[test]
-    fn energy_balance_of_each_node() {
-        let e = geo();
-        let (w, t) = (292.5, 33.8);
-        let spec = ThermalSpec {
-            exotherm: false,
-            ..ThermalSpec::default()
-        };
-        let mut m = model(&spec);
-        let fuel = e.fuel_g_per_s(w, t);
-        let mcp = e.exhaust_mass_flow_g_per_s(w, t) / 1000.0 * 1089.0;
-        let t_ex = e.exhaust_temperature_c(w, t);
-        let q_eng = fuel * 42_600.0 - t * w - mcp * (t_ex - 20.0);
-        let dt = 0.01;
-        let n = 15_000; // 150 s, below the thermostat
-        let (mut loss_e, mut net_c) = (0.0, 0.0);
-        let (mut te0, mut tc0) = (m.engine_temp_c(), m.catalyst_temp_c());
-        for _ in 0..n {
-            m.step(dt, true, w, t, fuel, [0.0; 3]);
-            let (te1, tc1) = (m.engine_temp_c(), m.catalyst_temp_c());
-            loss_e += 0.5 * dt * m.engine_loss_w_per_k * ((te0 - 20.0) + (te1 - 20.0));
-            let flow = |tc: f64| 0.9 * mcp * (t_ex - tc) - 1.2 * (tc - 20.0);
-            net_c += 0.5 * dt * (flow(tc0) + flow(tc1));
-            (te0, tc0) = (te1, tc1);
-        }
-        let time = dt * n as f64;
-        let de = m.engine_heat_capacity_j_per_k * (m.engine_temp_c() - 20.0);
-        let rel = (q_eng * time - loss_e - de).abs() / de;
-        assert!(rel < 1e-6, "engine {rel}");
-        let dc = m.catalyst_heat_capacity_j_per_k * (m.catalyst_temp_c() - 20.0);
-        let rel = (net_c - dc).abs() / dc;
-        assert!(rel < 1e-5, "catalyst {rel}");
-        assert!(m.engine_temp_c() < 96.0);
-    }
-
-    /// An ECE-15-like urban sequence: idle, accelerations, cruises, decelerations (fuel cut: torque < 0,
-    /// fuel 0), engine off for a while in the fourth repetition. One point per second.
-    fn ece_like() -> Vec<(bool, f64, f64)> {
-        let mut v = Vec::new();
-        let mut push = |n: usize, on: bool, w: f64, t: f64| v.extend((0..n).map(|_| (on, w, t)));
-        for rep in 0..4 {
-            push(11, true, 84.0, 0.0);
-            push(4, true, 200.0, 40.0);
-            push(8, true, 160.0, 12.0);
-            push(5, true, 150.0, -8.0);
-            push(21, true, 84.0, 0.0);
-            push(12, true, 230.0, 45.0);
-            push(24, true, 250.0, 18.0);
-            push(11, true, 200.0, -10.0);
-            push(21, true, 84.0, 0.0);
-            push(26, true, 260.0, 50.0);
-            push(12, true, 300.0, 25.0);
-            push(8, true, 250.0, 10.0);
-            push(13, true, 260.0, 22.0);
-            push(12, true, 220.0, -12.0);
-            push(7, rep != 3, 84.0, 0.0);
-            if rep == 3 {
-                push(120, false, 0.0, 0.0);
-            }
-        }
-        v
-    }
-
-    fn fuel_at(e: &EngineMap, on: bool, w: f64, t: f64) -> f64 {
-        if !on || t < 0.0 {
-            0.0
-        } else {
-            e.fuel_g_per_s(w, t)
-        }
-    }
-
-    fn run(spec: &ThermalSpec, dt: f64, seq: &[(bool, f64, f64)]) -> (ThermalModel, [f64; 3]) {
-        let e = geo();
-        let mut m = ThermalModel::new(&e, &cc(), spec);
-        let n = (1.0 / dt).round() as usize;
-        let mut mass = [0.0; 3];
-        for &(on, w, t) in seq {
-            let fuel = fuel_at(&e, on, w, t);
-            let out = if fuel > 0.0 { eo(&e, w, t) } else { [0.0; 3] };
-            for _ in 0..n {
-                let s = m.step(dt, on, w, t, fuel, out);
-                for (acc, rate) in mass.iter_mut().zip(s.tailpipe_g_per_s) {
-                    *acc += rate * dt;
-                }
-            }
-        }
-        (m, mass)
-    }
-
-    #[test]
-    fn one_ms_and_one_s_steps_agree_over_an_ece_like_sequence() {
-        let seq = ece_like();
-        let spec = ThermalSpec::default();
-        let (fine, m_fine) = run(&spec, 0.001, &seq);
-        let (coarse, m_coarse) = run(&spec, 1.0, &seq);
-        let de = (fine.engine_temp_c() - coarse.engine_temp_c()).abs();
-        let dc = (fine.catalyst_temp_c() - coarse.catalyst_temp_c()).abs();
-        assert!(de < 0.05, "engine {de} K");
-        assert!(dc < 1.0, "catalyst {dc} K");
-        let (lf, lc) = (
-            fine.light_off_time_s().unwrap(),
-            coarse.light_off_time_s().unwrap(),
-        );
-        assert!((lf - lc).abs() < 1.0, "light-off {lf} vs {lc} s");
-        for i in 0..3 {
-            let rel = (m_fine[i] - m_coarse[i]).abs() / m_fine[i];
-            assert!(
-                rel < 0.02,
-                "species {i}: {} vs {} g",
-                m_fine[i],
-                m_coarse[i]
-            );
-        }
-        assert!((fine.time_s() - coarse.time_s()).abs() < 1e-6);
-    }
-
-    /// Full nonlinear model (thermostat kink, exotherm with conversion(T)) at 1 s against an independent RK4
-    /// of the same ODEs at 1 ms, at a constant high load through the thermostat.
-    #[test]
-    fn agrees_with_an_rk4_integration_of_the_odes() {
-        let e = geo();
-        let c = cc();
-        let (w, t) = (364.1, 54.2);
-        let fuel = e.fuel_g_per_s(w, t);
-        let out = eo(&e, w, t);
-        let mut m = model(&ThermalSpec::default());
-        let (ce, ge, gt) = (
-            m.engine_heat_capacity_j_per_k,
-            m.engine_loss_w_per_k,
-            m.thermostat_w_per_k,
-        );
-        let cc_ = m.catalyst_heat_capacity_j_per_k;
-        let mcp = e.exhaust_mass_flow_g_per_s(w, t) / 1000.0 * 1089.0;
-        let t_ex = e.exhaust_temperature_c(w, t);
-        let q_eng = fuel * 42_600.0 - t * w - mcp * (t_ex - 20.0);
-        let f = |y: [f64; 2]| -> [f64; 2] {
-            let th = if y[0] > 96.0 { gt * (y[0] - 96.0) } else { 0.0 };
-            let dte = (q_eng - ge * (y[0] - 20.0) - th) / ce;
-            let qx = out[0] * c.conversion(Species::Hc, y[1]) * 42_600.0
-                + out[1] * c.conversion(Species::Co, y[1]) * 10_100.0;
-            let dtc = (0.9 * mcp * (t_ex - y[1]) - 1.2 * (y[1] - 20.0) + qx) / cc_;
-            [dte, dtc]
-        };
-        let h = 0.0002; // well below τ ≈ 0.18 s above the thermostat
-        let mut y = [20.0, 20.0];
-        for sec in 1..=900 {
-            for _ in 0..(1.0 / h) as usize {
-                let k1 = f(y);
-                let k2 = f([y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]]);
-                let k3 = f([y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]]);
-                let k4 = f([y[0] + h * k3[0], y[1] + h * k3[1]]);
-                for i in 0..2 {
-                    y[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-                }
-            }
-            m.step(1.0, true, w, t, fuel, out);
-            assert!((m.engine_temp_c() - y[0]).abs() < 0.05, "{sec} s engine");
-            assert!((m.catalyst_temp_c() - y[1]).abs() < 3.0, "{sec} s catalyst");
-        }
-        assert!(y[0] > 95.9 && y[0] < 96.0 + THERMOSTAT_OFFSET_K);
-    }
-
-    /// Plausibility (from general knowledge of the literature, not a specific data set): close-coupled
-    /// three-way catalysts of 1990s-2000s SI cars reach HC light-off roughly 20-90 s into a cold FTP/NEDC
-    /// without special heating strategies, underfloor converters roughly 60-200 s. The window asserted here is
-    /// 20-120 s at a steady urban load and 30-200 s on the idle-heavy ECE-like sequence.
-    #[test]
-    fn cold_start_lights_off_at_a_plausible_time() {
-        let e = geo();
-        // Steady urban load: 2000 rpm (209 rad/s), 20 N·m ≈ 4.2 kW brake.
-        let (w, t) = (209.4, 20.0);
-        let fuel = e.fuel_g_per_s(w, t);
-        let mut m = model(&ThermalSpec::default());
-        let s0 = m.step(0.1, true, w, t, fuel, eo(&e, w, t));
-        // HC and CO convert nothing cold; the file's NOx curve rises linearly from 0 at 0 °C.
-        assert_eq!(s0.conversion[0], 0.0);
-        assert_eq!(s0.conversion[1], 0.0);
-        assert!(s0.conversion[2] < 0.01);
-        for _ in 0..3000 {
-            m.step(0.1, true, w, t, fuel, eo(&e, w, t));
-        }
-        let lo = m.light_off_time_s().unwrap();
-        assert!((20.0..120.0).contains(&lo), "steady urban light-off {lo} s");
-        // The ECE-like sequence (idle-heavy) lights off later but within the first ECE cycle or so.
-        let (ece, _) = run(&ThermalSpec::default(), 1.0, &ece_like());
-        let lo_ece = ece.light_off_time_s().unwrap();
-        assert!(
-            (30.0..200.0).contains(&lo_ece),
-            "ECE-like light-off {lo_ece} s"
-        );
-        assert!(lo_ece > lo);
-        // Without the exotherm, later.
-        let spec = ThermalSpec {
-            exotherm: false,
-            ..ThermalSpec::default()
-        };
-        let mut cold = model(&spec);
-        for _ in 0..3000 {
-            cold.step(0.1, true, w, t, fuel, eo(&e, w, t));
-        }
-        assert!(cold.light_off_time_s().unwrap() > lo);
-    }
-
-    #[test]
-    fn hot_start_converts_at_its_maximum_from_the_start() {
-        let e = geo();
-        let spec = ThermalSpec {
-            start: StartCondition::Hot,
-            ..ThermalSpec::default()
-        };
-        let mut m = model(&spec);
-        assert_eq!(m.engine_temp_c(), 96.0);
-        assert_eq!(m.catalyst_temp_c(), 550.0);
-        assert_eq!(m.light_off_time_s(), Some(0.0));
-        let max = [0.85, 0.95, 0.91];
-        for &(on, w, t) in ece_like().iter().take(780) {
-            let fuel = fuel_at(&e, on, w, t);
-            let s = m.step(1.0, on, w, t, fuel, eo(&e, w, t));
-            for (got, want) in s.conversion.iter().zip(max) {
-                assert!((got - want).abs() < 1e-12, "{:?}", s);
-            }
-            assert!((m.engine_temp_c() - 96.0).abs() < THERMOSTAT_OFFSET_K + 1e-9);
-        }
-    }
-
-    #[test]
-    fn tailpipe_is_engine_out_times_one_minus_conversion() {
-        let e = geo();
-        let c = cc();
-        let mut m = model(&ThermalSpec::default());
-        let (w, t) = (260.0, 30.0);
-        let out = eo(&e, w, t);
-        for _ in 0..400 {
-            let t_start = m.catalyst_temp_c();
-            let s = m.step(0.5, true, w, t, e.fuel_g_per_s(w, t), out);
-            for (i, sp) in Species::ALL.into_iter().enumerate() {
-                assert_eq!(s.conversion[i], c.conversion(sp, t_start));
-                assert_eq!(s.tailpipe_g_per_s[i], out[i] * (1.0 - s.conversion[i]));
-            }
-        }
-        assert!(m.catalyst_temp_c() > 550.0);
-    }
-
-    #[test]
-    fn engine_settles_at_the_thermostat_under_sustained_load_and_cools_when_off() {
-        let e = geo();
-        let mut m = model(&ThermalSpec::default());
-        let (w, t) = (292.5, 40.6);
-        let fuel = e.fuel_g_per_s(w, t);
-        let mut t_reach = None;
-        for k in 0..3600 {
-            m.step(1.0, true, w, t, fuel, [0.0; 3]);
-            if t_reach.is_none() && m.engine_temp_c() >= 95.0 {
-                t_reach = Some(k);
-            }
-        }
-        let te = m.engine_temp_c();
-        assert!((96.0..96.0 + THERMOSTAT_OFFSET_K).contains(&te), "{te}");
-        let t_reach = t_reach.unwrap();
-        assert!((120..900).contains(&t_reach), "warm-up {t_reach} s");
-        // Full load anywhere on the map stays within the offset.
-        let (w, t) = (596.9, 68.7);
-        for _ in 0..600 {
-            m.step(1.0, true, w, t, e.fuel_g_per_s(w, t), [0.0; 3]);
-        }
-        assert!((m.engine_temp_c() - 96.0).abs() < THERMOSTAT_OFFSET_K);
-        // Engine off: both nodes cool towards ambient, exactly exponentially below the thermostat.
-        let tc0 = m.catalyst_temp_c();
-        m.step(3600.0, false, 0.0, 0.0, 0.0, [0.0; 3]);
-        assert!(m.engine_temp_c() < 96.0 && m.engine_temp_c() > 20.0);
-        let tau_c = m.catalyst_heat_capacity_j_per_k / 1.2;
-        let want = 20.0 + (tc0 - 20.0) * (-3600.0 / tau_c).exp();
-        assert!((m.catalyst_temp_c() - want).abs() < 1e-6);
-    }
-
-    #[test]
-    fn bad_inputs_do_not_poison_the_state() {
-        let mut m = model(&ThermalSpec::default());
-        let s = m.step(
-            f64::NAN,
-            true,
-            f64::NAN,
-            f64::INFINITY,
-            -1.0,
-            [f64::NAN, 0.0, 0.0],
-        );
-        assert!(s.engine_temp_c.is_finite() && s.catalyst_temp_c.is_finite());
-        m.step(-1.0, true, 200.0, 20.0, 0.3, [0.0; 3]);
-        m.step(1.0, true, 200.0, 20.0, 0.3, [f64::NAN; 3]);
-        assert_eq!(m.time_s(), 1.0);
-        assert!(m.engine_temp_c().is_finite() && m.catalyst_temp_c().is_finite());
-    }
-
-    #[test]
-    fn validate_rejects_bad_ambient_and_effectiveness() {
-        assert!(ThermalSpec::default().validate().is_ok());
-        for bad in [-41.0, 50.5, f64::NAN, f64::INFINITY] {
-            let s = ThermalSpec {
-                ambient_c: bad,
-                ..ThermalSpec::default()
-            };
-            let err = s.validate().unwrap_err();
-            assert_eq!(err.field, "ambient_c");
-            assert!(err.message.contains("[-40, 50]"), "{}", err.message);
-        }
-        for bad in [0.0, 1.1, f64::NAN] {
-            let s = ThermalSpec {
-                catalyst_effectiveness: bad,
-                ..ThermalSpec::default()
-            };
-            assert_eq!(s.validate().unwrap_err().field, "catalyst_effectiveness");
-        }
-    }
-
-    #[test]
-    fn spec_yaml_defaults_and_unknown_keys() {
-        let s: ThermalSpec = serde_yaml::from_str("{}").unwrap();
-        assert_eq!(s, ThermalSpec::default());
-        let s: ThermalSpec = serde_yaml::from_str("start: hot\nambient_c: -7\n").unwrap();
-        assert_eq!(s.start, StartCondition::Hot);
-        assert_eq!(s.ambient_c, -7.0);
-        assert!(serde_yaml::from_str::<ThermalSpec>("ambient: 3\n").is_err());
-        let m = model(&s);
-        assert_eq!(m.catalyst_temp_c(), 550.0);
     }
 }

@@ -64,9 +64,10 @@ use serde::{Deserialize, Serialize};
 use crate::check;
 use crate::error::{Error, Invalid, Result};
 use crate::fuzzy::FuzzySystem;
+use crate::powertrain::checked::Checked;
 use crate::powertrain::engine::map::EngineMap;
 use crate::powertrain::strategy::optimal_line::{OptimalLine, OptimalLineSpec};
-use crate::powertrain::strategy::{EnergyManager, ManagerState, SplitDecision, SplitRequest};
+use crate::powertrain::strategy::{EnergyManager, SplitDecision, SplitRequest};
 
 /// Where a strategy's rule base is named, for error messages.
 const RULE_BASE_FIELD: &str = "parallel_hev.strategy.fuzzy.rule_base";
@@ -165,11 +166,16 @@ impl FuzzySpec {
         }
         Ok(())
     }
+
+    /// [`FuzzySpec::validate`], and the spec as checked for [`FuzzyStrategy::new`].
+    pub fn check(&self) -> std::result::Result<Checked<'_, Self>, Invalid> {
+        Checked::after(self, self.validate())
+    }
 }
 
-/// The fuzzy energy manager (see the [module documentation](self)). Immutable after
-/// [`FuzzyStrategy::new`]; its memory between steps is the [`ManagerState`] (`engine_on`, `latched` =
-/// charging).
+/// The fuzzy energy manager (see the [module documentation](self)). Its parameters are fixed by
+/// [`FuzzyStrategy::new`]; between steps it remembers only whether charging is latched (whether the
+/// engine ran comes with each [`SplitRequest`]).
 #[derive(Debug, Clone)]
 pub struct FuzzyStrategy {
     rule_base_name: String,
@@ -184,24 +190,23 @@ pub struct FuzzyStrategy {
     off_fraction: f64,
     charge_torque_n_m: f64,
     soc_feedback_gain: f64,
+    /// Charging is latched: the SOC fell below `soc_low` and is not yet back at mid-band.
+    charging: bool,
 }
 
 impl FuzzyStrategy {
     /// Load the rule base (built-in or relative to `base_dir`) and compute the optimal line for `engine`.
-    /// `idle_speed_rad_per_s` is the speed a running engine holds at least. Errors: the spec's range
-    /// checks (field relative to the `fuzzy` mapping, file `powertrain`); a rule base that cannot be read
-    /// or fails its checks (file = the rule base, field inside it, the message names
-    /// `parallel_hev.strategy.fuzzy.rule_base`) or has not exactly two inputs.
+    /// `idle_speed_rad_per_s` is the speed a running engine holds at least; the spec is checked
+    /// ([`FuzzySpec::check`]). Errors: a rule base that cannot be read or fails its checks (file = the rule
+    /// base, field inside it, the message names `parallel_hev.strategy.fuzzy.rule_base`) or has not
+    /// exactly two inputs.
     pub fn new(
-        spec: &FuzzySpec,
+        spec: Checked<'_, FuzzySpec>,
         engine: &EngineMap,
         idle_speed_rad_per_s: f64,
         base_dir: &Path,
     ) -> Result<Self> {
-        spec.validate().map_err(|e| {
-            e.within("parallel_hev.strategy.fuzzy")
-                .in_file("powertrain")
-        })?;
+        let spec = spec.get();
         let fis = FuzzySystem::load(&spec.rule_base, base_dir).map_err(|e| match e {
             Error::Data {
                 file,
@@ -252,7 +257,13 @@ impl FuzzyStrategy {
             } else {
                 0.0
             },
+            charging: false,
         })
+    }
+
+    /// Charging is latched (the SOC fell below `soc_low` and is not yet back at mid-band).
+    pub fn charging(&self) -> bool {
+        self.charging
     }
 
     /// The optimal line in use.
@@ -339,13 +350,13 @@ pub fn unscale_torque(u: f64, t_opt: f64, t_max: f64) -> f64 {
 }
 
 impl EnergyManager for FuzzyStrategy {
-    fn decide(&self, r: &SplitRequest, state: &mut ManagerState) -> SplitDecision {
+    fn decide(&mut self, r: &SplitRequest) -> SplitDecision {
         if r.soc < self.soc_low {
-            state.latched = true;
+            self.charging = true;
         } else if r.soc >= self.soc_mid {
-            state.latched = false;
+            self.charging = false;
         }
-        let charging = state.latched;
+        let charging = self.charging;
         let request = r.shaft_torque_request_n_m;
         let t_max = r.engine_torque_max_n_m.max(0.0);
         const OFF: SplitDecision = SplitDecision {
@@ -353,7 +364,6 @@ impl EnergyManager for FuzzyStrategy {
             engine_torque_n_m: 0.0,
         };
         if request < 0.0 || t_max <= 0.0 {
-            state.engine_on = false;
             return OFF;
         }
         let w_e = r.shaft_speed_rad_per_s.max(self.idle_speed_rad_per_s);
@@ -365,7 +375,7 @@ impl EnergyManager for FuzzyStrategy {
         } else {
             1.0
         };
-        let request_limit = if state.engine_on {
+        let request_limit = if r.engine_was_on {
             self.off_fraction
         } else {
             self.on_fraction
@@ -382,16 +392,14 @@ impl EnergyManager for FuzzyStrategy {
             }
         }
         let off = electric_by_request || (electric_ok && t_e <= self.off_fraction * t_opt);
-        let decision = if off {
+        if off {
             OFF
         } else {
             SplitDecision {
                 engine_on: true,
                 engine_torque_n_m: t_e.clamp(0.0, t_max),
             }
-        };
-        state.engine_on = decision.engine_on;
-        decision
+        }
     }
 
     fn name(&self) -> &'static str {
@@ -400,202 +408,5 @@ impl EnergyManager for FuzzyStrategy {
 
     fn clone_box(&self) -> Box<dyn EnergyManager> {
         Box::new(self.clone())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn engine() -> EngineMap {
-        crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
-            "fc_si41_emis",
-            Path::new("."),
-        )
-        .unwrap()
-    }
-
-    fn strategy(spec: &FuzzySpec) -> FuzzyStrategy {
-        FuzzyStrategy::new(spec, &engine(), 84.0, Path::new(".")).unwrap()
-    }
-
-    fn request(soc: f64, torque: f64) -> SplitRequest {
-        SplitRequest {
-            dt_s: 1.0,
-            shaft_speed_rad_per_s: 200.0,
-            shaft_torque_request_n_m: torque,
-            soc,
-            engine_torque_max_n_m: 100.0,
-            motor_torque_max_n_m: 60.0,
-            motor_torque_min_n_m: -60.0,
-            vehicle_speed_m_per_s: 10.0,
-        }
-    }
-
-    #[test]
-    fn scaling_maps_zero_t_opt_and_t_max_to_1_6_11() {
-        let (t_opt, t_max) = (60.0, 100.0);
-        for (t, x) in [
-            (-5.0, 1.0),
-            (0.0, 1.0),
-            (30.0, 3.5),
-            (60.0, 6.0),
-            (80.0, 8.5),
-            (100.0, 11.0),
-            (150.0, 11.0),
-        ] {
-            assert!((scale_torque(t, t_opt, t_max) - x).abs() < 1e-12, "{t}");
-        }
-        for (u, t) in [
-            (0.0, 0.0),
-            (1.0, 0.0),
-            (3.5, 30.0),
-            (6.0, 60.0),
-            (8.5, 80.0),
-            (11.0, 100.0),
-            (12.0, 100.0),
-        ] {
-            assert!((unscale_torque(u, t_opt, t_max) - t).abs() < 1e-12, "{u}");
-        }
-        // Round trip inside the universe.
-        for i in 0..=100 {
-            let t = i as f64;
-            let back = unscale_torque(scale_torque(t, t_opt, t_max), t_opt, t_max);
-            assert!((back - t).abs() < 1e-9);
-        }
-        let s = strategy(&FuzzySpec::default());
-        assert_eq!(s.soc_scaled(0.6), 1.0);
-        assert!((s.soc_scaled(0.65) - 6.0).abs() < 1e-12);
-        assert_eq!(s.soc_scaled(0.7), 11.0);
-        assert_eq!(s.soc_scaled(0.2), 1.0);
-        assert_eq!(s.soc_scaled(0.9), 11.0);
-    }
-
-    #[test]
-    fn the_line_is_eq6_and_the_rule_base_pulls_the_soc_to_the_band() {
-        let spec = FuzzySpec::default();
-        let s = strategy(&spec);
-        let e = engine();
-        let want = OptimalLine::compute(&e, &spec.optimal_line).unwrap();
-        assert_eq!(s.optimal_line(), &want);
-        assert_eq!(s.rule_base().info().name, "fuzzy_efficiency");
-        assert_eq!(s.charge_torque_n_m(), 15.25);
-        // At a request of T_opt and mid-band the efficiency table (row T6, column S6 → U6) answers T_opt.
-        let w = 200.0;
-        let t_max = e.torque_max_n_m(w);
-        let t_opt = s.optimal_line().torque_n_m(w);
-        let mid = s.command_n_m(t_opt, 0.65, w, t_max);
-        assert!((mid - t_opt).abs() < 1e-9, "{mid} vs {t_opt}");
-        // Lower SOC → more engine torque (charging), higher → less (assist), at every request.
-        for k in 0..=10 {
-            let t = t_max * k as f64 / 10.0;
-            let lo = s.command_n_m(t, 0.6, w, t_max);
-            let hi = s.command_n_m(t, 0.7, w, t_max);
-            assert!(lo > hi, "{t}: {lo} vs {hi}");
-        }
-        // A NOx-weighted line gives another T_opt.
-        let nox = FuzzySpec {
-            optimal_line: OptimalLineSpec {
-                weights: crate::powertrain::strategy::optimal_line::CostWeights {
-                    fuel: 0.0,
-                    hc: 0.0,
-                    co: 0.0,
-                    nox: 1.0,
-                },
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        assert_ne!(strategy(&nox).optimal_line(), s.optimal_line());
-    }
-
-    #[test]
-    fn on_off_logic_with_hysteresis_braking_and_charging() {
-        let s = strategy(&FuzzySpec::default());
-        let t_opt = s.optimal_line().torque_n_m(200.0).min(100.0);
-        let mut st = ManagerState::default();
-        // Braking: off, the motor regenerates.
-        assert!(!s.decide(&request(0.65, -20.0), &mut st).engine_on);
-        // Mid-band, stopped engine: stays off up to 0.3 T_opt, starts above.
-        assert!(!s.decide(&request(0.65, 0.29 * t_opt), &mut st).engine_on);
-        let d = s.decide(&request(0.65, 0.31 * t_opt), &mut st);
-        assert!(d.engine_on && d.engine_torque_n_m > 0.31 * t_opt, "{d:?}");
-        // Running: stays on between the thresholds, stops at 0.2 T_opt.
-        assert!(s.decide(&request(0.65, 0.25 * t_opt), &mut st).engine_on);
-        assert!(!s.decide(&request(0.65, 0.19 * t_opt), &mut st).engine_on);
-        assert!(!s.decide(&request(0.65, 0.25 * t_opt), &mut st).engine_on);
-        // SOC feedback: at the top of the band the motor drives alone up to twice the threshold.
-        assert!(!s.decide(&request(0.7, 0.55 * t_opt), &mut st).engine_on);
-        // More than the motor can give: the engine starts whatever the SOC.
-        assert!(s.decide(&request(0.75, 61.0), &mut st).engine_on);
-        // Below the band: charging latched, engine on even at a tiny request, at least request + 15.25.
-        let mut st = ManagerState::default();
-        let d = s.decide(&request(0.59, 1.0), &mut st);
-        assert!(st.latched && d.engine_on);
-        assert!(d.engine_torque_n_m >= 1.0 + 15.25 - 1e-9);
-        let d = s.decide(&request(0.64, 90.0), &mut st);
-        assert!(
-            st.latched && d.engine_torque_n_m >= 90.0,
-            "no assist while charging: {d:?}"
-        );
-        assert!(d.engine_torque_n_m <= 100.0);
-        s.decide(&request(0.651, 1.0), &mut st);
-        assert!(!st.latched);
-        // Deterministic: the same request and state give the same decision.
-        let (mut a, mut b) = (ManagerState::default(), ManagerState::default());
-        for k in 0..50 {
-            let r = request(0.6 + 0.002 * k as f64, (k * 7 % 90) as f64);
-            assert_eq!(s.decide(&r, &mut a), s.decide(&r, &mut b));
-        }
-    }
-
-    #[test]
-    fn spec_defaults_and_range_checks_name_the_field() {
-        let f: FuzzySpec = serde_yaml::from_str("{}").unwrap();
-        assert_eq!(f, FuzzySpec::default());
-        assert!(serde_yaml::from_str::<FuzzySpec>("{rule_bse: x}").is_err());
-        for (yaml, field) in [
-            ("{soc_low: 0.7, soc_high: 0.6}", "soc_high"),
-            ("{soc_low: -0.1}", "soc_low"),
-            (
-                "{engine_on_torque_fraction: 0.1, engine_off_torque_fraction: 0.2}",
-                "engine_off_torque_fraction",
-            ),
-            (
-                "{engine_on_torque_fraction: 1.5}",
-                "engine_on_torque_fraction",
-            ),
-            ("{charge_torque_n_m: -1}", "charge_torque_n_m"),
-            ("{rule_base: ''}", "rule_base"),
-            (
-                "{optimal_line: {weights: {fuel: 0}}}",
-                "optimal_line.weights",
-            ),
-            (
-                "{optimal_line: {targets: {nox_g_per_kwh: -2}}}",
-                "optimal_line.targets.nox_g_per_kwh",
-            ),
-        ] {
-            let f: FuzzySpec = serde_yaml::from_str(yaml).unwrap();
-            assert_eq!(f.validate().unwrap_err().field, field, "{yaml}");
-        }
-        let e = FuzzyStrategy::new(
-            &FuzzySpec {
-                rule_base: "fuzzy_nonsense".into(),
-                ..Default::default()
-            },
-            &engine(),
-            84.0,
-            Path::new("."),
-        )
-        .unwrap_err();
-        assert!(e.to_string().contains("fuzzy_efficiency"), "{e}");
-        for name in ["fuzzy_fuel", "fuzzy_emissions", "FUZZY_EFFICIENCY"] {
-            let spec = FuzzySpec {
-                rule_base: name.into(),
-                ..Default::default()
-            };
-            assert_eq!(strategy(&spec).name(), "fuzzy");
-        }
     }
 }

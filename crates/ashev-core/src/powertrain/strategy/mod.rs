@@ -8,8 +8,8 @@
 //! torque is moved into the range where the motor can cover the rest (the engine covers what the motor
 //! cannot), into the engine's own limits, and the engine is off at a standstill whatever the manager says.
 //! The motor takes `request − delivered engine torque` within its and the battery's limits; what neither
-//! can deliver is shortage. A manager must be deterministic (the same request and state give the same
-//! decision); what it remembers between steps lives in [`ManagerState`].
+//! can deliver is shortage. A manager must be deterministic (the same requests in the same order give the
+//! same decisions); what it remembers between steps (hysteresis, latches, filters) are its own fields.
 
 pub mod fuzzy;
 pub mod optimal_line;
@@ -20,6 +20,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::{Invalid, Result};
+use crate::powertrain::checked::{present_or_default, Checked};
 use crate::powertrain::engine::map::EngineMap;
 use crate::powertrain::strategy::fuzzy::{FuzzySpec, FuzzyStrategy};
 
@@ -40,8 +41,11 @@ pub struct SplitRequest {
     pub motor_torque_max_n_m: f64,
     /// Largest regenerating torque at the shaft (most negative), within motor and battery limits, N·m (≤ 0).
     pub motor_torque_min_n_m: f64,
-    /// Vehicle speed (step mean), m/s.
+    /// Vehicle speed (step mean), m/s (≥ 0).
     pub vehicle_speed_m_per_s: f64,
+    /// The engine ran in the previous step (as the powertrain ran it: off at a standstill whatever the
+    /// manager said); `false` at the start of a run.
+    pub engine_was_on: bool,
 }
 
 /// The manager's answer.
@@ -53,22 +57,11 @@ pub struct SplitDecision {
     pub engine_torque_n_m: f64,
 }
 
-/// What a manager remembers between steps (hysteresis, filters). Owned by the powertrain, reset at the
-/// start of a run; its meaning is the manager's.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct ManagerState {
-    /// The engine was on in the previous step.
-    pub engine_on: bool,
-    /// A latched mode, e.g. the baseline's "charging" after the SOC fell below the band.
-    pub latched: bool,
-    /// Free slots for filters and timers of other managers.
-    pub memory: [f64; 4],
-}
-
-/// An HEV energy-management strategy. Object safe; implementations must be deterministic.
+/// An HEV energy-management strategy. Object safe; implementations must be deterministic. A manager is
+/// built at the start of a run (its state is its own, as built), and cloned with the powertrain.
 pub trait EnergyManager: Send + Sync + std::fmt::Debug {
-    /// The engine decision for this step; `state` is this manager's memory.
-    fn decide(&self, request: &SplitRequest, state: &mut ManagerState) -> SplitDecision;
+    /// The engine decision for this step (updating what the manager remembers).
+    fn decide(&mut self, request: &SplitRequest) -> SplitDecision;
 
     /// Short name for tables (e.g. `baseline`).
     fn name(&self) -> &'static str;
@@ -185,13 +178,13 @@ impl Default for StrategySpec {
 struct RawStrategySpec {
     #[serde(
         default,
-        deserialize_with = "crate::powertrain::spec::present_or_default",
+        deserialize_with = "present_or_default",
         skip_serializing_if = "Option::is_none"
     )]
     baseline: Option<BaselineSpec>,
     #[serde(
         default,
-        deserialize_with = "crate::powertrain::spec::present_or_default",
+        deserialize_with = "present_or_default",
         skip_serializing_if = "Option::is_none"
     )]
     fuzzy: Option<FuzzySpec>,
@@ -240,6 +233,11 @@ impl StrategySpec {
         }
     }
 
+    /// [`StrategySpec::validate`], and the spec as checked for [`StrategySpec::build`].
+    pub fn check(&self) -> std::result::Result<Checked<'_, Self>, Invalid> {
+        Checked::after(self, self.validate())
+    }
+
     /// Short name, e.g. `baseline` or `fuzzy fuzzy_efficiency`.
     pub fn describe(&self) -> String {
         match self {
@@ -253,12 +251,12 @@ impl StrategySpec {
     /// its rule base (a built-in, or a path relative to `base_dir`) and computes the optimal line. Errors
     /// as [`FuzzyStrategy::new`].
     pub fn build(
-        &self,
+        spec: Checked<'_, Self>,
         engine: &EngineMap,
         idle_speed_rad_per_s: f64,
         base_dir: &Path,
     ) -> Result<Box<dyn EnergyManager>> {
-        Ok(match self {
+        Ok(match spec.get() {
             StrategySpec::Baseline(b) => {
                 let t_min_curve = engine
                     .torque_max_curve()
@@ -269,7 +267,7 @@ impl StrategySpec {
                 Box::new(BaselineStrategy::new(b, t_min_curve))
             }
             StrategySpec::Fuzzy(f) => Box::new(FuzzyStrategy::new(
-                f,
+                spec.part(&**f),
                 engine,
                 idle_speed_rad_per_s,
                 base_dir,
@@ -295,6 +293,8 @@ pub struct BaselineStrategy {
     min_torque_fraction: f64,
     off_torque_fraction: f64,
     electric_launch_speed_m_per_s: f64,
+    /// Charging is latched: the SOC fell below `soc_low` and is not yet back at mid-band.
+    charging: bool,
 }
 
 impl BaselineStrategy {
@@ -309,7 +309,13 @@ impl BaselineStrategy {
             min_torque_fraction: spec.min_torque_fraction,
             off_torque_fraction: spec.off_torque_fraction,
             electric_launch_speed_m_per_s: spec.electric_launch_speed_m_per_s,
+            charging: false,
         }
+    }
+
+    /// Charging is latched (the SOC fell below `soc_low` and is not yet back at mid-band).
+    pub fn charging(&self) -> bool {
+        self.charging
     }
 
     /// The charging torque at the bottom of the band, N·m.
@@ -319,14 +325,14 @@ impl BaselineStrategy {
 }
 
 impl EnergyManager for BaselineStrategy {
-    fn decide(&self, r: &SplitRequest, state: &mut ManagerState) -> SplitDecision {
+    fn decide(&mut self, r: &SplitRequest) -> SplitDecision {
         let mid = 0.5 * (self.soc_low + self.soc_high);
         if r.soc < self.soc_low {
-            state.latched = true;
+            self.charging = true;
         } else if r.soc >= mid {
-            state.latched = false;
+            self.charging = false;
         }
-        let charging = state.latched;
+        let charging = self.charging;
         let t_max = r.engine_torque_max_n_m.max(0.0);
         let request = r.shaft_torque_request_n_m;
         let off = request < 0.0
@@ -334,7 +340,7 @@ impl EnergyManager for BaselineStrategy {
             || (!charging
                 && r.vehicle_speed_m_per_s <= self.electric_launch_speed_m_per_s
                 && request <= r.motor_torque_max_n_m);
-        let decision = if off {
+        if off {
             SplitDecision {
                 engine_on: false,
                 engine_torque_n_m: 0.0,
@@ -349,9 +355,7 @@ impl EnergyManager for BaselineStrategy {
                 engine_on: true,
                 engine_torque_n_m: t.clamp(0.0, t_max),
             }
-        };
-        state.engine_on = decision.engine_on;
-        decision
+        }
     }
 
     fn name(&self) -> &'static str {
@@ -364,92 +368,4 @@ impl EnergyManager for BaselineStrategy {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn request(soc: f64, torque: f64) -> SplitRequest {
-        SplitRequest {
-            dt_s: 1.0,
-            shaft_speed_rad_per_s: 200.0,
-            shaft_torque_request_n_m: torque,
-            soc,
-            engine_torque_max_n_m: 75.0,
-            motor_torque_max_n_m: 60.0,
-            motor_torque_min_n_m: -60.0,
-            vehicle_speed_m_per_s: 10.0,
-        }
-    }
-
-    #[test]
-    fn baseline_sustains_charge_around_mid_band() {
-        let s = BaselineStrategy::new(&BaselineSpec::default(), 61.0);
-        assert_eq!(s.charge_torque_n_m(), 15.25);
-        let mut st = ManagerState::default();
-        // At mid-band the engine makes the request.
-        let d = s.decide(&request(0.65, 30.0), &mut st);
-        assert!(d.engine_on);
-        assert!((d.engine_torque_n_m - 30.0).abs() < 1e-12);
-        // At the bottom of the band it adds half the charging torque, at the top it gives half away.
-        let d = s.decide(&request(0.6, 30.0), &mut st);
-        assert!((d.engine_torque_n_m - (30.0 + 0.5 * 15.25)).abs() < 1e-9);
-        let d = s.decide(&request(0.7, 30.0), &mut st);
-        assert!((d.engine_torque_n_m - (30.0 - 0.5 * 15.25)).abs() < 1e-9);
-        // Braking and coasting: engine off.
-        assert!(!s.decide(&request(0.65, -20.0), &mut st).engine_on);
-        assert!(!s.decide(&request(0.65, 0.0), &mut st).engine_on);
-        // Never beyond the engine's maximum.
-        assert_eq!(
-            s.decide(&request(0.65, 200.0), &mut st).engine_torque_n_m,
-            75.0
-        );
-    }
-
-    #[test]
-    fn low_soc_latches_charging_until_mid_band() {
-        let s = BaselineStrategy::new(&BaselineSpec::default(), 61.0);
-        let mut st = ManagerState::default();
-        let d = s.decide(&request(0.55, 5.0), &mut st);
-        assert!(st.latched);
-        assert!((d.engine_torque_n_m - 0.4 * 75.0).abs() < 1e-12);
-        // Still latched inside the band below mid: even a zero request keeps the engine on.
-        let d = s.decide(&request(0.62, 0.0), &mut st);
-        assert!(d.engine_on && st.latched);
-        let d = s.decide(&request(0.651, 0.0), &mut st);
-        assert!(!d.engine_on && !st.latched);
-    }
-
-    #[test]
-    fn strategy_spec_needs_one_key_and_defaults_to_fuzzy() {
-        let s: StrategySpec = serde_yaml::from_str("baseline: {soc_low: 0.5}").unwrap();
-        s.validate().unwrap();
-        assert!(serde_yaml::from_str::<StrategySpec>("{}").is_err());
-        let both = serde_yaml::from_str::<StrategySpec>("{baseline: {}, fuzzy: {}}").unwrap_err();
-        assert!(both.to_string().contains("both"), "{both}");
-        assert_eq!(
-            serde_yaml::from_str::<StrategySpec>("baseline:").unwrap(),
-            StrategySpec::Baseline(BaselineSpec::default())
-        );
-        assert_eq!(
-            serde_yaml::from_str::<StrategySpec>("fuzzy:").unwrap(),
-            StrategySpec::default()
-        );
-        assert!(matches!(StrategySpec::default(), StrategySpec::Fuzzy(_)));
-        let engine = crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
-            "fc_si41_emis",
-            Path::new("."),
-        )
-        .unwrap();
-        let m = s.build(&engine, 84.0, Path::new(".")).unwrap();
-        assert_eq!(m.name(), "baseline");
-        let m = StrategySpec::default()
-            .build(&engine, 84.0, Path::new("."))
-            .unwrap();
-        assert_eq!(m.name(), "fuzzy");
-        // Round trip through YAML.
-        let f: StrategySpec =
-            serde_yaml::from_str("fuzzy: {rule_base: fuzzy_fuel, soc_low: 0.55}").unwrap();
-        let back: StrategySpec = serde_yaml::from_str(&serde_yaml::to_string(&f).unwrap()).unwrap();
-        assert_eq!(f, back);
-        assert_eq!(f.describe(), "fuzzy fuzzy_fuel");
-    }
-}
+mod tests;

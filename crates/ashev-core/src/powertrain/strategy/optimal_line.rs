@@ -14,7 +14,8 @@
 use crate::check;
 use crate::error::Invalid;
 use crate::numerics::table::{Extrapolation, Table1};
-use crate::powertrain::engine::map::{EngineMap, Species};
+use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::engine::species::Species;
 use serde::{Deserialize, Serialize};
 
 /// Weights of Eq. (6), one per quantity (dimensionless, ≥ 0, not all zero).
@@ -224,106 +225,5 @@ impl OptimalLine {
     /// The targets used (fuel, HC, CO, NOx), g/kWh.
     pub fn targets_g_per_kwh(&self) -> [f64; 4] {
         self.targets_g_per_kwh
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn engine() -> EngineMap {
-        crate::map_file::load::<crate::powertrain::engine::map::EngineMap>(
-            "fc_si41_emis",
-            std::path::Path::new("."),
-        )
-        .unwrap()
-    }
-
-    #[test]
-    fn fuel_only_weights_give_the_best_efficiency_torque() {
-        // Independent truth: brake efficiency T ω / (fuel g/s · LHV) from the g/s map (not the g/kWh map the
-        // line minimises), maximised by brute force on a ten times finer grid than the line uses.
-        let e = engine();
-        let line = OptimalLine::compute(&e, &OptimalLineSpec::default()).unwrap();
-        let (speeds, torques) = line.points();
-        let t_lo = e.torque_axis_n_m()[0];
-        for (&w, &t_opt) in speeds.iter().zip(torques) {
-            let t_hi = e.torque_max_n_m(w);
-            let (mut best_t, mut best_eff) = (t_hi, 0.0);
-            for i in 0..4001 {
-                let t = t_lo + (t_hi - t_lo) * i as f64 / 4000.0;
-                let eff = e.brake_efficiency(w, t);
-                if eff > best_eff {
-                    best_eff = eff;
-                    best_t = t;
-                }
-            }
-            let eff_at_opt = e.brake_efficiency(w, t_opt);
-            // The efficiency reached on the line is within 0.5 % of the best there is at that speed.
-            assert!(
-                eff_at_opt > 0.995 * best_eff,
-                "ω {w}: T_opt {t_opt} gives {eff_at_opt}, best {best_eff} at {best_t}"
-            );
-            assert!(t_opt <= t_hi + 1e-9 && t_opt >= t_lo - 1e-9);
-        }
-    }
-
-    #[test]
-    fn weight_on_nox_moves_the_line_as_the_nox_map_says() {
-        let e = engine();
-        let fuel = OptimalLine::compute(&e, &OptimalLineSpec::default()).unwrap();
-        let spec = OptimalLineSpec {
-            weights: CostWeights {
-                fuel: 0.0,
-                hc: 0.0,
-                co: 0.0,
-                nox: 1.0,
-            },
-            ..Default::default()
-        };
-        let nox = OptimalLine::compute(&e, &spec).unwrap();
-        let (speeds, t_fuel) = fuel.points();
-        let (_, t_nox) = nox.points();
-        let mut moved = 0;
-        for i in 0..speeds.len() {
-            let w = speeds[i];
-            // On the NOx line, brake-specific NOx is no higher than on the fuel line (it minimises it) ...
-            let bs_nox = |t: f64| e.emission_g_per_kwh(Species::Nox, w, t);
-            assert!(bs_nox(t_nox[i]) <= bs_nox(t_fuel[i]) + 1e-9, "ω {w}");
-            // ... and bsfc no lower.
-            assert!(
-                e.fuel_g_per_kwh(w, t_fuel[i]) <= e.fuel_g_per_kwh(w, t_nox[i]) + 1e-9,
-                "ω {w}"
-            );
-            if (t_nox[i] - t_fuel[i]).abs() > 1.0 {
-                moved += 1;
-            }
-        }
-        assert!(
-            moved >= speeds.len() / 2,
-            "the NOx weight should move most of the line, moved {moved}"
-        );
-    }
-
-    #[test]
-    fn bad_weights_and_targets_are_refused() {
-        let mut s = OptimalLineSpec {
-            weights: CostWeights {
-                fuel: 0.0,
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        assert_eq!(s.validate().unwrap_err().field, "weights");
-        s.weights.fuel = -1.0;
-        assert_eq!(s.validate().unwrap_err().field, "weights.fuel");
-        let s = OptimalLineSpec {
-            targets: CostTargets {
-                nox_g_per_kwh: Some(0.0),
-                ..Default::default()
-            },
-            ..Default::default()
-        };
-        assert_eq!(s.validate().unwrap_err().field, "targets.nox_g_per_kwh");
     }
 }
