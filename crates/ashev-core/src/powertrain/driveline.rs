@@ -27,6 +27,11 @@
 //! - **Open** when the shaft is below idle and needs no positive torque (standstill, braking to a stop):
 //!   the engine idles on its own loads; friction brakes do all the braking.
 
+use serde::{Deserialize, Serialize};
+
+use crate::check;
+use crate::error::Invalid;
+
 /// How the clutch works this step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ClutchMode {
@@ -214,5 +219,108 @@ impl WheelBalance {
             surplus_w,
             shortage_w,
         }
+    }
+}
+
+/// ADVISOR's speed-dependent shift speeds for a 5-speed box (`PTC_CONV.m`, `tx_spd_dep_upshift`), km/h.
+pub const DEFAULT_UPSHIFT_KMH: [f64; 4] = [24.0, 40.0, 64.0, 75.0];
+
+/// The gear-shift schedule: vehicle-speed thresholds with hysteresis.
+///
+/// Gear `g` shifts up to `g + 1` when the step's mean vehicle speed reaches `upshift_kmh[g-1]`, and down
+/// to `g - 1` when it falls below `upshift_kmh[g-2] - hysteresis_kmh`. Standing still selects first gear.
+/// With `kickdown` a lower gear is taken under full load (see [`ShiftSchedule`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ShiftSpec {
+    /// Upshift speeds, km/h, one per gear change (gear count − 1 values), strictly increasing, in (0, 400].
+    /// Default: ADVISOR's `tx_spd_dep_upshift` for 5 gears, 24 / 40 / 64 / 75 km/h; required for other
+    /// gear counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upshift_kmh: Option<Vec<f64>>,
+    /// Downshift happens this much below the upshift speed, km/h, in [0, first upshift speed) (default 5).
+    pub hysteresis_kmh: f64,
+    /// Go down a gear when the wheels ask for more than the scheduled gear can give (default true; see
+    /// [`super::driveline`]).
+    pub kickdown: bool,
+}
+
+impl Default for ShiftSpec {
+    fn default() -> Self {
+        Self {
+            upshift_kmh: None,
+            hysteresis_kmh: 5.0,
+            kickdown: true,
+        }
+    }
+}
+
+impl ShiftSpec {
+    /// Range checks; `field` relative to the `shift` mapping.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        check::in_range("hysteresis_kmh", self.hysteresis_kmh, 0.0, 100.0, "km/h")?;
+        if let Some(up) = &self.upshift_kmh {
+            for (i, &v) in up.iter().enumerate() {
+                check::in_range_open_low(&format!("upshift_kmh[{i}]"), v, 0.0, 400.0, "km/h")?;
+                if i > 0 && v <= up[i - 1] {
+                    return Err(Invalid::new(
+                        format!("upshift_kmh[{i}]"),
+                        format!(
+                            "upshift speeds must be strictly increasing, but {v} follows {}",
+                            up[i - 1]
+                        ),
+                    ));
+                }
+            }
+            if let Some(&first) = up.first() {
+                if self.hysteresis_kmh >= first {
+                    return Err(Invalid::new(
+                        "hysteresis_kmh",
+                        format!(
+                            "must be below the first upshift speed ({first} km/h), got {}",
+                            self.hysteresis_kmh
+                        ),
+                    ));
+                }
+            }
+        } else if self.hysteresis_kmh >= DEFAULT_UPSHIFT_KMH[0] {
+            return Err(Invalid::new(
+                "hysteresis_kmh",
+                format!(
+                    "must be below the first upshift speed ({} km/h), got {}",
+                    DEFAULT_UPSHIFT_KMH[0], self.hysteresis_kmh
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The upshift speeds for a gearbox of `gear_count` gears, km/h, or why there are none.
+    pub fn upshift_for(&self, gear_count: usize) -> Result<Vec<f64>, Invalid> {
+        let up = match &self.upshift_kmh {
+            Some(v) => v.clone(),
+            None if gear_count == 5 => DEFAULT_UPSHIFT_KMH.to_vec(),
+            None if gear_count == 1 => Vec::new(),
+            None => {
+                return Err(Invalid::new(
+                    "upshift_kmh",
+                    format!(
+                        "has no default for a {gear_count}-speed gearbox: give {} upshift speeds",
+                        gear_count - 1
+                    ),
+                ))
+            }
+        };
+        if up.len() + 1 != gear_count {
+            return Err(Invalid::new(
+                "upshift_kmh",
+                format!(
+                    "needs one speed per gear change of the {gear_count}-speed gearbox ({}), got {}",
+                    gear_count - 1,
+                    up.len()
+                ),
+            ));
+        }
+        Ok(up)
     }
 }

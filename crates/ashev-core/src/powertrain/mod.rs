@@ -42,6 +42,7 @@
 
 pub mod audit;
 mod build;
+pub mod cars;
 pub mod checked;
 pub mod conventional;
 pub mod driveline;

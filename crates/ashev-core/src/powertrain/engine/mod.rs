@@ -21,8 +21,11 @@
 
 pub mod catalyst;
 pub mod map;
+mod node;
+pub mod raw_map;
 pub mod species;
 pub mod thermal;
+pub mod thermal_spec;
 
 use crate::numerics::lag::FirstOrderLag;
 use crate::powertrain::engine::catalyst::CatalystMap;

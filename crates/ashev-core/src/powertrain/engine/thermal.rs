@@ -67,14 +67,15 @@
 //! Cold-start light-off (20 °C ambient, from the engine map's fuel and emissions): 62 s at 2000 rpm, 20 N·m;
 //! 42 s at 2800 rpm, 34 N·m; 182 s at a constant idle.
 
-use serde::{Deserialize, Serialize};
-
-use crate::check;
-use crate::error::Invalid;
 use crate::numerics::table::Table1;
 use crate::powertrain::engine::catalyst::CatalystMap;
 use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::engine::node::{time_to_reach, PhiMemo};
 use crate::powertrain::engine::species::{PerSpecies, Species};
+
+use crate::powertrain::engine::thermal_spec::{default_ambient_c, default_effectiveness};
+
+pub use crate::powertrain::engine::thermal_spec::{StartCondition, ThermalSpec, AMBIENT_RANGE_C};
 
 /// Largest rise above the thermostat, K, at the largest waste heat anywhere on the engine map: sizes the
 /// thermostat conductance.
@@ -82,81 +83,6 @@ pub const THERMOSTAT_OFFSET_K: f64 = 0.5;
 
 /// Heat of oxidation of CO to CO₂, J/g (283 kJ/mol over 28.01 g/mol).
 pub const CO_OXIDATION_J_PER_G: f64 = 10_100.0;
-
-/// Allowed ambient temperatures, °C.
-pub const AMBIENT_RANGE_C: (f64, f64) = (-40.0, 50.0);
-
-fn default_ambient_c() -> f64 {
-    20.0
-}
-
-fn default_effectiveness() -> f64 {
-    0.9
-}
-
-fn default_true() -> bool {
-    true
-}
-
-/// Cold (nodes at ambient) or hot (warmed-up) start.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum StartCondition {
-    /// Engine and catalyst at ambient.
-    #[default]
-    Cold,
-    /// Engine at the thermostat, catalyst at its fully converting temperature.
-    Hot,
-}
-
-/// Under `thermal:` in a powertrain spec.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ThermalSpec {
-    /// Cold or hot start (default cold).
-    #[serde(default)]
-    pub start: StartCondition,
-    /// Ambient temperature, °C, in [−40, 50] (default 20).
-    #[serde(default = "default_ambient_c")]
-    pub ambient_c: f64,
-    /// Exhaust-to-catalyst heat exchanger effectiveness, in (0, 1] (default 0.9).
-    #[serde(default = "default_effectiveness")]
-    pub catalyst_effectiveness: f64,
-    /// Heat the catalyst with the oxidation of the converted HC and CO (default true).
-    #[serde(default = "default_true")]
-    pub exotherm: bool,
-}
-
-impl Default for ThermalSpec {
-    fn default() -> Self {
-        Self {
-            start: StartCondition::Cold,
-            ambient_c: default_ambient_c(),
-            catalyst_effectiveness: default_effectiveness(),
-            exotherm: true,
-        }
-    }
-}
-
-impl ThermalSpec {
-    /// Check the ranges: `ambient_c` in [−40, 50] °C, `catalyst_effectiveness` in (0, 1].
-    pub fn validate(&self) -> Result<(), Invalid> {
-        check::in_range(
-            "ambient_c",
-            self.ambient_c,
-            AMBIENT_RANGE_C.0,
-            AMBIENT_RANGE_C.1,
-            "°C",
-        )?;
-        check::in_range_open_low(
-            "catalyst_effectiveness",
-            self.catalyst_effectiveness,
-            0.0,
-            1.0,
-            "",
-        )
-    }
-}
 
 /// What one [`ThermalModel::step`] produced.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -221,75 +147,6 @@ fn first_reaching(curve: &Table1, level: f64) -> Option<f64> {
 
 fn curve_max(curve: &Table1) -> f64 {
     curve.y().iter().copied().fold(0.0, f64::max)
-}
-
-/// `1/g · (1 − e^{−g·dt/C})`, the factor of the exact update; `dt/C` when `g = 0`.
-fn phi(dt_s: f64, c: f64, g: f64) -> f64 {
-    if g > 0.0 {
-        -(-g * dt_s / c).exp_m1() / g
-    } else {
-        dt_s / c
-    }
-}
-
-/// [`phi`] remembered for its last arguments: the steps of a run mostly repeat them (the same step, the
-/// engine node's two fixed conductances, the catalyst's while the fuel rate holds), so the exponential is
-/// evaluated only when they change. The same numbers as `phi`.
-#[derive(Debug, Clone, Copy)]
-struct PhiMemo {
-    dt_s: f64,
-    c: f64,
-    g: f64,
-    value: f64,
-}
-
-impl PhiMemo {
-    const EMPTY: PhiMemo = PhiMemo {
-        dt_s: f64::NAN,
-        c: f64::NAN,
-        g: f64::NAN,
-        value: f64::NAN,
-    };
-
-    #[inline]
-    fn phi(&mut self, dt_s: f64, c: f64, g: f64) -> f64 {
-        if !(dt_s == self.dt_s && g == self.g && c == self.c) {
-            *self = PhiMemo {
-                dt_s,
-                c,
-                g,
-                value: phi(dt_s, c, g),
-            };
-        }
-        self.value
-    }
-
-    /// Exact solution of `C dT/dt = a − g T` after `dt_s` from `t0`, with the factor from this memo.
-    #[inline]
-    fn advance(&mut self, t0: f64, dt_s: f64, c: f64, a: f64, g: f64) -> f64 {
-        t0 + (a - g * t0) * self.phi(dt_s, c, g)
-    }
-}
-
-/// Time for `C dT/dt = a − g T` to go from `t0` to `target`, s, if it ever does.
-fn time_to_reach(t0: f64, target: f64, c: f64, a: f64, g: f64) -> Option<f64> {
-    let d0 = a - g * t0;
-    if target == t0 {
-        return Some(0.0);
-    }
-    if d0 == 0.0 || (target - t0).signum() != d0.signum() {
-        return None;
-    }
-    if g > 0.0 {
-        let d1 = a - g * target;
-        // d decays towards 0 along the trajectory; the target is reached if d1 has the same sign, smaller.
-        if d1 == 0.0 || d1.signum() != d0.signum() || d1.abs() > d0.abs() {
-            return None;
-        }
-        Some(c / g * (d0 / d1).ln())
-    } else {
-        Some(c * (target - t0) / a)
-    }
 }
 
 impl ThermalModel {
