@@ -9,7 +9,7 @@ use crate::check;
 use crate::error::Invalid;
 use crate::powertrain::driveline::ShiftSpec;
 use crate::powertrain::engine::thermal_spec::ThermalSpec;
-use crate::powertrain::strategy::StrategySpec;
+use crate::powertrain::strategy::spec::StrategySpec;
 
 fn default_engine() -> String {
     "fc_si41_emis".to_string()
@@ -244,10 +244,10 @@ impl HevSpec {
 /// `accessory_mech_power_w` (`$mid`) and after `trace_tolerance_kmh` (`$tail`), in the order the
 /// mapping has always listed them. Each form's defaults are its car's.
 macro_rules! raw_car_spec {
-    ($(#[$doc:meta])* $raw:ident for $spec:ident { $($mid:tt)* } { $($tail:tt)* }) => {
+    ($(#[$doc:meta])* $raw:ident for $spec:ident = $name:literal { $($mid:tt)* } { $($tail:tt)* }) => {
         $(#[$doc])*
         #[derive(Debug, Clone, Serialize, Deserialize)]
-        #[serde(default, deny_unknown_fields)]
+        #[serde(default, deny_unknown_fields, rename = $name)]
         struct $raw {
             engine: String,
             #[serde(skip_serializing_if = "Option::is_none")]
@@ -274,12 +274,12 @@ macro_rules! raw_car_spec {
 
 raw_car_spec! {
     /// The YAML form of [`ConventionalSpec`].
-    RawConventionalSpec for ConventionalSpec {} {}
+    RawConventionalSpec for ConventionalSpec = "ConventionalSpec" {} {}
 }
 
 raw_car_spec! {
     /// The YAML form of [`HevSpec`].
-    RawHevSpec for HevSpec {
+    RawHevSpec for HevSpec = "HevSpec" {
         accessory_elec_power_w: f64,
     } {
         motor: String,

@@ -19,7 +19,7 @@ use crate::powertrain::driveline::ClutchMode;
 use crate::powertrain::electric::Electric;
 use crate::powertrain::engine::EngineUnit;
 use crate::powertrain::shaft::{ShaftInput, ShaftOutput};
-use crate::powertrain::strategy::{EnergyManager, SplitRequest};
+use crate::powertrain::strategy::manager::{EnergyManager, SplitRequest};
 
 /// The HEV's parts beside the engine.
 #[derive(Debug, Clone)]

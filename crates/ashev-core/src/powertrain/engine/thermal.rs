@@ -122,8 +122,10 @@ pub struct ThermalModel {
     /// The three conversion curves share one temperature axis (one search serves all three).
     conversion_shared_axis: bool,
     light_off_temp_c: Option<f64>,
-    /// Remembered update factors: engine below, engine above the thermostat, catalyst.
-    phi_memo: [PhiMemo; 3],
+    /// Remembered update factors of the engine node below and above the thermostat, and of the catalyst.
+    engine_below_memo: PhiMemo,
+    engine_above_memo: PhiMemo,
+    catalyst_memo: PhiMemo,
     // State.
     time_s: f64,
     engine_temp_c: f64,
@@ -215,7 +217,9 @@ impl ThermalModel {
             conversion: Species::ALL.map(|s| catalyst.conversion_curve(s).clone()),
             conversion_shared_axis: false,
             light_off_temp_c: None,
-            phi_memo: [PhiMemo::EMPTY; 3],
+            engine_below_memo: PhiMemo::EMPTY,
+            engine_above_memo: PhiMemo::EMPTY,
+            catalyst_memo: PhiMemo::EMPTY,
             time_s: 0.0,
             engine_temp_c: ambient_c,
             catalyst_temp_c: ambient_c,
@@ -363,7 +367,7 @@ impl ThermalModel {
         let g = eps * mcp + self.catalyst_loss_w_per_k;
         let a = eps * q_exhaust_w + exotherm_w + g * self.ambient_c;
         let c = self.catalyst_heat_capacity_j_per_k;
-        let t_cat1 = self.phi_memo[2].advance(t_cat0, dt_s, c, a, g);
+        let t_cat1 = self.catalyst_memo.advance(t_cat0, dt_s, c, a, g);
         if self.light_off_time_s.is_none() {
             if let Some(t_lo) = self.light_off_temp_c {
                 if t_cat0 < t_lo && t_cat1 >= t_lo {
@@ -398,7 +402,12 @@ impl ThermalModel {
         for _ in 0..2 {
             let is_above = t > tt || (t == tt && below.0 - below.1 * tt > 0.0);
             let (a, gg) = if is_above { above } else { below };
-            let next = self.phi_memo[usize::from(is_above)].advance(t, rem, c, a, gg);
+            let memo = if is_above {
+                &mut self.engine_above_memo
+            } else {
+                &mut self.engine_below_memo
+            };
+            let next = memo.advance(t, rem, c, a, gg);
             let crosses = if is_above { next < tt } else { next > tt };
             if !crosses {
                 return next;

@@ -66,8 +66,8 @@ use crate::error::{Error, Invalid, Result};
 use crate::fuzzy::FuzzySystem;
 use crate::powertrain::checked::Checked;
 use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::strategy::manager::{EnergyManager, SplitDecision, SplitRequest};
 use crate::powertrain::strategy::optimal_line::{OptimalLine, OptimalLineSpec};
-use crate::powertrain::strategy::{EnergyManager, SplitDecision, SplitRequest};
 
 /// Where a strategy's rule base is named, for error messages.
 const RULE_BASE_FIELD: &str = "parallel_hev.strategy.fuzzy.rule_base";

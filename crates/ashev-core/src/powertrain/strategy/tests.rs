@@ -2,6 +2,7 @@
 
 mod baseline {
     use crate::powertrain::strategy::*;
+    use std::path::Path;
 
     fn request(soc: f64, torque: f64) -> SplitRequest {
         SplitRequest {

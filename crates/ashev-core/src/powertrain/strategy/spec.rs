@@ -1,0 +1,135 @@
+//! Which strategy drives the HEV (`strategy:` under `parallel_hev:`), its checks, and building the
+//! manager it names once per run.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Invalid, Result};
+use crate::powertrain::checked::{present_or_default, Checked};
+use crate::powertrain::engine::map::EngineMap;
+use crate::powertrain::strategy::baseline::{BaselineSpec, BaselineStrategy};
+use crate::powertrain::strategy::fuzzy::{FuzzySpec, FuzzyStrategy};
+use crate::powertrain::strategy::manager::EnergyManager;
+
+/// Which strategy drives the HEV: `strategy:` is a mapping with exactly one key, `fuzzy` (the default,
+/// [`FuzzyStrategy`], DESIGN §6) or `baseline` ([`BaselineStrategy`], for comparison). `fuzzy:` or
+/// `baseline:` with no value takes that strategy's defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "RawStrategySpec", into = "RawStrategySpec")]
+pub enum StrategySpec {
+    /// [`BaselineStrategy`].
+    Baseline(BaselineSpec),
+    /// [`FuzzyStrategy`] (boxed: its spec is much larger than the baseline's).
+    Fuzzy(Box<FuzzySpec>),
+}
+
+impl Default for StrategySpec {
+    /// The fuzzy controller with the ADVISOR efficiency rule base and the peak-efficiency line.
+    fn default() -> Self {
+        StrategySpec::Fuzzy(Box::default())
+    }
+}
+
+#[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStrategySpec {
+    #[serde(
+        default,
+        deserialize_with = "present_or_default",
+        skip_serializing_if = "Option::is_none"
+    )]
+    baseline: Option<BaselineSpec>,
+    #[serde(
+        default,
+        deserialize_with = "present_or_default",
+        skip_serializing_if = "Option::is_none"
+    )]
+    fuzzy: Option<FuzzySpec>,
+}
+
+impl TryFrom<RawStrategySpec> for StrategySpec {
+    type Error = String;
+    fn try_from(r: RawStrategySpec) -> std::result::Result<Self, String> {
+        match (r.baseline, r.fuzzy) {
+            (Some(b), None) => Ok(StrategySpec::Baseline(b)),
+            (None, Some(f)) => Ok(StrategySpec::Fuzzy(Box::new(f))),
+            (b, f) => Err(format!(
+                "a strategy needs exactly one of the keys `fuzzy`, `baseline`, got {}",
+                if b.is_some() && f.is_some() {
+                    "both"
+                } else {
+                    "none"
+                }
+            )),
+        }
+    }
+}
+
+impl From<StrategySpec> for RawStrategySpec {
+    fn from(s: StrategySpec) -> Self {
+        match s {
+            StrategySpec::Baseline(b) => RawStrategySpec {
+                baseline: Some(b),
+                fuzzy: None,
+            },
+            StrategySpec::Fuzzy(f) => RawStrategySpec {
+                baseline: None,
+                fuzzy: Some(*f),
+            },
+        }
+    }
+}
+
+impl StrategySpec {
+    /// Range checks; `field` relative to the `strategy` mapping (e.g. `baseline.soc_low`,
+    /// `fuzzy.optimal_line.weights.nox`). A fuzzy rule base file is checked by [`StrategySpec::build`].
+    pub fn validate(&self) -> std::result::Result<(), Invalid> {
+        match self {
+            StrategySpec::Baseline(b) => b.validate().map_err(|e| e.within("baseline")),
+            StrategySpec::Fuzzy(f) => f.validate().map_err(|e| e.within("fuzzy")),
+        }
+    }
+
+    /// [`StrategySpec::validate`], and the spec as checked for [`StrategySpec::build`].
+    pub fn check(&self) -> std::result::Result<Checked<'_, Self>, Invalid> {
+        Checked::after(self, self.validate())
+    }
+
+    /// Short name, e.g. `baseline` or `fuzzy fuzzy_efficiency`.
+    pub fn describe(&self) -> String {
+        match self {
+            StrategySpec::Baseline(_) => "baseline".to_string(),
+            StrategySpec::Fuzzy(f) => format!("fuzzy {}", f.rule_base),
+        }
+    }
+
+    /// Build the manager for `engine` (idling at `idle_speed_rad_per_s`), once per run: the baseline's
+    /// default charging torque comes from the engine's wide-open-throttle curve; the fuzzy strategy loads
+    /// its rule base (a built-in, or a path relative to `base_dir`) and computes the optimal line. Errors
+    /// as [`FuzzyStrategy::new`].
+    pub fn build(
+        spec: Checked<'_, Self>,
+        engine: &EngineMap,
+        idle_speed_rad_per_s: f64,
+        base_dir: &Path,
+    ) -> Result<Box<dyn EnergyManager>> {
+        Ok(match spec.get() {
+            StrategySpec::Baseline(b) => {
+                let t_min_curve = engine
+                    .torque_max_curve()
+                    .y()
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                Box::new(BaselineStrategy::new(b, t_min_curve))
+            }
+            StrategySpec::Fuzzy(f) => Box::new(FuzzyStrategy::new(
+                spec.part(&**f),
+                engine,
+                idle_speed_rad_per_s,
+                base_dir,
+            )?),
+        })
+    }
+}
