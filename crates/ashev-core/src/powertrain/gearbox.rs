@@ -38,7 +38,7 @@ pub struct RawGearbox {
 }
 
 /// A validated gearbox. Built by [`Gearbox::new`] or deserialised from a map file
-/// (see [`crate::map_file::gearbox`]).
+/// (see [`crate::map_file::load`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawGearbox", into = "RawGearbox")]
 pub struct Gearbox {

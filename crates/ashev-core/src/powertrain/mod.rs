@@ -10,7 +10,7 @@
 //! 3. **Shaft request**: the gearbox input torque for the wheel power (efficiency η), plus the inertia of
 //!    the input shaft (gearbox input and, in the HEV, the motor through the coupler, `J_m k²`).
 //! 4. **Sources** ([`conventional`] or [`hev`]): engine (and motor) meet the request through the clutch;
-//!    the engine's torque lags its demand ([`lag`], [`engine_unit`]); fuel, engine-out and tailpipe
+//!    the engine's torque lags its demand ([`crate::numerics::lag`], [`engine`]); fuel, engine-out and tailpipe
 //!    emissions and temperatures come with it; the HEV settles its bus and battery ([`electric`]).
 //! 5. **Back to the wheels**: the torque the sources actually give passes the gearbox; if it is more than
 //!    the wheels need while braking, the friction brakes take the rest; more while driving is surplus;

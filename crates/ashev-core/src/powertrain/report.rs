@@ -1,4 +1,4 @@
-//! What a run reports: the running totals beyond the audit ([`Totals`]), the summary
+//! What a run reports: the running totals beyond the audit (`Totals`), the summary
 //! ([`Powertrain::summary`]), and the channels of each step: one table per subsystem of
 //! `(name with unit, finite-checked, value)`, from which the names, the values and the divergence check
 //! all come ([`Powertrain::channel_names`], [`Powertrain::channel_values`]).

@@ -80,7 +80,7 @@ pub struct RawBatteryModule {
 }
 
 /// A validated battery module. Built by [`BatteryModule::new`] or deserialised from a map file
-/// (see [`crate::map_file::battery_module`]).
+/// (see [`crate::map_file::load`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawBatteryModule", into = "RawBatteryModule")]
 pub struct BatteryModule {

@@ -8,7 +8,7 @@
 //! map's zero-torque column holds the losses of its lowest torque). Regeneration is only offered where it
 //! pays: at speeds where even the largest generating torque would draw power from the bus (near
 //! standstill), the regenerative limit is 0 and the friction brakes stop the car. The torque response is
-//! the exact first-order lag of [`super::lag`] (τ default 10 ms).
+//! the exact first-order lag of [`crate::numerics::lag`] (τ default 10 ms).
 //!
 //! # Battery (R-int)
 //! `n` modules in series ([`BatteryPack`]), at a fixed temperature (the thermal spec's ambient).

@@ -81,7 +81,7 @@ pub struct RawMotorMap {
 }
 
 /// A validated motor map. Built by [`MotorMap::new`] or deserialised from a map file
-/// (see [`crate::map_file::motor`]).
+/// (see [`crate::map_file::load`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawMotorMap", into = "RawMotorMap")]
 pub struct MotorMap {

@@ -181,7 +181,7 @@ pub struct RawCatalystMap {
 }
 
 /// A validated catalyst map. Built by [`CatalystMap::new`] or deserialised from a map file
-/// (see [`crate::map_file::catalyst`]).
+/// (see [`crate::map_file::load`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawCatalystMap", into = "RawCatalystMap")]
 pub struct CatalystMap {

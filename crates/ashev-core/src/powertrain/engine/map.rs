@@ -39,7 +39,7 @@ pub use crate::powertrain::engine::raw_map::{
 };
 
 /// A validated engine map. Built by [`EngineMap::new`] or deserialised from a map file
-/// (see [`crate::map_file::engine`]).
+/// (see [`crate::map_file::load`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawEngineMap", into = "RawEngineMap")]
 pub struct EngineMap {

@@ -4,7 +4,7 @@
 //! # Torque
 //! The demand is clamped to `[closed-throttle torque, wide-open-throttle torque]` at the step's engine
 //! speed; the part above the maximum is a deficit at once (limit shortage). The delivered torque follows
-//! the clamped demand with the exact first-order lag of [`super::lag`] (τ default 0.2 s); the step's mean
+//! the clamped demand with the exact first-order lag of [`crate::numerics::lag`] (τ default 0.2 s); the step's mean
 //! delivered torque is what the engine gives the shaft and what it burns fuel for.
 //!
 //! # Fuel and emissions

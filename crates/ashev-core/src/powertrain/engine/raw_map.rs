@@ -34,7 +34,7 @@ pub struct EngineMassModel {
 }
 
 /// Thermal data of ADVISOR's lumped engine thermal model (values reached through a validated
-/// [`EngineMap`] have been checked).
+/// [`super::map::EngineMap`] have been checked).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EngineThermal {
@@ -66,7 +66,7 @@ pub struct EngineThermal {
     pub exterior_area_exponent: f64,
 }
 
-/// Inputs of ADVISOR's engine-out exhaust temperature map (see [`EngineMap::exhaust_temperature_c`]).
+/// Inputs of ADVISOR's engine-out exhaust temperature map (see [`super::map::EngineMap::exhaust_temperature_c`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EngineExhaust {
