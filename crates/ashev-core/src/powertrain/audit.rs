@@ -88,11 +88,11 @@ pub struct EnergyAudit {
 /// The flows of one step, each from its own quantity: what [`EnergyAudit::book`] and the run's totals
 /// add up. Powers are step means, W; energies J.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct StepFlows {
+pub(crate) struct StepFlows<'a> {
     /// Step, s.
     pub dt_s: f64,
     /// The engine's operation.
-    pub engine: EngineOp,
+    pub engine: &'a EngineOp,
     /// Fuel chemical energy, J.
     pub fuel_j: f64,
     /// Engine brake work `T ω dt`, J.
@@ -120,20 +120,20 @@ pub(crate) struct StepFlows {
     /// Motor electrical power, W.
     pub motor_electrical_w: f64,
     /// The battery's step.
-    pub battery: BatteryStep,
+    pub battery: &'a BatteryStep,
     /// Kinetic energy of the speed jumps at the step's start, J.
     pub speed_jump_j: f64,
     /// Shortage where it arose: at the shaft, engine loads, bus, W.
     pub source_shortage_w: f64,
 }
 
-impl StepFlows {
+impl<'a> StepFlows<'a> {
     /// The flows of a step whose sources gave `out` for the wheel `demand`, ending in `wheels`.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn of(
         dt_s: f64,
-        out: &ShaftOutput,
+        out: &'a ShaftOutput,
         torque_request_n_m: f64,
         shaft_speed_rad_per_s: f64,
         demand: &WheelDemand,
@@ -143,9 +143,9 @@ impl StepFlows {
         as_supply_j: f64,
         speed_jump_j: f64,
     ) -> Self {
-        let op = out.engine;
+        let op = &out.engine;
         let w_in = shaft_speed_rad_per_s;
-        let bat = out.battery;
+        let bat = &out.battery;
         let shaft_shortage_w = (torque_request_n_m - out.shaft_torque_n_m).max(0.0) * w_in;
         Self {
             dt_s,
@@ -179,7 +179,7 @@ impl EnergyAudit {
     #[inline]
     pub(crate) fn book(&mut self, f: &StepFlows) {
         let dt_s = f.dt_s;
-        let bat = &f.battery;
+        let bat = f.battery;
         self.fuel_energy_j += f.fuel_j;
         self.engine_brake_work_j += f.brake_j;
         self.engine_losses_j += f.fuel_j - f.brake_j;

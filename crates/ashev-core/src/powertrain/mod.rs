@@ -272,9 +272,10 @@ impl Powertrain {
             self.trace
                 .step(dt_s, demand.speed_mean_m_per_s, wheels.shortage_w, spare_w);
         // Report.
-        let step = self.report_step(shaft.gear, &demand, &input, &out, &flows, soc, trace_error);
-        report::check_finite(self.totals.time_s, &step)?;
-        Ok(step)
+        let mut result =
+            Ok(self.report_step(shaft.gear, &demand, &input, &out, &flows, soc, trace_error));
+        report::check_finite(&mut result, self.totals.time_s);
+        result
     }
 
     /// The arguments of [`Powertrain::step`]: one combined test on the usual path, the per-argument

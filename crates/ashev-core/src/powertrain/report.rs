@@ -58,8 +58,8 @@ impl Totals {
     #[inline]
     pub fn book(&mut self, f: &StepFlows, distance_m: f64, electric: Option<&Electric>) -> f64 {
         let dt_s = f.dt_s;
-        let op = &f.engine;
-        let bat = &f.battery;
+        let op = f.engine;
+        let bat = f.battery;
         self.time_s += dt_s;
         self.distance_m += distance_m;
         self.fuel_g += op.fuel_g_per_s * dt_s;
@@ -173,13 +173,15 @@ channel_table! {
     ]
 }
 
-/// [`Error::Diverged`] at `t_s` if a checked channel of `step` is not finite (the first in table order).
-#[inline]
-pub(crate) fn check_finite(t_s: f64, step: &PowertrainStep) -> Result<()> {
-    if CommonChannels::finite(step) & HevChannels::finite(step) {
-        Ok(())
-    } else {
-        Err(diverged(t_s, step))
+/// Turn a step `result` into [`Error::Diverged`] at `t_s` if a checked channel is not finite (naming
+/// the first, in table order).
+#[inline(always)]
+pub(crate) fn check_finite(result: &mut Result<PowertrainStep>, t_s: f64) {
+    if let Ok(step) = result {
+        if !(CommonChannels::finite(step) & HevChannels::finite(step)) {
+            let e = diverged(t_s, step);
+            *result = Err(e);
+        }
     }
 }
 
