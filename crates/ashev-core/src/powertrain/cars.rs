@@ -244,10 +244,10 @@ impl HevSpec {
 /// `accessory_mech_power_w` (`$mid`) and after `trace_tolerance_kmh` (`$tail`), in the order the
 /// mapping has always listed them. Each form's defaults are its car's.
 macro_rules! raw_car_spec {
-    ($(#[$doc:meta])* $raw:ident for $spec:ident = $name:literal { $($mid:tt)* } { $($tail:tt)* }) => {
+    ($(#[$doc:meta])* $raw:ident for $spec:ident = $expecting:literal { $($mid:tt)* } { $($tail:tt)* }) => {
         $(#[$doc])*
         #[derive(Debug, Clone, Serialize, Deserialize)]
-        #[serde(default, deny_unknown_fields, rename = $name)]
+        #[serde(default, deny_unknown_fields, expecting = $expecting)]
         struct $raw {
             engine: String,
             #[serde(skip_serializing_if = "Option::is_none")]
@@ -274,12 +274,12 @@ macro_rules! raw_car_spec {
 
 raw_car_spec! {
     /// The YAML form of [`ConventionalSpec`].
-    RawConventionalSpec for ConventionalSpec = "ConventionalSpec" {} {}
+    RawConventionalSpec for ConventionalSpec = "struct ConventionalSpec" {} {}
 }
 
 raw_car_spec! {
     /// The YAML form of [`HevSpec`].
-    RawHevSpec for HevSpec = "HevSpec" {
+    RawHevSpec for HevSpec = "struct HevSpec" {
         accessory_elec_power_w: f64,
     } {
         motor: String,

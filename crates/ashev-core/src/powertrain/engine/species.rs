@@ -93,7 +93,7 @@ impl IndexMut<Species> for PerSpecies {
 
 /// The file form of [`PerSpecies`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, rename = "PerSpecies")]
+#[serde(deny_unknown_fields, expecting = "struct PerSpecies")]
 struct PerSpeciesFile {
     hc: f64,
     co: f64,
