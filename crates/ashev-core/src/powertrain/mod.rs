@@ -17,7 +17,9 @@
 //!    less is shortage, and feeds the trace-miss estimate ([`trace`]).
 //!
 //! Every energy flow of the step is booked from its own quantity ([`audit`]); the audit's residual
-//! closes to rounding at any dt.
+//! closes to rounding at any dt. [`Powertrain::step`] is these stages in order; the shaft's interface
+//! between the stages is `shaft.rs`, the build from the spec `build.rs` ([`Powertrain::build`]), the
+//! totals, summary and channel tables [`report`].
 //!
 //! # Active-suspension coupling
 //! Each step may carry an [`AsLoad`]: the supply energy the active suspension drew over the step. Its mean

@@ -570,6 +570,17 @@ fn bad_input_is_refused_naming_the_field() {
         )
         .unwrap_err();
     assert!(err.to_string().contains("only the HEV"), "{err}");
+    match pt.step(0.0, 0.0, 0.0, AsLoad::default()).unwrap_err() {
+        Error::Argument {
+            name,
+            value,
+            allowed,
+        } => {
+            assert_eq!((name.as_str(), value.as_str()), ("dt_s", "0"));
+            assert!(allowed.contains("(0, inf) s"), "{allowed}");
+        }
+        other => panic!("{other}"),
+    }
 }
 
 // ---- The fuzzy HEV strategy (DESIGN §6) ----
@@ -1018,6 +1029,20 @@ mod spec_tests {
         assert!(e.to_string().contains("got none"), "{e}");
         let e = parse("series_hev: {}").unwrap_err();
         assert!(e.to_string().contains("series_hev"), "{e}");
+        // The cars are read through their flat file forms, named as the cars in messages.
+        let e = parse("conventional: 5").unwrap_err();
+        assert!(
+            e.to_string().contains("expected struct ConventionalSpec"),
+            "{e}"
+        );
+        let e = parse("parallel_hev: [1]").unwrap_err();
+        assert!(e.to_string().contains("expected struct HevSpec"), "{e}");
+        let e = parse("parallel_hev: {motor_kw: 3}").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("`accessory_elec_power_w`, `trace_tolerance_kmh`, `motor`"),
+            "{e}"
+        );
         let e = parse("conventional: {idle_rpm: 800}").unwrap_err();
         assert!(e.to_string().contains("idle_rpm"), "{e}");
         let e = parse("conventional: {thermal: {start: lukewarm}}").unwrap_err();
