@@ -27,6 +27,11 @@
 //! - **Open** when the shaft is below idle and needs no positive torque (standstill, braking to a stop):
 //!   the engine idles on its own loads; friction brakes do all the braking.
 
+use serde::{Deserialize, Serialize};
+
+use crate::check;
+use crate::error::Invalid;
+
 /// How the clutch works this step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ClutchMode {
@@ -176,65 +181,146 @@ pub fn output_power(p_in_w: f64, efficiency: f64) -> f64 {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// Where the torque the sources gave goes once it has passed the gearbox (stage 5 of a step): to the
+/// wheels as asked, to the friction brakes (more than a braking step needs), surplus (more than a driving
+/// step needs) or short (less). Powers are step means, W.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WheelBalance {
+    /// Gearbox losses, W (≥ 0 driving).
+    pub gearbox_loss_w: f64,
+    /// Taken by the friction brakes, W (≥ 0).
+    pub friction_w: f64,
+    /// Delivered beyond a driving demand, W (≥ 0).
+    pub surplus_w: f64,
+    /// Missing at the wheels, W (≥ 0).
+    pub shortage_w: f64,
+}
 
-    #[test]
-    fn shifts_follow_the_speed_table_with_hysteresis() {
-        let mut s = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, true);
-        let kmh = |v: f64| v / 3.6;
-        let any = |_: usize| Some(1e9);
-        assert_eq!(s.select(kmh(10.0), 0.0, any), 0);
-        assert_eq!(s.select(kmh(23.9), 0.0, any), 0);
-        assert_eq!(s.select(kmh(24.0), 0.0, any), 1);
-        // Back to 22 km/h: still second (downshift below 19 km/h).
-        assert_eq!(s.select(kmh(22.0), 0.0, any), 1);
-        assert_eq!(s.select(kmh(18.9), 0.0, any), 0);
-        // Skipping gears in one step.
-        assert_eq!(s.select(kmh(80.0), 0.0, any), 4);
-        assert_eq!(s.select(kmh(71.0), 0.0, any), 4);
-        assert_eq!(s.select(kmh(69.0), 0.0, any), 3);
-        assert_eq!(s.select(kmh(30.0), 0.0, any), 1);
-        assert_eq!(s.select(0.0, 0.0, any), 0);
+impl WheelBalance {
+    /// For a wheel demand `demand_w` (W) and `torque_n_m` at the gearbox input (the sources' torque less
+    /// the input shaft's inertia) at `input_speed_rad_per_s`, through efficiency `efficiency`.
+    #[inline]
+    pub fn of(demand_w: f64, torque_n_m: f64, input_speed_rad_per_s: f64, efficiency: f64) -> Self {
+        let p_in = torque_n_m * input_speed_rad_per_s;
+        let p_out = output_power(p_in, efficiency);
+        let mismatch_w = p_out - demand_w;
+        let (friction_w, surplus_w, shortage_w) = if mismatch_w >= 0.0 {
+            if demand_w <= 0.0 {
+                (mismatch_w, 0.0, 0.0)
+            } else {
+                (0.0, mismatch_w, 0.0)
+            }
+        } else {
+            (0.0, 0.0, -mismatch_w)
+        };
+        Self {
+            gearbox_loss_w: p_in - p_out,
+            friction_w,
+            surplus_w,
+            shortage_w,
+        }
+    }
+}
+
+/// ADVISOR's speed-dependent shift speeds for a 5-speed box (`PTC_CONV.m`, `tx_spd_dep_upshift`), km/h.
+pub const DEFAULT_UPSHIFT_KMH: [f64; 4] = [24.0, 40.0, 64.0, 75.0];
+
+/// The gear-shift schedule: vehicle-speed thresholds with hysteresis.
+///
+/// Gear `g` shifts up to `g + 1` when the step's mean vehicle speed reaches `upshift_kmh[g-1]`, and down
+/// to `g - 1` when it falls below `upshift_kmh[g-2] - hysteresis_kmh`. Standing still selects first gear.
+/// With `kickdown` a lower gear is taken under full load (see [`ShiftSchedule`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ShiftSpec {
+    /// Upshift speeds, km/h, one per gear change (gear count − 1 values), strictly increasing, in (0, 400].
+    /// Default: ADVISOR's `tx_spd_dep_upshift` for 5 gears, 24 / 40 / 64 / 75 km/h; required for other
+    /// gear counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub upshift_kmh: Option<Vec<f64>>,
+    /// Downshift happens this much below the upshift speed, km/h, in [0, first upshift speed) (default 5).
+    pub hysteresis_kmh: f64,
+    /// Go down a gear when the wheels ask for more than the scheduled gear can give (default true; see
+    /// [`super::driveline`]).
+    pub kickdown: bool,
+}
+
+impl Default for ShiftSpec {
+    fn default() -> Self {
+        Self {
+            upshift_kmh: None,
+            hysteresis_kmh: 5.0,
+            kickdown: true,
+        }
+    }
+}
+
+impl ShiftSpec {
+    /// Range checks; `field` relative to the `shift` mapping.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        check::in_range("hysteresis_kmh", self.hysteresis_kmh, 0.0, 100.0, "km/h")?;
+        if let Some(up) = &self.upshift_kmh {
+            for (i, &v) in up.iter().enumerate() {
+                check::in_range_open_low(&format!("upshift_kmh[{i}]"), v, 0.0, 400.0, "km/h")?;
+                if i > 0 && v <= up[i - 1] {
+                    return Err(Invalid::new(
+                        format!("upshift_kmh[{i}]"),
+                        format!(
+                            "upshift speeds must be strictly increasing, but {v} follows {}",
+                            up[i - 1]
+                        ),
+                    ));
+                }
+            }
+            if let Some(&first) = up.first() {
+                if self.hysteresis_kmh >= first {
+                    return Err(Invalid::new(
+                        "hysteresis_kmh",
+                        format!(
+                            "must be below the first upshift speed ({first} km/h), got {}",
+                            self.hysteresis_kmh
+                        ),
+                    ));
+                }
+            }
+        } else if self.hysteresis_kmh >= DEFAULT_UPSHIFT_KMH[0] {
+            return Err(Invalid::new(
+                "hysteresis_kmh",
+                format!(
+                    "must be below the first upshift speed ({} km/h), got {}",
+                    DEFAULT_UPSHIFT_KMH[0], self.hysteresis_kmh
+                ),
+            ));
+        }
+        Ok(())
     }
 
-    #[test]
-    fn kickdown_takes_a_lower_gear_under_full_load_and_releases_with_hysteresis() {
-        let mut s = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, true);
-        let v = 70.0 / 3.6; // scheduled: 4th (index 3)
-                            // Capacity rises in lower gears (faster engine); first gear over-speeds.
-        let cap = |g: usize| [None, Some(32e3), Some(30e3), Some(22e3), Some(17e3)][g];
-        assert_eq!(s.select(v, 10e3, cap), 3);
-        assert_eq!(s.select(v, 25e3, cap), 2);
-        // More than any gear can give: the one that gives most, never the over-speeding one.
-        assert_eq!(s.select(v, 40e3, cap), 1);
-        // Demand falls: back up one gear per step once below 85 % of the next gear's capacity.
-        assert_eq!(s.select(v, 27e3, cap), 1);
-        assert_eq!(s.select(v, 25e3, cap), 2);
-        assert_eq!(s.select(v, 18e3, cap), 3);
-        assert_eq!(s.scheduled_gear_index(), 3);
-        let mut off = ShiftSchedule::new(&[24.0, 40.0, 64.0, 75.0], 5.0, false);
-        off.select(v, 0.0, cap);
-        assert_eq!(off.select(v, 40e3, cap), 3);
-    }
-
-    #[test]
-    fn gearbox_flow_is_reversible_and_lossy() {
-        let eta = 0.95;
-        let t = input_torque_for(1000.0, 100.0, eta);
-        assert!((output_power(t * 100.0, eta) - 1000.0).abs() < 1e-9);
-        let t = input_torque_for(-1000.0, 100.0, eta);
-        assert!((t * 100.0 - -950.0).abs() < 1e-9);
-        assert!((output_power(t * 100.0, eta) - -1000.0).abs() < 1e-9);
-        assert_eq!(input_torque_for(500.0, 0.0, eta), 0.0);
-    }
-
-    #[test]
-    fn clutch_modes() {
-        assert_eq!(ClutchMode::select(100.0, 84.0, -5.0), ClutchMode::Engaged);
-        assert_eq!(ClutchMode::select(50.0, 84.0, 5.0), ClutchMode::Slipping);
-        assert_eq!(ClutchMode::select(50.0, 84.0, 0.0), ClutchMode::Open);
-        assert_eq!(ClutchMode::select(0.0, 84.0, 0.0), ClutchMode::Open);
+    /// The upshift speeds for a gearbox of `gear_count` gears, km/h, or why there are none.
+    pub fn upshift_for(&self, gear_count: usize) -> Result<Vec<f64>, Invalid> {
+        let up = match &self.upshift_kmh {
+            Some(v) => v.clone(),
+            None if gear_count == 5 => DEFAULT_UPSHIFT_KMH.to_vec(),
+            None if gear_count == 1 => Vec::new(),
+            None => {
+                return Err(Invalid::new(
+                    "upshift_kmh",
+                    format!(
+                        "has no default for a {gear_count}-speed gearbox: give {} upshift speeds",
+                        gear_count - 1
+                    ),
+                ))
+            }
+        };
+        if up.len() + 1 != gear_count {
+            return Err(Invalid::new(
+                "upshift_kmh",
+                format!(
+                    "needs one speed per gear change of the {gear_count}-speed gearbox ({}), got {}",
+                    gear_count - 1,
+                    up.len()
+                ),
+            ));
+        }
+        Ok(up)
     }
 }

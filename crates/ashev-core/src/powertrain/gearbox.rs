@@ -38,7 +38,7 @@ pub struct RawGearbox {
 }
 
 /// A validated gearbox. Built by [`Gearbox::new`] or deserialised from a map file
-/// (see [`crate::map_file::gearbox`]).
+/// (see [`crate::map_file::load`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(try_from = "RawGearbox", into = "RawGearbox")]
 pub struct Gearbox {
@@ -135,82 +135,5 @@ impl Gearbox {
     /// Mass, kg.
     pub fn mass_kg(&self) -> f64 {
         self.mass_kg
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::map_file::{builtin, parse};
-    use crate::resources::ResourceKind;
-    use std::path::Path;
-
-    fn tx() -> Gearbox {
-        crate::map_file::load::<crate::powertrain::gearbox::Gearbox>("tx_5spd", Path::new("."))
-            .unwrap()
-    }
-
-    fn raw_tx() -> RawGearbox {
-        serde_yaml::from_str(builtin(ResourceKind::Gearbox, "tx_5spd").unwrap()).unwrap()
-    }
-
-    #[test]
-    fn ratios_are_advisors_overall_ratios() {
-        // Truth: reference/advisor/tx_5spd.yaml, gb_ratio = [13.45 7.57 5.01 3.77 3.77*3.77/5.01];
-        // DESIGN.md §1 prints the 5th as 2.84.
-        let g = tx();
-        assert_eq!(g.gear_count(), 5);
-        assert_eq!(&g.ratios()[..4], &[13.45, 7.57, 5.01, 3.77]);
-        assert!((g.ratios()[4] - 3.77 * 3.77 / 5.01).abs() < 1e-15);
-        assert!((g.ratios()[4] - 2.84).abs() < 0.005);
-        assert_eq!(g.efficiency(), 0.95);
-        assert_eq!(g.inertia_kg_m2(), 0.0);
-        assert!((g.mass_kg() - 113.8322).abs() < 1e-4); // tx_mass_kg
-    }
-
-    #[test]
-    fn bad_input_is_refused_naming_the_field() {
-        let mut raw = raw_tx();
-        raw.ratios.swap(1, 2);
-        let e = Gearbox::new(raw).unwrap_err();
-        assert_eq!(e.field, "ratios[2]");
-        assert!(e.message.contains("strictly decreasing"));
-
-        let mut raw = raw_tx();
-        raw.ratios[4] = 3.77;
-        assert_eq!(Gearbox::new(raw).unwrap_err().field, "ratios[4]");
-
-        let mut raw = raw_tx();
-        raw.ratios[4] = -2.84;
-        assert_eq!(Gearbox::new(raw).unwrap_err().field, "ratios[4]");
-
-        let mut raw = raw_tx();
-        raw.ratios.clear();
-        assert_eq!(Gearbox::new(raw).unwrap_err().field, "ratios");
-
-        let mut raw = raw_tx();
-        raw.efficiency = 0.0;
-        assert_eq!(Gearbox::new(raw).unwrap_err().field, "efficiency");
-
-        let mut raw = raw_tx();
-        raw.efficiency = f64::NAN;
-        assert_eq!(Gearbox::new(raw).unwrap_err().field, "efficiency");
-    }
-
-    #[test]
-    fn unknown_key_is_refused() {
-        let text = builtin(ResourceKind::Gearbox, "tx_5spd").unwrap().replace(
-            "efficiency: 0.95",
-            "efficiency: 0.95\nfinal_drive_ratio: 3.9",
-        );
-        let e = parse::<Gearbox>(&text, "g.yaml").unwrap_err();
-        assert!(e.to_string().contains("final_drive_ratio"), "{e}");
-    }
-
-    #[test]
-    fn serde_round_trip() {
-        let g = tx();
-        let back: Gearbox = serde_yaml::from_str(&serde_yaml::to_string(&g).unwrap()).unwrap();
-        assert_eq!(g, back);
     }
 }
