@@ -3,12 +3,14 @@
 //! Physics and numerics for the simultaneous simulation of a vehicle's active suspension and its
 //! powertrain. SI units throughout; every field name carries its unit.
 //!
-//! Data flows one way: [`scenario`] (what the user wrote, checked) → model ([`ride`], [`road`], [`cycle`])
-//! → simulation loop ([`sim`]) → recorder ([`metrics`]) → writers ([`output`]).
+//! Data flows one way: [`scenario`] (what the user wrote, checked) → [`sim`] prepares the models
+//! ([`ride`], [`road`], [`cycle`], [`powertrain`]) and runs the loop → [`record`] (metrics, channels,
+//! summary) → [`output`] (files). `docs/ARCHITECTURE.md` in the repository maps the rooms.
 #![warn(missing_docs)]
 
 pub mod batch;
 pub mod check;
+pub mod csv_table;
 pub mod cycle;
 pub mod error;
 pub mod fuzzy;

@@ -159,43 +159,27 @@ pub struct MapInfo {
 }
 
 impl MapInfo {
-    /// Check the common header of a map file: `version` must be [`FORMAT_VERSION`], `name` not empty.
-    pub fn new(
-        version: u32,
-        name: String,
-        description: String,
-        source: Option<Source>,
-        licence: Option<String>,
-        notes: Vec<String>,
-    ) -> Result<Self, Invalid> {
-        if version != FORMAT_VERSION {
+    /// Check a file's header: `version` must be [`FORMAT_VERSION`], `name` not empty.
+    pub fn from_header(h: MapHeader) -> Result<Self, Invalid> {
+        if h.version != FORMAT_VERSION {
             return Err(Invalid::new(
                 "version",
-                format!("must be {FORMAT_VERSION} (the only map format version), got {version}"),
+                format!(
+                    "must be {FORMAT_VERSION} (the only map format version), got {}",
+                    h.version
+                ),
             ));
         }
-        if name.trim().is_empty() {
+        if h.name.trim().is_empty() {
             return Err(Invalid::new("name", "must not be empty"));
         }
         Ok(Self {
-            name,
-            description,
-            source,
-            licence,
-            notes,
+            name: h.name,
+            description: h.description,
+            source: h.source,
+            licence: h.licence,
+            notes: h.notes,
         })
-    }
-
-    /// Check a file's header: `version` must be [`FORMAT_VERSION`], `name` not empty.
-    pub fn from_header(h: MapHeader) -> Result<Self, Invalid> {
-        Self::new(
-            h.version,
-            h.name,
-            h.description,
-            h.source,
-            h.licence,
-            h.notes,
-        )
     }
 
     /// The file form of this header.

@@ -189,37 +189,3 @@ impl Vehicle {
         Ok(())
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn builtin_small_car_matches_design_table_1() {
-        let v: Vehicle = serde_yaml::from_str(
-            crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
-                .unwrap()
-                .text,
-        )
-        .unwrap();
-        v.validate().unwrap();
-        // DESIGN §1: m = m_s + 4 m_u = 1535.9 kg, wheelbase 2.63 m.
-        assert!((v.total_mass_kg() - 1535.9).abs() < 1e-9);
-        assert!((v.wheelbase_m() - 2.63).abs() < 1e-12);
-        assert_eq!(v.ride.track_width_m, 1.44);
-    }
-
-    #[test]
-    fn validate_names_the_field_and_range() {
-        let mut v: Vehicle = serde_yaml::from_str(
-            crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
-                .unwrap()
-                .text,
-        )
-        .unwrap();
-        v.ride.sprung_mass_kg = -1.0;
-        let e = v.validate().unwrap_err();
-        assert_eq!(e.field, "ride.sprung_mass_kg");
-        assert!(e.message.contains("(0, 100000] kg"), "{}", e.message);
-    }
-}

@@ -3,8 +3,8 @@
 //! Required: `time_s` (s, starting at 0, strictly increasing) and exactly one speed column of
 //! [`SPEED_COLUMNS`] (finite, ≥ 0). Other columns are ignored.
 
+use crate::csv_table::CsvTable;
 use crate::error::Result;
-use crate::road::csv::CsvTable;
 use crate::units::{KMH_PER_MPH, KMH_PER_M_PER_S};
 
 /// A speed column's name and its value in m/s.

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{Aggregation, FuzzySet, Variable, INPUTS, MAX_SETS};
 use crate::error::Invalid;
-use crate::map_file::Source;
+use crate::map_file::MapHeader;
 
 // ------------------------------------------------------------------------------------------------
 // File form (raw twins)
@@ -137,21 +137,9 @@ impl<'de> Visitor<'de> for RuleTableVisitor {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawFuzzySystem {
-    /// File format version, must be 1.
-    pub version: u32,
-    /// Name of the rule base.
-    pub name: String,
-    /// One-line description.
-    pub description: String,
-    /// Provenance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<Source>,
-    /// Licence notice of the data, verbatim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub licence: Option<String>,
-    /// Notes on conversions and choices.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
+    /// The header every map file shares (version, name, description, provenance).
+    #[serde(flatten)]
+    pub header: MapHeader,
     /// Aggregation of the clipped output sets (default max).
     #[serde(default)]
     pub aggregation: Aggregation,

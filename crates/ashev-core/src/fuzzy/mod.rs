@@ -226,14 +226,7 @@ impl FuzzySystem {
     /// zero membership in every set; a rule table whose shape does not match the inputs' set counts or
     /// whose entries are outside `0..=n_out`; no rule at all.
     pub fn new(raw: RawFuzzySystem) -> std::result::Result<Self, Invalid> {
-        let info = MapInfo::new(
-            raw.version,
-            raw.name,
-            raw.description,
-            raw.source,
-            raw.licence,
-            raw.notes,
-        )?;
+        let info = MapInfo::from_header(raw.header)?;
         let n = raw.inputs.len();
         if n != INPUTS {
             return Err(Invalid::new(

@@ -35,12 +35,12 @@ fn table(rows: &[&[i64]]) -> RuleTable {
 
 fn raw(inputs: Vec<RawVariable>, output: RawVariable, rules: RuleTable) -> RawFuzzySystem {
     RawFuzzySystem {
-        version: 1,
-        name: "test".to_string(),
-        description: "test system".to_string(),
-        source: None,
-        licence: None,
-        notes: Vec::new(),
+        header: crate::map_file::MapHeader {
+            version: 1,
+            name: "test".to_string(),
+            description: "test system".to_string(),
+            ..Default::default()
+        },
         aggregation: Aggregation::Max,
         inputs,
         output,
@@ -971,7 +971,7 @@ fn refuses_bad_sets_and_variables() {
             "inputs",
             "exactly 2 inputs, got 3",
         ),
-        (Box::new(|r| r.version = 2), "version", "must be 1"),
+        (Box::new(|r| r.header.version = 2), "version", "must be 1"),
         (Box::new(|r| r.output.name.clear()), "output.name", "empty"),
     ];
     for (edit, field, msg) in cases {

@@ -5,27 +5,15 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::map_file::{self, MapInfo, Source};
+use crate::map_file::{self, MapHeader, MapInfo};
 
 /// A gearbox file as written, not yet checked (the raw twin of [`Gearbox`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawGearbox {
-    /// File format version, must be 1.
-    pub version: u32,
-    /// Map name.
-    pub name: String,
-    /// One-line description.
-    pub description: String,
-    /// Provenance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<Source>,
-    /// Licence notice of the data, verbatim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub licence: Option<String>,
-    /// Notes on conversions and choices.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
+    /// The header every map file shares (version, name, description, provenance).
+    #[serde(flatten)]
+    pub header: MapHeader,
     /// Overall ratio of each gear (gearbox × final drive), input speed / output speed, first gear first:
     /// positive and strictly decreasing.
     pub ratios: Vec<f64>,
@@ -54,14 +42,7 @@ crate::map_file::component_map!(Gearbox, RawGearbox, Gearbox);
 impl Gearbox {
     /// Check a raw gearbox and build the validated one.
     pub fn new(raw: RawGearbox) -> Result<Self, Invalid> {
-        let info = MapInfo::new(
-            raw.version,
-            raw.name,
-            raw.description,
-            raw.source,
-            raw.licence,
-            raw.notes,
-        )?;
+        let info = MapInfo::from_header(raw.header)?;
         if raw.ratios.is_empty() {
             return Err(Invalid::new("ratios", "needs at least one gear, got none"));
         }
@@ -92,14 +73,8 @@ impl Gearbox {
 
     /// The file form of this gearbox.
     pub fn to_raw(&self) -> RawGearbox {
-        let i = &self.info;
         RawGearbox {
-            version: map_file::FORMAT_VERSION,
-            name: i.name.clone(),
-            description: i.description.clone(),
-            source: i.source.clone(),
-            licence: i.licence.clone(),
-            notes: i.notes.clone(),
+            header: self.info.header(),
             ratios: self.ratios.clone(),
             efficiency: self.efficiency,
             inertia_kg_m2: self.inertia_kg_m2,

@@ -1,7 +1,7 @@
 //! ISO 8608 random roads: one realisation per seed on a periodic uniform grid (see [`Grid::new`]).
 
+use super::shape::{ramp, Side};
 use super::spec::{Iso8608Spec, IsoTracks};
-use super::{ramp, Side};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rustfft::num_complex::Complex;

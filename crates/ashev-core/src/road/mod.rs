@@ -6,11 +6,12 @@
 //! into a [`Road`] whose [`Road::height_m`] is allocation-free.
 //!
 //! `spec.rs` is what the user writes, `profile.rs` the built road, `iso8608.rs` the random road's
-//! synthesis and `csv.rs` the CSV reader (shared with the drive cycles) and the measured profile.
+//! synthesis and `csv.rs` the measured profile, `shape.rs` what every kind shares (the sides, the lead-in ramp).
 
-pub(crate) mod csv;
+mod csv;
 mod iso8608;
 mod profile;
+mod shape;
 mod spec;
 
 pub use profile::Road;
@@ -19,26 +20,7 @@ pub use spec::{
     RoadSpec, SineSpec, ROAD_KINDS,
 };
 
-use std::f64::consts::PI;
-
-/// Side of the vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Side {
-    /// Left track.
-    Left,
-    /// Right track.
-    Right,
-}
-
-/// Raised-cosine ramp from 0 at x = 0 to 1 at x = `len` (1 beyond), zero slope at both ends.
-#[inline]
-fn ramp(x: f64, len: f64) -> f64 {
-    if x < len {
-        0.5 * (1.0 - (PI * x / len).cos())
-    } else {
-        1.0
-    }
-}
+pub use shape::Side;
 
 #[cfg(test)]
 mod tests;

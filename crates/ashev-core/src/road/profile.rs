@@ -2,8 +2,8 @@
 
 use super::csv::{read_profile, Table};
 use super::iso8608::Grid;
+use super::shape::{ramp, Side};
 use super::spec::{BumpTracks, BumpsSpec, RoadSpec, SineSpec};
-use super::{ramp, Side};
 use crate::check;
 use crate::error::{Error, Invalid, Result};
 use std::f64::consts::PI;

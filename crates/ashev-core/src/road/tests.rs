@@ -405,7 +405,7 @@ fn csv_reader_counts_every_line_it_skips() {
             "7, x",
         ]
         .join(nl);
-        let t = csv::CsvTable::parse(&text, "f.csv").unwrap();
+        let t = crate::csv_table::CsvTable::parse(&text, "f.csv").unwrap();
         assert_eq!(t.header().collect::<Vec<_>>(), ["distance_m", "height_m"]);
         assert_eq!(t.len(), 3);
         assert_eq!(t.number(1, 1, "height_m").unwrap(), 0.01);
@@ -422,12 +422,12 @@ fn csv_reader_counts_every_line_it_skips() {
             other => panic!("expected a data error, got {other:?}"),
         }
         let bad = text.replace("5, 0.01", "5, 0.01, 3");
-        match csv::CsvTable::parse(&bad, "f.csv") {
+        match crate::csv_table::CsvTable::parse(&bad, "f.csv") {
             Err(Error::Data { field, .. }) => assert_eq!(field, "line 8", "{nl:?}"),
             other => panic!("expected a data error, got {other:?}"),
         }
     }
-    match csv::CsvTable::parse("# only a comment\n\n", "e.csv") {
+    match crate::csv_table::CsvTable::parse("# only a comment\n\n", "e.csv") {
         Err(Error::Data { field, .. }) => assert_eq!(field, "header"),
         other => panic!("expected a data error, got {other:?}"),
     }

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::map_file::{self, check_each, check_grid, MapInfo, Source};
+use crate::map_file::{self, check_each, check_grid, MapHeader, MapInfo};
 use crate::numerics::table::{Cell1, Table1, Table2};
 
 /// Thermal data of one module (values reached through a validated [`BatteryModule`] have been checked).
@@ -40,21 +40,9 @@ pub struct BatteryThermal {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawBatteryModule {
-    /// File format version, must be 1.
-    pub version: u32,
-    /// Map name.
-    pub name: String,
-    /// One-line description.
-    pub description: String,
-    /// Provenance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<Source>,
-    /// Licence notice of the data, verbatim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub licence: Option<String>,
-    /// Notes on conversions and choices.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
+    /// The header every map file shares (version, name, description, provenance).
+    #[serde(flatten)]
+    pub header: MapHeader,
     /// State-of-charge axis, fraction, strictly increasing within [0, 1].
     pub soc: Vec<f64>,
     /// Temperature axis, °C, strictly increasing.
@@ -102,14 +90,7 @@ impl BatteryModule {
     /// Check a raw module and build the validated one. Errors name the field with its index, e.g.
     /// `resistance_charge_ohm[1][4]`.
     pub fn new(raw: RawBatteryModule) -> Result<Self, Invalid> {
-        let info = MapInfo::new(
-            raw.version,
-            raw.name,
-            raw.description,
-            raw.source,
-            raw.licence,
-            raw.notes,
-        )?;
+        let info = MapInfo::from_header(raw.header)?;
         let (t, s) = (&raw.temperature_c, &raw.soc);
         let table = |field: &str, z: Vec<Vec<f64>>, unit: &str| -> Result<Table2, Invalid> {
             let tab = map_file::grid("temperature_c", t, "soc", s, field, z)?;
@@ -185,14 +166,8 @@ impl BatteryModule {
 
     /// The file form of this module.
     pub fn to_raw(&self) -> RawBatteryModule {
-        let i = &self.info;
         RawBatteryModule {
-            version: map_file::FORMAT_VERSION,
-            name: i.name.clone(),
-            description: i.description.clone(),
-            source: i.source.clone(),
-            licence: i.licence.clone(),
-            notes: i.notes.clone(),
+            header: self.info.header(),
             soc: self.soc_axis().to_vec(),
             temperature_c: self.temperature_axis_c().to_vec(),
             open_circuit_voltage_v: map_file::rows(&self.open_circuit_voltage_v),

@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::map_file::{self, check_each, check_grid, MapInfo, Source};
+use crate::map_file::{self, check_each, check_grid, MapHeader, MapInfo};
 use crate::numerics::table::{Cell1, Extrapolation, Table1, Table2};
 
 /// Thermal data of the motor (values reached through a validated [`MotorMap`] have been checked).
@@ -40,21 +40,9 @@ pub struct MotorThermal {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawMotorMap {
-    /// File format version, must be 1.
-    pub version: u32,
-    /// Map name.
-    pub name: String,
-    /// One-line description.
-    pub description: String,
-    /// Provenance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<Source>,
-    /// Licence notice of the data, verbatim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub licence: Option<String>,
-    /// Notes on conversions and choices.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
+    /// The header every map file shares (version, name, description, provenance).
+    #[serde(flatten)]
+    pub header: MapHeader,
     /// Speed axis, rad/s, strictly increasing, ≥ 0.
     pub speed_rad_per_s: Vec<f64>,
     /// Torque axis, N·m, strictly increasing, symmetric about zero and containing zero.
@@ -159,14 +147,7 @@ impl MotorMap {
     /// Check a raw motor map and build the validated one (derives the electrical power map). Errors name
     /// the field with its index, e.g. `efficiency[3][4]`.
     pub fn new(raw: RawMotorMap) -> Result<Self, Invalid> {
-        let info = MapInfo::new(
-            raw.version,
-            raw.name,
-            raw.description,
-            raw.source,
-            raw.licence,
-            raw.notes,
-        )?;
+        let info = MapInfo::from_header(raw.header)?;
         let speed = raw.speed_rad_per_s;
         let torque = raw.torque_n_m;
         let efficiency = map_file::grid(
@@ -252,14 +233,8 @@ impl MotorMap {
 
     /// The file form of this map.
     pub fn to_raw(&self) -> RawMotorMap {
-        let i = &self.info;
         RawMotorMap {
-            version: map_file::FORMAT_VERSION,
-            name: i.name.clone(),
-            description: i.description.clone(),
-            source: i.source.clone(),
-            licence: i.licence.clone(),
-            notes: i.notes.clone(),
+            header: self.info.header(),
             speed_rad_per_s: self.speed_axis_rad_per_s().to_vec(),
             torque_n_m: self.torque_axis_n_m().to_vec(),
             efficiency: map_file::rows(&self.efficiency),
@@ -416,7 +391,7 @@ impl MotorMap {
     pub fn scaled_by_torque(&self, factor: f64) -> Result<Self, Invalid> {
         check::positive("torque_scale", factor, "")?;
         let mut raw = self.to_raw();
-        raw.notes.push(format!(
+        raw.header.notes.push(format!(
             "scaled by torque: factor {factor} at the same speeds (continuous power {:.1} W → {:.1} W)",
             self.max_power_w(),
             self.max_power_w() * factor

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::map_file::{self, check_each, MapInfo, Source};
+use crate::map_file::{self, check_each, MapHeader, MapInfo};
 use crate::numerics::table::Table1;
 use crate::powertrain::engine::species::{PerSpecies, Species};
 
@@ -151,21 +151,9 @@ pub struct CatalystThermal {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawCatalystMap {
-    /// File format version, must be 1.
-    pub version: u32,
-    /// Map name.
-    pub name: String,
-    /// One-line description.
-    pub description: String,
-    /// Provenance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<Source>,
-    /// Licence notice of the data, verbatim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub licence: Option<String>,
-    /// Notes on conversions and choices.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
+    /// The header every map file shares (version, name, description, provenance).
+    #[serde(flatten)]
+    pub header: MapHeader,
     /// Catalyst temperature breakpoints, °C, strictly increasing.
     pub temperature_c: Vec<f64>,
     /// HC conversion fraction at each temperature, in [0, 1].
@@ -287,14 +275,7 @@ impl CatalystMap {
     /// Check a raw catalyst map and build the validated one. Errors name the field, e.g.
     /// `co_conversion[3]` or `thermal.mass_kg.monolith`.
     pub fn new(raw: RawCatalystMap) -> Result<Self, Invalid> {
-        let info = MapInfo::new(
-            raw.version,
-            raw.name,
-            raw.description,
-            raw.source,
-            raw.licence,
-            raw.notes,
-        )?;
+        let info = MapInfo::from_header(raw.header)?;
         let temperature_c = &raw.temperature_c;
         let curve = |field: &str, values: Vec<f64>| -> Result<Table1, Invalid> {
             let t = map_file::curve("temperature_c", temperature_c, field, values)?;
@@ -324,15 +305,9 @@ impl CatalystMap {
 
     /// The file form of this map.
     pub fn to_raw(&self) -> RawCatalystMap {
-        let i = &self.info;
         let [hc, co, nox] = &self.conversion;
         RawCatalystMap {
-            version: map_file::FORMAT_VERSION,
-            name: i.name.clone(),
-            description: i.description.clone(),
-            source: i.source.clone(),
-            licence: i.licence.clone(),
-            notes: i.notes.clone(),
+            header: self.info.header(),
             temperature_c: hc.x().to_vec(),
             hc_conversion: hc.y().to_vec(),
             co_conversion: co.y().to_vec(),

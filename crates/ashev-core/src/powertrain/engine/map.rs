@@ -68,14 +68,7 @@ impl EngineMap {
     /// Check a raw engine map and build the validated one (derives missing g/s maps and the exhaust
     /// temperature map). Errors name the field with its index, e.g. `fuel_g_per_kwh[3][4]`.
     pub fn new(raw: RawEngineMap) -> Result<Self, Invalid> {
-        let info = MapInfo::new(
-            raw.version,
-            raw.name,
-            raw.description,
-            raw.source,
-            raw.licence,
-            raw.notes,
-        )?;
+        let info = MapInfo::from_header(raw.header)?;
         let speed = raw.speed_rad_per_s;
         let torque = raw.torque_n_m;
         let (fuel_bs, fuel_rate) = map_pair(
@@ -191,16 +184,10 @@ impl EngineMap {
 
     /// The file form of this map, with the g/s maps written out.
     pub fn to_raw(&self) -> RawEngineMap {
-        let i = &self.info;
         let [hc, co, nox] = &self.emissions_g_per_kwh;
         let [hc_s, co_s, nox_s] = &self.emissions_g_per_s;
         RawEngineMap {
-            version: map_file::FORMAT_VERSION,
-            name: i.name.clone(),
-            description: i.description.clone(),
-            source: i.source.clone(),
-            licence: i.licence.clone(),
-            notes: i.notes.clone(),
+            header: self.info.header(),
             speed_rad_per_s: self.speed_axis_rad_per_s().to_vec(),
             torque_n_m: self.torque_axis_n_m().to_vec(),
             fuel_g_per_kwh: map_file::rows(&self.fuel_g_per_kwh),
@@ -424,7 +411,7 @@ impl EngineMap {
     pub fn scaled_by_torque(&self, factor: f64) -> Result<Self, Invalid> {
         check::positive("torque_scale", factor, "")?;
         let mut raw = self.to_raw();
-        raw.notes.push(format!(
+        raw.header.notes.push(format!(
             "scaled by torque: factor {factor} at the same speeds (peak power {:.1} W → {:.1} W)",
             self.max_power_w(),
             self.max_power_w() * factor

@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::check;
 use crate::error::Invalid;
-use crate::map_file::{self, check_grid, Source};
+use crate::map_file::{self, check_grid, MapHeader};
 use crate::numerics::table::Table2;
 
 /// ADVISOR's brake-specific → rate conversion at one grid point: `g_per_kwh × (T·ω / 1000) / 3600`, g/s.
@@ -89,21 +89,9 @@ pub struct EngineExhaust {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RawEngineMap {
-    /// File format version, must be 1.
-    pub version: u32,
-    /// Map name.
-    pub name: String,
-    /// One-line description.
-    pub description: String,
-    /// Provenance.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub source: Option<Source>,
-    /// Licence notice of the data, verbatim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub licence: Option<String>,
-    /// Notes on conversions and choices.
-    #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub notes: Vec<String>,
+    /// The header every map file shares (version, name, description, provenance).
+    #[serde(flatten)]
+    pub header: MapHeader,
     /// Speed axis, rad/s, strictly increasing, ≥ 0.
     pub speed_rad_per_s: Vec<f64>,
     /// Torque axis, N·m, strictly increasing, ≥ 0.
