@@ -10,7 +10,7 @@
 
 pub mod batch;
 pub mod check;
-pub mod csv_table;
+pub(crate) mod csv_table;
 pub mod cycle;
 pub mod error;
 pub mod fuzzy;
