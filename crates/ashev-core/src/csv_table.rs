@@ -21,10 +21,7 @@ impl CsvTable {
     /// Read and split the file at `path` (named by its display form in errors); [`Error::Io`] if it
     /// cannot be read.
     pub(crate) fn read(path: &Path) -> Result<CsvTable> {
-        let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = std::fs::read_to_string(path).map_err(Error::io(path))?;
         CsvTable::parse(&text, &path.display().to_string())
     }
 

@@ -78,6 +78,14 @@ fn location(path: &std::path::Path, line: Option<usize>, column: Option<usize>) 
 }
 
 impl Error {
+    /// For `map_err`: an I/O error on `path` as [`Error::Io`].
+    pub fn io(path: &std::path::Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
+        move |source| Error::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
     /// An [`Error::Argument`] for `name` = `value`.
     pub fn argument(name: &str, value: impl fmt::Display, allowed: impl Into<String>) -> Self {
         Error::Argument {

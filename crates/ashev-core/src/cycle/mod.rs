@@ -95,10 +95,7 @@ impl DriveCycle {
                 } else {
                     base_dir.join(path)
                 };
-                let text = std::fs::read_to_string(&full).map_err(|source| Error::Io {
-                    path: full.clone(),
-                    source,
-                })?;
+                let text = std::fs::read_to_string(&full).map_err(Error::io(&full))?;
                 let file = full.display().to_string();
                 let (t, v) = parse_csv(&text, &file)?;
                 let c = DriveCycle::from_samples(&name, t, v).map_err(|e| e.in_file(&file))?;

@@ -1,7 +1,7 @@
 //! Inference for one pair of inputs: fuzzification, the rules of the sets that are on, aggregation and the
 //! exact centre of gravity (the formulas are in the [module documentation](super)).
 
-use super::{Aggregation, FuzzySet, FuzzySystem, Variable, INPUTS, MAX_SETS};
+use super::set::{Aggregation, FuzzySet, Variable, INPUTS, MAX_SETS};
 
 /// What an inference gives before the fallbacks of [`FuzzySystem::eval2`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,36 +51,41 @@ impl On {
     }
 }
 
-impl FuzzySystem {
-    /// Fuzzify both inputs, fire the rules of the combinations of sets that are on (premise = min of the
-    /// memberships), aggregate and take the centre of gravity.
-    pub(super) fn infer(&self, x: [f64; INPUTS]) -> Outcome {
-        if x.iter().any(|v| v.is_nan()) {
-            return Outcome::BadInput;
-        }
-        let mut on = [On::NONE, On::NONE];
-        for ((on, var), &x) in on.iter_mut().zip(&self.inputs).zip(&x) {
-            on.fuzzify(var, x);
-        }
-        let [on0, on1] = &on;
-        let n1 = self.inputs[1].sets.len();
-        let sets = &self.output.sets;
-        let mut fired = Fired::new(self.aggregation);
-        for (i, m0) in on0.iter() {
-            for (j, m1) in on1.iter() {
-                let out = self.rules[i * n1 + j];
-                if out != 0 {
-                    let k = out as usize - 1;
-                    fired.fire(&sets[k], k, m0.min(m1));
-                }
+/// Fuzzify both inputs, fire the rules of the combinations of sets that are on (premise = min of the
+/// memberships), aggregate and take the centre of gravity. `rules` is the row-major rule table (cell
+/// `i·n1 + j` the 1-based output set of "input 0 in set i and input 1 in set j", 0 = no rule).
+pub(super) fn infer(
+    inputs: &[Variable; INPUTS],
+    rules: &[u8],
+    output: &Variable,
+    aggregation: Aggregation,
+    x: [f64; INPUTS],
+) -> Outcome {
+    if x.iter().any(|v| v.is_nan()) {
+        return Outcome::BadInput;
+    }
+    let mut on = [On::NONE, On::NONE];
+    for ((on, var), &x) in on.iter_mut().zip(inputs).zip(&x) {
+        on.fuzzify(var, x);
+    }
+    let [on0, on1] = &on;
+    let n1 = inputs[1].sets.len();
+    let sets = &output.sets;
+    let mut fired = Fired::new(aggregation);
+    for (i, m0) in on0.iter() {
+        for (j, m1) in on1.iter() {
+            let out = rules[i * n1 + j];
+            if out != 0 {
+                let k = out as usize - 1;
+                fired.fire(&sets[k], k, m0.min(m1));
             }
         }
-        let (area, moment) = fired.moments(sets);
-        if area > 0.0 && area.is_finite() && moment.is_finite() {
-            Outcome::Value(moment / area)
-        } else {
-            Outcome::NoRuleFired
-        }
+    }
+    let (area, moment) = fired.moments(sets);
+    if area > 0.0 && area.is_finite() && moment.is_finite() {
+        Outcome::Value(moment / area)
+    } else {
+        Outcome::NoRuleFired
     }
 }
 

@@ -6,47 +6,12 @@ use std::fmt;
 use serde::de::{self, Deserializer, SeqAccess, Visitor};
 use serde::{Deserialize, Serialize};
 
-use super::{Aggregation, FuzzySet, Variable, INPUTS, MAX_SETS};
+use super::set::{Aggregation, FuzzySet, Shape, Variable, INPUTS, MAX_SETS};
 use crate::error::Invalid;
 use crate::map_file::MapHeader;
 
 // ------------------------------------------------------------------------------------------------
 // File form (raw twins)
-
-/// The shape of a membership function as written in a file.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Shape {
-    /// `points: [a, b, c]`, `a ≤ b ≤ c`, `a < c`: 0 at `a`, 1 at `b`, 0 at `c`.
-    Triangle,
-    /// `points: [a, b, c, d]`, `a ≤ b ≤ c ≤ d`, `a < d`: 0 at `a`, 1 on `[b, c]`, 0 at `d`.
-    Trapezoid,
-    /// `points: [c, d]`, `c ≤ d`: 1 from the universe minimum up to `c`, 0 from `d` on (open to the left:
-    /// inputs below the universe are clamped, so the set saturates there).
-    LeftShoulder,
-    /// `points: [a, b]`, `a ≤ b`: 0 up to `a`, 1 from `b` to the universe maximum (open to the right).
-    RightShoulder,
-}
-
-impl Shape {
-    /// Number of `points` the shape takes.
-    pub fn point_count(self) -> usize {
-        match self {
-            Shape::Triangle => 3,
-            Shape::Trapezoid => 4,
-            Shape::LeftShoulder | Shape::RightShoulder => 2,
-        }
-    }
-
-    fn name(self) -> &'static str {
-        match self {
-            Shape::Triangle => "triangle",
-            Shape::Trapezoid => "trapezoid",
-            Shape::LeftShoulder => "left_shoulder",
-            Shape::RightShoulder => "right_shoulder",
-        }
-    }
-}
 
 /// A fuzzy set as written, not yet checked (raw twin of [`FuzzySet`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

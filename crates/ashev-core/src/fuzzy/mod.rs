@@ -72,118 +72,22 @@
 
 mod infer;
 mod load;
+mod set;
 #[cfg(test)]
 mod tests;
 
 use std::path::Path;
 
-use serde::{Deserialize, Serialize};
+use serde::Deserialize;
 
 use crate::error::{Invalid, Result};
 use crate::map_file::{self, ComponentMap, MapInfo};
 use crate::resources::ResourceKind;
 
-use infer::Outcome;
+use infer::{infer, Outcome};
 use load::{rule_table, variable};
-pub use load::{RawFuzzySet, RawFuzzySystem, RawVariable, RuleTable, Shape};
-
-/// Number of inputs of a [`FuzzySystem`] (the HEV controller's scaled torque request and scaled SOC).
-pub const INPUTS: usize = 2;
-
-/// Most fuzzy sets per input or output variable (fixed so that evaluation needs no heap allocation).
-pub const MAX_SETS: usize = 32;
-
-/// How the clipped output sets of the fired rules are combined before defuzzification.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Aggregation {
-    /// Standard Mamdani: pointwise max of the clipped sets (rules implying the same set count once, at their
-    /// strongest); the centroid of that envelope.
-    #[default]
-    Max,
-    /// Each fired rule's clipped set counted separately: Σ moment / Σ area over the rules. ADVISOR's
-    /// `mfuzzy_*.m` compute exactly this ("centre of gravity over fired rules").
-    Sum,
-}
-
-// ------------------------------------------------------------------------------------------------
-// Validated form
-
-/// A checked fuzzy set: a membership function stored as trapezoid corners `a ≤ b ≤ c ≤ d`, `a < d`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FuzzySet {
-    name: String,
-    shape: Shape,
-    corners: [f64; 4],
-}
-
-impl FuzzySet {
-    /// The set's label.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// The shape it was written as.
-    pub fn shape(&self) -> Shape {
-        self.shape
-    }
-
-    /// Trapezoid corners `[a, b, c, d]`: μ = 0 outside `(a, d)`, 1 on `[b, c]`, linear in between.
-    pub fn corners(&self) -> [f64; 4] {
-        self.corners
-    }
-
-    /// Membership μ(x) in [0, 1] (x is not clamped here).
-    #[inline]
-    pub fn membership(&self, x: f64) -> f64 {
-        membership(&self.corners, x)
-    }
-}
-
-#[inline]
-fn membership(k: &[f64; 4], x: f64) -> f64 {
-    let [a, b, c, d] = *k;
-    if x >= b && x <= c {
-        1.0
-    } else if x > a && x < b {
-        (x - a) / (b - a)
-    } else if x > c && x < d {
-        (d - x) / (d - c)
-    } else {
-        0.0
-    }
-}
-
-/// A checked input or output variable: a universe `[min, max]` and its fuzzy sets.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Variable {
-    name: String,
-    description: String,
-    universe: [f64; 2],
-    sets: Vec<FuzzySet>,
-}
-
-impl Variable {
-    /// The variable's name.
-    pub fn name(&self) -> &str {
-        &self.name
-    }
-
-    /// What it means (documentation only; may be empty).
-    pub fn description(&self) -> &str {
-        &self.description
-    }
-
-    /// `[min, max]` of the universe.
-    pub fn universe(&self) -> [f64; 2] {
-        self.universe
-    }
-
-    /// The fuzzy sets (rule indices are 1-based into this list).
-    pub fn sets(&self) -> &[FuzzySet] {
-        &self.sets
-    }
-}
+pub use load::{RawFuzzySet, RawFuzzySystem, RawVariable, RuleTable};
+pub use set::{Aggregation, FuzzySet, Shape, Variable, INPUTS, MAX_SETS};
 
 /// A checked two-input Mamdani fuzzy system (see the [module documentation](self) for the inference and
 /// the format).
@@ -293,6 +197,12 @@ impl FuzzySystem {
     /// Number of rules (non-zero table cells).
     pub fn rule_count(&self) -> usize {
         self.rule_count
+    }
+
+    /// The inference of this system at `x` ([`infer`]), before the fallbacks of [`FuzzySystem::eval2`].
+    #[inline]
+    fn infer(&self, x: [f64; INPUTS]) -> Outcome {
+        infer(&self.inputs, &self.rules, &self.output, self.aggregation, x)
     }
 
     /// The crisp output for input 0 = `x0` and input 1 = `x1`, in the output variable's units.

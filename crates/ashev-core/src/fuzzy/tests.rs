@@ -3,6 +3,7 @@
 
 use super::infer::{clipped_moments, envelope_moments};
 use super::load::fuzzy_set;
+use super::set::membership;
 use super::*;
 
 // --------------------------------------------------------------------------------------------

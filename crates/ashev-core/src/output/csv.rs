@@ -1,7 +1,6 @@
 //! The channels as CSV: one header line of names with units, one line per row.
 
-use super::io;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::record::Sink;
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -19,7 +18,7 @@ impl CsvSink {
     /// Create `path`; the header is written when the run names its channels.
     pub fn create(path: impl Into<PathBuf>) -> Result<Self> {
         let path = path.into();
-        let file = File::create(&path).map_err(io(&path))?;
+        let file = File::create(&path).map_err(Error::io(&path))?;
         let out = BufWriter::with_capacity(1 << 16, file);
         Ok(Self {
             out,
@@ -31,14 +30,14 @@ impl CsvSink {
 
     /// Flush and close.
     pub fn finish(mut self) -> Result<()> {
-        self.out.flush().map_err(io(&self.path))?;
-        self.out.get_ref().sync_all().map_err(io(&self.path))
+        self.out.flush().map_err(Error::io(&self.path))?;
+        self.out.get_ref().sync_all().map_err(Error::io(&self.path))
     }
 }
 
 impl Sink for CsvSink {
     fn begin(&mut self, channels: &[&str]) -> Result<()> {
-        writeln!(self.out, "{}", channels.join(",")).map_err(io(&self.path))
+        writeln!(self.out, "{}", channels.join(",")).map_err(Error::io(&self.path))
     }
 
     fn row(&mut self, values: &[f64]) -> Result<()> {
@@ -52,6 +51,6 @@ impl Sink for CsvSink {
         self.buf.push('\n');
         self.out
             .write_all(self.buf.as_bytes())
-            .map_err(io(&self.path))
+            .map_err(Error::io(&self.path))
     }
 }

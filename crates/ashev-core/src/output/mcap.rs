@@ -1,6 +1,5 @@
 //! The channels as MCAP: one JSON-encoded topic per subsystem.
 
-use super::io;
 use crate::error::{Error, Result};
 use crate::record::{channel_unit, Sink, TIME_COLUMN};
 use std::fs::File;
@@ -42,7 +41,7 @@ impl McapSink {
     /// Create `path` (uncompressed, chunked, with summary and indexes).
     pub fn create(path: impl Into<PathBuf>) -> Result<Self> {
         let path = path.into();
-        let file = File::create(&path).map_err(io(&path))?;
+        let file = File::create(&path).map_err(Error::io(&path))?;
         let writer = mcap::WriteOptions::new()
             .compression(None)
             .profile("")

@@ -17,13 +17,6 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 /// An [`Error::Io`] at `path`.
-fn io(path: &Path) -> impl FnOnce(std::io::Error) -> Error + '_ {
-    move |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    }
-}
-
 /// A folder being written; it becomes `final_path` on [`StagedDir::commit`] and vanishes if dropped.
 pub struct StagedDir {
     final_path: PathBuf,
@@ -39,16 +32,16 @@ impl StagedDir {
             .parent()
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."));
-        fs::create_dir_all(&parent).map_err(io(&parent))?;
+        fs::create_dir_all(&parent).map_err(Error::io(&parent))?;
         let name = final_path
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
         let tmp_path = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if tmp_path.exists() {
-            fs::remove_dir_all(&tmp_path).map_err(io(&tmp_path))?;
+            fs::remove_dir_all(&tmp_path).map_err(Error::io(&tmp_path))?;
         }
-        fs::create_dir(&tmp_path).map_err(io(&tmp_path))?;
+        fs::create_dir(&tmp_path).map_err(Error::io(&tmp_path))?;
         Ok(Self {
             final_path,
             tmp_path,
@@ -73,7 +66,7 @@ impl StagedDir {
         ));
         let had_old = self.final_path.exists();
         if had_old {
-            fs::rename(&self.final_path, &old).map_err(io(&self.final_path))?;
+            fs::rename(&self.final_path, &old).map_err(Error::io(&self.final_path))?;
         }
         if let Err(e) = fs::rename(&self.tmp_path, &self.final_path) {
             if had_old {
@@ -87,7 +80,7 @@ impl StagedDir {
         }
         self.committed = true;
         if had_old {
-            fs::remove_dir_all(&old).map_err(io(&old))?;
+            fs::remove_dir_all(&old).map_err(Error::io(&old))?;
         }
         Ok(self.final_path.clone())
     }
@@ -111,7 +104,7 @@ pub fn summary_json(s: &Summary) -> String {
 /// Write `summary.json` into `dir`.
 pub fn write_summary(dir: &Path, s: &Summary) -> Result<()> {
     let p = dir.join("summary.json");
-    fs::write(&p, summary_json(s)).map_err(io(&p))
+    fs::write(&p, summary_json(s)).map_err(Error::io(&p))
 }
 
 /// Output formats of a variant's folder.

@@ -56,79 +56,32 @@ pub mod report;
 pub mod roadload;
 pub(crate) mod shaft;
 pub mod spec;
+pub mod step;
 pub mod strategy;
+mod totals;
 pub mod trace;
 
 use crate::error::{Error, Result};
 use audit::StepFlows;
 use driveline::ShiftSchedule;
 use driveline::WheelBalance;
-use electric::{BatteryStep, Electric};
-use engine::{EngineOp, EngineUnit};
+use electric::Electric;
+use engine::EngineUnit;
 use gearbox::Gearbox;
 use hev::HevParts;
-use report::Totals;
 use roadload::{RoadLoad, WheelDemand};
 use shaft::{ShaftInput, ShaftOutput};
+use totals::Totals;
 use trace::TraceEstimator;
 
 pub use audit::{EnergyAudit, PowertrainSummary};
 pub use checked::Checked;
 pub use driveline::ClutchMode;
 pub use spec::{ConventionalSpec, EngineSideSpec, HevSpec, PowertrainSpec, ShiftSpec};
+pub use step::{AsLoad, PowertrainStep, SHORTAGE_TIME_THRESHOLD_W};
 pub use strategy::{
     BaselineSpec, BaselineStrategy, EnergyManager, SplitDecision, SplitRequest, StrategySpec,
 };
-
-/// Mean shortage power above which a step counts towards `shortage_time_s`, W.
-pub const SHORTAGE_TIME_THRESHOLD_W: f64 = 1.0;
-
-/// The active suspension's draw over one powertrain step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct AsLoad {
-    /// Supply energy drawn over the step, J (mean power = energy / dt). Negative (regeneration to the bus)
-    /// only for the HEV.
-    pub supply_energy_j: f64,
-}
-
-/// What happened in one step (the values behind [`Powertrain::channel_names`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct PowertrainStep {
-    /// Time at the end of the step, s.
-    pub time_s: f64,
-    /// Gear, 1 = first.
-    pub gear: u32,
-    /// Mean vehicle speed, m/s.
-    pub vehicle_speed_m_per_s: f64,
-    /// Mean wheel power asked by the cycle, W.
-    pub wheel_power_w: f64,
-    /// Clutch mode.
-    pub clutch: ClutchMode,
-    /// The engine's operation (speed, demand, delivered torque, fuel, emissions, temperatures).
-    pub engine: EngineOp,
-    /// Motor torque (at the motor), N·m.
-    pub motor_torque_n_m: f64,
-    /// Motor speed, rad/s.
-    pub motor_speed_rad_per_s: f64,
-    /// Motor electrical power, W (> 0 motoring).
-    pub motor_power_w: f64,
-    /// Battery (HEV).
-    pub battery: BatteryStep,
-    /// State of charge at the end of the step (HEV; 0 otherwise).
-    pub soc: f64,
-    /// Bus power: motor + accessories + AS, W (HEV).
-    pub bus_power_w: f64,
-    /// Mean shortage power (shaft, engine loads, bus), W.
-    pub shortage_power_w: f64,
-    /// Mean friction-brake power, W.
-    pub friction_brake_power_w: f64,
-    /// Mean clutch-slip power, W.
-    pub clutch_slip_power_w: f64,
-    /// Mean active-suspension supply power, W.
-    pub as_power_w: f64,
-    /// Estimated speed error behind the cycle, m/s.
-    pub trace_speed_error_m_per_s: f64,
-}
 
 #[derive(Clone)]
 enum Kind {
@@ -276,7 +229,7 @@ impl Powertrain {
         // Report.
         let mut result =
             Ok(self.report_step(shaft.gear, &demand, &input, &out, &flows, soc, trace_error));
-        report::check_finite(&mut result, self.totals.time_s);
+        step::check_finite(&mut result, self.totals.time_s);
         result
     }
 

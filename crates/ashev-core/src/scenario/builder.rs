@@ -1,10 +1,9 @@
 //! [`ScenarioBuilder`]: a runnable scenario from Rust values, without writing YAML, checked by the same
 //! code as a loaded file (the builder writes the document the loader would read and loads it).
 
-use super::{first_failure, Scenario};
-use super::{
-    load_document, ScenarioSpec, SimulationSpec, Source, VehicleSelection, SCENARIO_VERSION,
-};
+use super::load::{first_failure, load_document};
+use super::source::Source;
+use super::spec::{Scenario, ScenarioSpec, SimulationSpec, VehicleSelection, SCENARIO_VERSION};
 use crate::cycle::CycleSpec;
 use crate::error::{Error, Result};
 use crate::powertrain::PowertrainSpec;

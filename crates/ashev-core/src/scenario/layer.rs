@@ -3,10 +3,8 @@
 
 use super::locate::locate_path;
 use super::path::FieldPath;
-use super::{
-    invalid_path, serde_failure, short, strip_location, valid_name, ScenarioSpec, Source, Variant,
-    VehicleSelection,
-};
+use super::source::{invalid_path, serde_failure, short, strip_location, valid_name, Source};
+use super::spec::{ScenarioSpec, Variant, VehicleSelection};
 use crate::cycle::CYCLE_KINDS;
 use crate::error::{Error, Invalid, Result};
 use crate::resources::{self, ResourceKind};
@@ -193,10 +191,7 @@ fn resolve_vehicle(
                     ),
                 ));
             }
-            let t = std::fs::read_to_string(&p).map_err(|source| Error::Io {
-                path: p.clone(),
-                source,
-            })?;
+            let t = std::fs::read_to_string(&p).map_err(Error::io(&p))?;
             (p, t)
         }
     };

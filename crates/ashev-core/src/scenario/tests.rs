@@ -1,7 +1,7 @@
 use super::layer::deep_merge;
 use super::locate::*;
 use super::path::*;
-use super::*;
+use serde_yaml::Value;
 
 #[test]
 fn paths_round_trip() {

@@ -1,0 +1,123 @@
+//! Loading: a scenario file read, its variants split off, each layered and checked ([`load`],
+//! [`load_lenient`] and their `_str` forms).
+
+use super::layer;
+use super::path::FieldPath;
+use super::source::{short, strip_location, Source};
+use super::spec::{Scenario, SCENARIO_VERSION};
+use crate::error::{Error, Result};
+use serde_yaml::Value;
+use std::path::{Path, PathBuf};
+
+/// Load, layer and check a scenario file.
+pub fn load(path: impl AsRef<Path>) -> Result<Scenario> {
+    let path = path.as_ref();
+    load_str(&read(path)?, path)
+}
+
+/// Load, layer and check scenario text that came from `path` (used for messages and relative paths).
+pub fn load_str(text: &str, path: &Path) -> Result<Scenario> {
+    first_failure(load_str_lenient(text, path)?)
+}
+
+/// The scenario if every variant is valid, else the first variant's error.
+pub(super) fn first_failure(
+    (scenario, mut failed): (Scenario, Vec<(String, Error)>),
+) -> Result<Scenario> {
+    match failed.is_empty() {
+        true => Ok(scenario),
+        false => Err(failed.remove(0).1),
+    }
+}
+
+/// Load a scenario file keeping the variants that are valid: returns the scenario with those variants and
+/// the (name, error) of each variant that is not. Fails as a whole when the file itself is unreadable or
+/// malformed, or when no variant is valid.
+pub fn load_lenient(path: impl AsRef<Path>) -> Result<(Scenario, Vec<(String, Error)>)> {
+    let path = path.as_ref();
+    load_str_lenient(&read(path)?, path)
+}
+
+fn read(path: &Path) -> Result<String> {
+    std::fs::read_to_string(path).map_err(Error::io(path))
+}
+
+/// As [`load_lenient`], for text that came from `path`.
+pub fn load_str_lenient(text: &str, path: &Path) -> Result<(Scenario, Vec<(String, Error)>)> {
+    let root: Value = serde_yaml::from_str(text).map_err(|e| Error::Scenario {
+        path: path.to_path_buf(),
+        line: e.location().map(|l| l.line()),
+        column: e.location().map(|l| l.column()),
+        field: String::new(),
+        message: strip_location(&e.to_string()),
+    })?;
+    let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    load_document(
+        &Source {
+            path,
+            text,
+            root: &root,
+        },
+        base_dir,
+    )
+}
+
+/// Layer and check every variant of the document `src.root`; relative paths resolve against `base_dir`.
+pub(super) fn load_document(
+    src: &Source<'_>,
+    base_dir: PathBuf,
+) -> Result<(Scenario, Vec<(String, Error)>)> {
+    let Value::Mapping(map) = src.root else {
+        return Err(src.error(
+            None,
+            &FieldPath::root(),
+            "a scenario must be a YAML mapping (key: value lines)".into(),
+        ));
+    };
+    match map.get("version") {
+        Some(Value::Number(n)) if n.as_u64() == Some(SCENARIO_VERSION as u64) => {}
+        Some(v) => {
+            return Err(src.error(
+                None,
+                &FieldPath::root().key("version"),
+                format!("must be {SCENARIO_VERSION}, got {}", short(v)),
+            ))
+        }
+        None => {
+            return Err(src.error(
+                None,
+                &FieldPath::root(),
+                format!("missing field `version` (must be {SCENARIO_VERSION})"),
+            ))
+        }
+    }
+    let (base, overlays) = layer::split_variants(src, map)?;
+    let has_variants = map.contains_key("variants");
+    let mut variants = Vec::with_capacity(overlays.len());
+    let mut failed = Vec::new();
+    for (i, (name, overlay)) in overlays.iter().enumerate() {
+        let vi = has_variants.then_some(i);
+        match layer::load_variant(src, &base, vi, name, overlay, &base_dir) {
+            Ok(v) => variants.push(v),
+            Err(e) => failed.push((name.clone(), e)),
+        }
+    }
+    if variants.is_empty() {
+        return Err(failed.remove(0).1);
+    }
+    let name = variants[0].spec.name.clone().unwrap_or_else(|| {
+        src.path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default()
+    });
+    Ok((
+        Scenario {
+            path: src.path.to_path_buf(),
+            base_dir,
+            name,
+            variants,
+        },
+        failed,
+    ))
+}

@@ -1,0 +1,102 @@
+//! The text being loaded and how an error points into it: a field path from a serde failure or a check,
+//! the field's line and column (in the variant's override when the value came from there), and the small
+//! text helpers of the messages.
+
+use super::locate::locate_path;
+use super::path::{FieldPath, Segment};
+use crate::error::{Error, Invalid};
+use serde_yaml::Value;
+use std::path::Path;
+
+/// Turn a serde_path_to_error failure into (field path, message).
+pub(super) fn serde_failure(
+    e: serde_path_to_error::Error<serde_yaml::Error>,
+) -> (FieldPath, String) {
+    let mut segs = Vec::new();
+    for s in e.path().iter() {
+        match s {
+            serde_path_to_error::Segment::Seq { index } => segs.push(Segment::Index(*index)),
+            serde_path_to_error::Segment::Map { key } => segs.push(Segment::Key(key.clone())),
+            serde_path_to_error::Segment::Enum { variant } => {
+                segs.push(Segment::Key(variant.clone()))
+            }
+            serde_path_to_error::Segment::Unknown => {}
+        }
+    }
+    let msg = strip_location(&e.into_inner().to_string());
+    // The unknown (or missing) key itself is the field to point at.
+    if let Some(rest) = msg
+        .strip_prefix("unknown field `")
+        .or_else(|| msg.strip_prefix("missing field `"))
+    {
+        if let Some(end) = rest.find('`') {
+            let key = Segment::Key(rest[..end].to_string());
+            // Paths through a `try_from` section already end at the key.
+            if segs.last() != Some(&key) {
+                segs.push(key);
+            }
+        }
+    }
+    (segs.into(), msg)
+}
+
+/// The field an [`Invalid`] names, as a path (the root if it names none).
+pub(super) fn invalid_path(inv: &Invalid) -> FieldPath {
+    FieldPath::parse(&inv.field).unwrap_or_default()
+}
+
+/// What the scenario's text is, for locating fields.
+pub(super) struct Source<'a> {
+    pub(super) path: &'a Path,
+    pub(super) text: &'a str,
+    pub(super) root: &'a Value,
+}
+
+impl Source<'_> {
+    /// An error for `field` (path in the layered document of variant `variant`): pointed at the variant's
+    /// override if the value came from there, else at the base scenario.
+    pub(super) fn error(
+        &self,
+        variant: Option<usize>,
+        field: &FieldPath,
+        message: String,
+    ) -> Error {
+        let in_variant = variant.map(|i| FieldPath::root().key("variants").index(i).join(field));
+        let d_base = field.depth_in(self.root);
+        let d_var = in_variant
+            .as_ref()
+            .map_or(0, |p| p.depth_in(self.root).saturating_sub(2));
+        let shown = match in_variant {
+            Some(p) if d_var > 0 && d_var >= d_base => p,
+            _ => field.clone(),
+        };
+        let loc = locate_path(self.text, &shown);
+        Error::Scenario {
+            path: self.path.to_path_buf(),
+            line: loc.map(|l| l.0),
+            column: loc.map(|l| l.1),
+            field: shown.to_string(),
+            message,
+        }
+    }
+}
+
+pub(super) fn valid_name(s: &str) -> bool {
+    !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+pub(super) fn short(v: &Value) -> String {
+    serde_yaml::to_string(v)
+        .map(|s| s.trim().to_string())
+        .unwrap_or_default()
+}
+
+/// serde_yaml appends " at line L column C" of the value it was reading; ours is better placed.
+pub(super) fn strip_location(msg: &str) -> String {
+    match msg.find(" at line ") {
+        Some(p) => msg[..p].to_string(),
+        None => msg.to_string(),
+    }
+}

@@ -1,0 +1,166 @@
+//! What a scenario file holds once read: the spec of one layered variant ([`ScenarioSpec`]: vehicle,
+//! suspension, road, cycle, powertrain, simulation), a checked runnable [`Variant`] and the [`Scenario`]
+//! with all its variants.
+
+use crate::check;
+use crate::cycle::CycleSpec;
+use crate::error::Invalid;
+use crate::powertrain::PowertrainSpec;
+use crate::ride::{RideModel, SuspensionSpec};
+use crate::road::RoadSpec;
+use crate::vehicle::Vehicle;
+use serde::{Deserialize, Serialize};
+use serde_yaml::Value;
+use std::path::PathBuf;
+
+/// The only scenario format version so far.
+pub const SCENARIO_VERSION: u32 = 1;
+
+fn default_dt() -> f64 {
+    1e-3
+}
+fn default_decimation() -> u32 {
+    10
+}
+
+/// Time stepping and output rate.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Suspension (ride) step, s (default 0.001). Must resolve the fastest (wheel-hop) mode.
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// Simulated time, s (default: the drive cycle's duration, repeats included).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration_s: Option<f64>,
+    /// Write every n-th step, and the last, to the channel outputs (default 10: 100 Hz at 1 ms).
+    #[serde(default = "default_decimation")]
+    pub output_decimation: u32,
+    /// With a ride and a powertrain: the powertrain steps every n ride steps (default 1, the study's
+    /// "fined" powertrain; n > 1 is multi-rate, the AS energy of the n steps handed over as mean power).
+    #[serde(default = "default_pt_every")]
+    pub powertrain_every_n_steps: u32,
+}
+
+fn default_pt_every() -> u32 {
+    1
+}
+
+impl Default for SimulationSpec {
+    fn default() -> Self {
+        Self {
+            dt_s: default_dt(),
+            duration_s: None,
+            output_decimation: default_decimation(),
+            powertrain_every_n_steps: default_pt_every(),
+        }
+    }
+}
+
+impl SimulationSpec {
+    /// Range checks; `Invalid.field` is relative to the `simulation` mapping.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        check::in_range_open_low("dt_s", self.dt_s, 0.0, 1.0, "s")?;
+        if let Some(d) = self.duration_s {
+            check::in_range_open_low("duration_s", d, 0.0, 1e7, "s")?;
+        }
+        if self.output_decimation == 0 {
+            return Err(Invalid::new(
+                "output_decimation",
+                "must be an integer >= 1, got 0",
+            ));
+        }
+        if !(1..=100_000).contains(&self.powertrain_every_n_steps) {
+            return Err(Invalid::new(
+                "powertrain_every_n_steps",
+                format!(
+                    "must be an integer in [1, 100000], got {}",
+                    self.powertrain_every_n_steps
+                ),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The `vehicle:` mapping of a scenario: a base vehicle and overrides of its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSelection {
+    /// A built-in vehicle name (see `ashev list`) or a vehicle YAML file relative to the scenario.
+    pub base: String,
+    /// Overrides of the base's `ride` values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ride: Option<Value>,
+    /// Overrides of the base's `road_load` values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub road_load: Option<Value>,
+}
+
+/// One variant's scenario after layering, as deserialised.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioSpec {
+    /// Format version; must be 1.
+    pub version: u32,
+    /// Name used for the output folder and tables (default: the file's stem).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Free text.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub description: String,
+    /// The vehicle.
+    pub vehicle: VehicleSelection,
+    /// The suspension (default passive).
+    #[serde(default)]
+    pub suspension: SuspensionSpec,
+    /// The road profile; without one the ride is not simulated (a powertrain-only run).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub road: Option<RoadSpec>,
+    /// The drive cycle the vehicle follows.
+    pub cycle: CycleSpec,
+    /// The powertrain; without one only the ride is simulated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub powertrain: Option<PowertrainSpec>,
+    /// Time stepping and output.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+}
+
+/// One runnable variant: its name, its checked spec and its resolved vehicle.
+#[derive(Debug, Clone)]
+pub struct Variant {
+    /// Variant name (`base` when the file declares no variants).
+    pub name: String,
+    /// The layered, checked scenario.
+    pub spec: ScenarioSpec,
+    /// The vehicle with the scenario's overrides applied.
+    pub vehicle: Vehicle,
+    /// The ride model of `vehicle.ride` and `spec.suspension`, built once when the variant was checked
+    /// (None without a road). A caller that edits those fields afterwards builds it again.
+    pub ride_model: Option<RideModel>,
+}
+
+/// A loaded scenario file.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The file it came from.
+    pub path: PathBuf,
+    /// The folder relative paths in it are resolved against.
+    pub base_dir: PathBuf,
+    /// Scenario name (`name:` or the file stem).
+    pub name: String,
+    /// Its variants, in file order (one named `base` if none are declared).
+    pub variants: Vec<Variant>,
+}
+
+impl VehicleSelection {
+    /// The vehicle `base` (a built-in name or a file relative to the scenario) without overrides.
+    pub fn new(base: impl Into<String>) -> Self {
+        Self {
+            base: base.into(),
+            ride: None,
+            road_load: None,
+        }
+    }
+}
