@@ -173,3 +173,28 @@ fn a_wrong_version_is_refused() {
         other => panic!("expected Data, got {other:?}"),
     }
 }
+
+#[test]
+fn an_unknown_top_level_key_is_pointed_at_its_own_line() {
+    // The header is flattened into each file form, so serde reports an unknown key at the mapping's
+    // start; the loader points the message at the key's line.
+    let good = builtin(ResourceKind::Gearbox, "tx_5spd").unwrap();
+    let mut lines: Vec<&str> = good.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.starts_with("efficiency:"))
+        .unwrap();
+    lines.insert(at, "gear_count: 5");
+    let text = lines.join("\n");
+    let line = at + 1;
+    match parse::<Gearbox>(&text, "g.yaml").unwrap_err() {
+        Error::Data { field, message, .. } => {
+            assert_eq!(field, "gear_count");
+            assert!(
+                message.ends_with(&format!("at line {line} column 1")),
+                "{message}"
+            );
+        }
+        other => panic!("expected Data, got {other:?}"),
+    }
+}

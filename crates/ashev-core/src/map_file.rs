@@ -374,8 +374,28 @@ pub fn load_builtin<T: ComponentMap>(name: &str) -> Result<T> {
 
 /// Parse and check a map of type `T` from YAML text; `file` names it in errors.
 pub fn parse<T: ComponentMap>(text: &str, file: &str) -> Result<T> {
-    let raw: T::Raw = serde_yaml::from_str(text).map_err(|e| yaml_error(file, &e))?;
+    let raw: T::Raw = serde_yaml::from_str(text).map_err(|e| {
+        let mut err = yaml_error(file, &e);
+        point_at_top_level_key(text, &mut err);
+        err
+    })?;
     T::from_raw(raw).map_err(|e| e.in_file(file))
+}
+
+/// An unknown key at the top of a map file is reported by serde (through the flattened header) at the
+/// start of the mapping; point the message at the key's own line instead.
+fn point_at_top_level_key(text: &str, err: &mut Error) {
+    let Error::Data { field, message, .. } = err else {
+        return;
+    };
+    if field.contains(['.', '[']) || !message.starts_with("unknown field `") {
+        return;
+    }
+    let key = format!("{field}:");
+    if let Some(line) = text.lines().position(|l| l.starts_with(&key)) {
+        let head = message.split(" at line ").next().unwrap_or_default();
+        *message = format!("{head} at line {} column 1", line + 1);
+    }
 }
 
 /// A YAML/serde error as [`Error::Data`]: serde_yaml prefixes nested errors with the dotted path
