@@ -219,17 +219,6 @@ impl FuzzyStrategy {
             },
             other => other,
         })?;
-        if fis.inputs().len() != 2 {
-            return Err(Error::Data {
-                file: spec.rule_base.clone(),
-                field: "inputs".to_string(),
-                message: format!(
-                    "the HEV controller needs exactly 2 inputs (scaled torque request, scaled SOC), got {} \
-                     (rule base named by `{RULE_BASE_FIELD}`)",
-                    fis.inputs().len()
-                ),
-            });
-        }
         let line = OptimalLine::compute(engine, &spec.optimal_line).map_err(|e| {
             e.within("parallel_hev.strategy.fuzzy.optimal_line")
                 .in_file("powertrain")
