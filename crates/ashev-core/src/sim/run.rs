@@ -37,12 +37,10 @@ impl RideRun {
                 corners,
                 ..RideFrame::default()
             },
-            recorder: RideRecorder::new(dt_s, part.actuator_efficiency).map_err(|inv| {
-                Error::Diverged {
-                    t_s: 0.0,
-                    channel: inv.to_string(),
-                }
-            })?,
+            // The scenario loader refuses a step the comfort filter cannot take; a variant built
+            // around it is API misuse, not a divergence.
+            recorder: RideRecorder::new(dt_s, part.actuator_efficiency)
+                .map_err(|inv| Error::argument("dt_s", dt_s, inv.to_string()))?,
             supply_handed_j: 0.0,
             cursor: Cursor::default(),
         })
