@@ -24,10 +24,13 @@ def main() -> int:
     out = Path(sys.argv[1] if len(sys.argv) > 1 else "/tmp/ashev_sweeps")
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "ashev-cli"], cwd=REPO, check=True)
     ashev = REPO / "target" / "release" / "ashev"
-    subprocess.run([str(ashev), "run", "scenarios/bumpy_ece.yaml", "scenarios/road_class_sweep.yaml",
-                    "--formats", "none", "--out", str(out), "-q"], cwd=REPO, check=True)
-    bumpy = {v: json.loads((out / "bumpy_ece" / v / "summary.json").read_text())
-             for v in ["conventional_passive", "conventional_active", "hev_passive", "hev_active"]}
+    subprocess.run([str(ashev), "run", "scenarios/bumpy_ece.yaml", "scenarios/random_80.yaml",
+                    "scenarios/road_class_sweep.yaml", "--formats", "none", "--out", str(out), "-q"],
+                   cwd=REPO, check=True)
+    variants = ["conventional_passive", "conventional_active", "hev_passive", "hev_active"]
+    study = {sc: {v: json.loads((out / sc / v / "summary.json").read_text()) for v in variants}
+             for sc in ["bumpy_ece", "random_80"]}
+    bumpy = study["bumpy_ece"]
     yard = bumpy["conventional_active"]["active_suspension"]["mean_positive_power_w"]
     rows = list(csv.DictReader((out / "road_class_sweep" / "sweep.csv").open()))
     act = [r for r in rows if r["variant"] == "conventional_active"]
@@ -61,16 +64,18 @@ def main() -> int:
         print(f"| {k[0]} | {k[1]:g} | " + " | ".join(cells) + " |")
     n = len({key(r) for r in rows})
     print(f"\nactive > passive: conventional {up['conventional']}/{n}, HEV {up['hev']}/{n}\n")
-    print("## Finding 3 with balanced fuel (Bumpy-ECE, HEV variants with simulation.soc_balance)\n")
-    print("| variant | runs | SOC start | ΔSOC | fuel L/100 km (balanced) | SOC-corrected of the balanced run |")
-    print("|---|---|---|---|---|---|")
-    for v in ["hev_passive", "hev_active"]:
-        p = bumpy[v]["powertrain"]
-        b = p["soc_balance"]
-        print(f"| {v} | {b['runs']} | {b['soc_initial']:.5f} | {b['delta_soc']:+.2e} | "
-              f"{p['fuel_l_per_100km']:.4f} | {p['fuel_l_per_100km_soc_corrected']:.4f} |")
-    for v in ["conventional_passive", "conventional_active"]:
-        print(f"| {v} | – | – | – | {bumpy[v]['powertrain']['fuel_l_per_100km']:.4f} | – |")
+    print("## Finding 3 with balanced fuel (HEV variants with simulation.soc_balance)\n")
+    print("| scenario | variant | runs | SOC start | ΔSOC | fuel L/100 km (balanced) | "
+          "SOC-corrected of the balanced run |")
+    print("|---|---|---|---|---|---|---|")
+    for sc, runs in study.items():
+        for v in ["hev_passive", "hev_active"]:
+            p = runs[v]["powertrain"]
+            b = p["soc_balance"]
+            print(f"| {sc} | {v} | {b['runs']} | {b['soc_initial']:.5f} | {b['delta_soc']:+.2e} | "
+                  f"{p['fuel_l_per_100km']:.4f} | {p['fuel_l_per_100km_soc_corrected']:.4f} |")
+        for v in ["conventional_passive", "conventional_active"]:
+            print(f"| {sc} | {v} | – | – | – | {runs[v]['powertrain']['fuel_l_per_100km']:.4f} | – |")
     return 0
 
 

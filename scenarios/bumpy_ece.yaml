@@ -3,7 +3,9 @@
 # (DESIGN §4) is a road hump: 1-cos, 5 cm high, 5 m long, one every 25 m on both tracks.
 # The four variants are the study's {conventional, HEV} x {passive, active}: the active suspension's supply
 # power is drawn from the engine (conventional: extra engine torque) or from the electrical bus (HEV).
-# The HEV variants run the zero-ΔSOC iteration (DESIGN §9): their fuel is the balanced fuel.
+# The HEV variants run the zero-ΔSOC iteration (DESIGN §9): their fuel is the balanced fuel. Its tolerance
+# is 1e-6 SOC (about 15 J of battery energy), not ADVISOR's 0.001 (about 15 kJ): on this 1 km cycle the AS
+# costs about 1.8 kJ, and a coarser residual would outweigh it (docs/REPRODUCTION.md, finding 3).
 version: 1
 name: bumpy_ece
 description: "Disturbance I: bumpy road at ECE-15, cold start, {conventional, HEV} x {passive, active}"
@@ -36,11 +38,11 @@ variants:
       parallel_hev:
         thermal: {start: cold, ambient_c: 20}
     simulation:
-      soc_balance: {tolerance: 0.001, max_runs: 8}
+      soc_balance: {tolerance: 1.0e-6, max_runs: 12}
   - name: hev_active
     suspension: {mode: skyhook, c_sky_n_s_per_m: 2500.0, active_spring_scale: 0.75}
     powertrain:
       parallel_hev:
         thermal: {start: cold, ambient_c: 20}
     simulation:
-      soc_balance: {tolerance: 0.001, max_runs: 8}
+      soc_balance: {tolerance: 1.0e-6, max_runs: 12}

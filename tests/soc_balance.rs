@@ -1,7 +1,8 @@
 //! Issue 13: the zero-ΔSOC iteration (`simulation.soc_balance`, DESIGN §9). Checked against its
 //! definition: the balanced run's |SOC_end - SOC_start| is within the tolerance, it started at the SOC
 //! the report names, in at most `max_runs` runs; a case with no balance in the SOC range is an error
-//! naming the last ΔSOC, and the setting on a car without a battery is refused at its line.
+//! naming the last ΔSOC, and the setting on a car without a battery is refused at its line. With the
+//! balance, the study's HEV pays fuel for its active suspension on both disturbances (finding 3).
 
 use ashev_core::record::NullSink;
 use ashev_core::scenario;
@@ -15,11 +16,15 @@ fn shipped(name: &str) -> PathBuf {
         .join(name)
 }
 
+/// Also issue 13's acceptance 2 (the paper's finding 3 on the HEV, compared fairly): on both study
+/// disturbances the balanced fuel with the active suspension is above the passive car's. The sign is
+/// the claim checked, not a recorded value.
 #[test]
-fn every_shipped_balanced_hev_run_ends_where_it_started() {
+fn every_shipped_balanced_hev_run_ends_where_it_started_and_the_as_costs_fuel() {
     let mut balanced = 0;
-    for file in ["bumpy_ece.yaml"] {
+    for file in ["bumpy_ece.yaml", "random_80.yaml"] {
         let s = scenario::load(shipped(file)).unwrap();
+        let mut fuel = std::collections::BTreeMap::new();
         for v in &s.variants {
             let Some(spec) = v.spec.simulation.soc_balance else {
                 continue;
@@ -46,17 +51,36 @@ fn every_shipped_balanced_hev_run_ends_where_it_started() {
                 b.runs
             );
             assert_eq!(b.tolerance, spec.tolerance);
+            assert!(spec.tolerance <= 0.001, "{}: {spec:?}", v.name);
+            fuel.insert(v.name.clone(), p.fuel_l_per_100km);
             balanced += 1;
         }
+        let (passive, active) = (fuel["hev_passive"], fuel["hev_active"]);
+        assert!(
+            active > passive,
+            "{file}: balanced fuel {passive} L/100 km passive, {active} active"
+        );
     }
-    assert_eq!(balanced, 2, "bumpy_ece's two HEV variants");
+    assert_eq!(
+        balanced, 4,
+        "the two HEV variants of bumpy_ece and of random_80"
+    );
 }
 
 #[test]
 fn a_case_without_a_balance_is_an_error_not_a_result() {
-    // At a constant 80 km/h the fuzzy strategy charges the battery from every initial SOC up to the
-    // range's end: there is no zero-ΔSOC start, so the iteration must fail, not report a run.
-    let mut s = scenario::load(shipped("random_80.yaml")).unwrap();
+    // With fixed electric-drive thresholds (`soc_feedback: false`) the fuzzy strategy charges the
+    // battery at a constant 80 km/h from every initial SOC up to the range's end (the engine never stops
+    // at this request and the rule base commands more than it): there is no zero-ΔSOC start, so the
+    // iteration must fail, not report a run.
+    let text = std::fs::read_to_string(shipped("random_80.yaml"))
+        .unwrap()
+        .replace(
+            "      parallel_hev:\n        thermal: {start: hot}\n",
+            "      parallel_hev:\n        thermal: {start: hot}\n        strategy: {fuzzy: {soc_feedback: false}}\n",
+        );
+    assert!(text.contains("soc_feedback: false"));
+    let mut s = scenario::load_str(&text, &shipped("random_80.yaml")).unwrap();
     let v = s
         .variants
         .iter_mut()
@@ -123,10 +147,7 @@ simulation:
 }
 
 /// Every HEV variant of the shipped (non-sweep) scenarios, with the balance switched on at the default
-/// tolerance and run limit: it converges, except on random_80, whose constant 80 km/h makes the fuzzy
-/// strategy charge from every initial SOC (no zero-ΔSOC start; reported as NotBalanced, see above).
-/// Measured: bumpy_ece 7 and 5 runs, pt_ece15_cold 7, pt_udds_hot 2; the eight HEV variants of as_laws
-/// (the study of the control laws) balance too.
+/// tolerance and run limit, converges (a case without a balance is reported, see above).
 #[test]
 fn every_shipped_hev_case_balances_within_max_runs_or_is_reported() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
@@ -136,7 +157,7 @@ fn every_shipped_hev_case_balances_within_max_runs_or_is_reported() {
         .filter(|p| p.extension().is_some_and(|e| e == "yaml"))
         .collect();
     files.sort();
-    let (mut balanced, mut reported) = (0, 0);
+    let mut balanced = 0;
     for file in files {
         let s = scenario::load(&file).unwrap();
         if s.sweep.is_some() {
@@ -152,24 +173,19 @@ fn every_shipped_hev_case_balances_within_max_runs_or_is_reported() {
             let r = Prepared::new(&s.name, &v, &s.base_dir)
                 .unwrap()
                 .run(&mut NullSink);
-            match (s.name.as_str(), r) {
-                ("random_80", Err(Error::NotBalanced { runs, .. })) => {
-                    assert_eq!(runs, spec.max_runs);
-                    reported += 1;
-                }
-                (_, Ok(sm)) => {
+            match r {
+                Ok(sm) => {
                     let p = sm.pt();
                     let d = p.soc_end.unwrap() - p.soc_start.unwrap();
                     assert!(d.abs() <= spec.tolerance, "{}/{}: ΔSOC {d}", s.name, v.name);
                     balanced += 1;
                 }
-                (n, other) => panic!("{n}/{}: {other:?}", v.name),
+                other => panic!("{}/{}: {other:?}", s.name, v.name),
             }
         }
     }
     assert_eq!(
-        (balanced, reported),
-        (12, 2),
-        "bumpy_ece x2, pt_ece15_cold, pt_udds_hot, as_laws x8 (its HEV variants); random_80 x2"
+        balanced, 14,
+        "bumpy_ece x2, random_80 x2, pt_ece15_cold, pt_udds_hot, as_laws x8 (its HEV variants)"
     );
 }

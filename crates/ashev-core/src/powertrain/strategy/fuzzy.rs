@@ -35,9 +35,12 @@
 //!    `T_req ≤ f_on · s · T_opt`; a running engine stops once `T_req ≤ f_off · s · T_opt`, or when the fuzzy
 //!    command is `≤ f_off · T_opt` (the controller asks ~nothing). `f_on ≥ f_off`
 //!    (`engine_on_torque_fraction`, `engine_off_torque_fraction`) is the hysteresis that keeps the engine
-//!    from chattering; `s` is the SOC feedback (`soc_feedback`): 0 at `soc_low`, 1 at mid-band, 2 at
-//!    `soc_high` and above, linear between. At a standstill the powertrain stops the engine whatever the
-//!    manager says.
+//!    from chattering; `s` is the SOC feedback (`soc_feedback`): 0 at `soc_low` and below, 1 at mid-band,
+//!    2 at `soc_high`, linear in the SOC and rising on above the band (3 at half a band above it), so a
+//!    steady cruise that the rule base would go on charging at (it commands more than the request at
+//!    every SOC on a constant 80 km/h) drives electrically once the SOC is far enough above the band, and
+//!    the SOC cycles there instead of climbing to the end of its range. At a standstill the powertrain
+//!    stops the engine whatever the manager says.
 //! 5. The powertrain then moves the engine torque into `[T_req − motor max, T_req − motor min]` (the
 //!    engine covers what the motor cannot, the motor's and the battery's limits hold) and the motor
 //!    supplies `T_req − T_engine`: positive = assist, negative = charging.
@@ -103,8 +106,9 @@ pub struct FuzzySpec {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub charge_torque_n_m: Option<f64>,
     /// Scale the two electric-drive thresholds with the SOC's place in the band: × 0 at `soc_low` (no
-    /// electric driving), × 1 at mid-band, × 2 at `soc_high` and above (default `true`; `false` keeps the
-    /// fractions fixed). Without it the rule bases let the SOC drift (see the module docs).
+    /// electric driving), × 1 at mid-band, × 2 at `soc_high`, linear in the SOC and rising on above it
+    /// (default `true`; `false` keeps the fractions fixed). Without it the rule bases let the SOC drift
+    /// (see the module docs).
     pub soc_feedback: bool,
 }
 
@@ -358,9 +362,10 @@ impl EnergyManager for FuzzyStrategy {
         let w_e = r.shaft_speed_rad_per_s.max(self.idle_speed_rad_per_s);
         let t_opt = self.line.torque_n_m(w_e).clamp(0.0, t_max);
         let electric_ok = !charging && request <= r.motor_torque_max_n_m;
-        // SOC feedback on the electric-drive thresholds: 0 at soc_low, 1 at mid-band, 2 at soc_high.
+        // SOC feedback on the electric-drive thresholds: 0 at soc_low, 1 at mid-band, 2 at soc_high, rising
+        // on above the band (a steady cruise above it then drives electrically and discharges).
         let soc_factor = if self.soc_feedback_gain > 0.0 {
-            ((r.soc - self.soc_low) * self.soc_feedback_gain).clamp(0.0, 2.0)
+            ((r.soc - self.soc_low) * self.soc_feedback_gain).max(0.0)
         } else {
             1.0
         };

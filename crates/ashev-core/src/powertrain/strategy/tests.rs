@@ -238,6 +238,12 @@ mod fuzzy {
         assert!(!s.decide(&request(0.65, 0.25 * t_opt)).engine_on);
         // SOC feedback: at the top of the band the motor drives alone up to twice the threshold.
         assert!(!s.decide(&request(0.7, 0.55 * t_opt)).engine_on);
+        // Above the band the feedback rises on: a running engine at 0.5 T_opt (it stays on at the top of
+        // the band, 0.5 > 2 x 0.2) stops at half a band above it (3 x 0.2 = 0.6 T_opt, motor covering).
+        let mut s_hi = Driven::new(&s0);
+        assert!(s_hi.decide(&request(0.65, 0.5 * t_opt)).engine_on);
+        assert!(s_hi.decide(&request(0.7, 0.5 * t_opt)).engine_on);
+        assert!(!s_hi.decide(&request(0.75, 0.5 * t_opt)).engine_on);
         // More than the motor can give: the engine starts whatever the SOC.
         assert!(s.decide(&request(0.75, 61.0)).engine_on);
         // Below the band: charging latched, engine on even at a tiny request, at least request + 15.25.
