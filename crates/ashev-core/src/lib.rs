@@ -17,6 +17,7 @@ pub mod fuzzy;
 pub mod map_file;
 pub mod numerics;
 pub mod output;
+pub mod performance;
 pub mod powertrain;
 pub mod record;
 pub mod report;

@@ -154,6 +154,43 @@ impl Powertrain {
         &self.gearbox
     }
 
+    /// The shift schedule at its state now (first gear at t = 0); clone it to drive a gear choice of
+    /// one's own (the full-load runs of [`crate::performance`]).
+    pub fn shift_schedule(&self) -> &ShiftSchedule {
+        &self.shift
+    }
+
+    /// Mechanical accessory load on the running engine's crankshaft, W.
+    pub fn accessory_mech_power_w(&self) -> f64 {
+        self.accessory_mech_power_w
+    }
+
+    /// Rotating inertia of the engine, kg·m².
+    pub fn engine_inertia_kg_m2(&self) -> f64 {
+        self.engine_inertia_kg_m2
+    }
+
+    /// Rotating inertia on the gearbox input shaft (the gearbox's, and in the HEV the motor's through
+    /// the coupler, `J_m k²`), kg·m².
+    pub fn shaft_inertia_kg_m2(&self) -> f64 {
+        self.shaft_inertia_kg_m2
+    }
+
+    /// The largest wheel power gear `gear` (0 = first) gives at vehicle speed `speed_m_per_s` in steady
+    /// state, as the kickdown sees it (engine at wide-open throttle less the mechanical accessories, the
+    /// HEV's motor at its continuous limit), W; `None` if the engine would over-speed.
+    pub fn gear_capacity_w(&self, gear: usize, speed_m_per_s: f64) -> Option<f64> {
+        wheel_capacity_w(
+            &self.engine,
+            &self.gearbox,
+            &self.kind,
+            &self.road,
+            gear,
+            speed_m_per_s,
+            self.accessory_mech_power_w,
+        )
+    }
+
     /// The HEV's electrical side (None for the conventional car).
     pub fn electric(&self) -> Option<&Electric> {
         match &self.kind {

@@ -96,6 +96,15 @@ impl StrategySpec {
         Checked::after(self, self.validate())
     }
 
+    /// The charge-sustaining SOC band, (low, high), fractions: the band the strategy keeps the battery
+    /// in (its mid-band is where the full-load runs hold the battery, DESIGN §9).
+    pub fn soc_band(&self) -> (f64, f64) {
+        match self {
+            StrategySpec::Baseline(b) => (b.soc_low, b.soc_high),
+            StrategySpec::Fuzzy(f) => (f.soc_low, f.soc_high),
+        }
+    }
+
     /// Short name, e.g. `baseline` or `fuzzy fuzzy_efficiency`.
     pub fn describe(&self) -> String {
         match self {
