@@ -12,6 +12,8 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+mod perf;
+
 #[derive(Parser)]
 #[command(
     name = "ashev",
@@ -59,6 +61,19 @@ enum Command {
         /// The HTML page to write (default `RESULTS/report.html`).
         #[arg(long, short)]
         output: Option<PathBuf>,
+    },
+    /// Vehicle performance (PNGV): full-load 0-60, 40-60, 0-85 mph, maximum speed and the grade held
+    /// at 55 mph of every variant with a powertrain; a table and `OUT/<scenario>/<variant>/performance.json`.
+    Perf {
+        /// Scenario files (YAML).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
     },
     /// Check scenario files without running them.
     Validate {
@@ -110,6 +125,7 @@ fn main() -> ExitCode {
             }
         }
         Command::Report { results, output } => write_report(&results, output.as_deref(), false),
+        Command::Perf { files, out, quiet } => perf::perf(&files, &out, quiet),
         Command::Validate { files } => validate(&files),
         Command::List => {
             list();

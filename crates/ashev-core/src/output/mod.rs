@@ -96,6 +96,27 @@ impl Drop for StagedDir {
     }
 }
 
+/// Write `text` to `path` through a temporary file beside it (`.NAME.partial-PID`), renamed into place:
+/// the file appears only complete, replacing a previous one whole (its folder is created if needed).
+pub fn write_file_atomic(path: &Path, text: &str) -> Result<()> {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        fs::create_dir_all(parent).map_err(Error::io(parent))?;
+    }
+    fs::write(&tmp, text).map_err(Error::io(&tmp))?;
+    fs::rename(&tmp, path).map_err(|e| {
+        let _ = fs::remove_file(&tmp);
+        Error::Io {
+            path: path.to_path_buf(),
+            source: e,
+        }
+    })
+}
+
 /// The summary as the JSON text of `summary.json` (stable key order, shortest round-trip numbers).
 pub fn summary_json(s: &Summary) -> String {
     let mut t = serde_json::to_string_pretty(s).unwrap_or_default();

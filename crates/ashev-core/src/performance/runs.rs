@@ -4,10 +4,12 @@
 //! # Acceleration from rest
 //! `m_eq(g, v) dv/dt = F(g, v) − F_road(v)` (see [`super::full_load`]), integrated with RK4
 //! ([`crate::numerics::rk4`]) in steps of [`STEP_S`]. The gear of each step is the shift schedule's at
-//! full load: the powertrain's own [`ShiftSchedule`] asked for an unbounded wheel power, so it takes
-//! the speed schedule's gear and kicks down while a lower gear gives more (the backward model's
-//! kickdown at full demand). The time a speed is first reached is interpolated linearly within the
-//! step. The run stops once every speed asked for is reached, or at [`RUN_LIMIT_S`], or when the car
+//! full load ([`full_load_gear`]): with kickdown (the default) the gear whose full-load force is the
+//! largest at the speed without over-speeding the engine, where the backward model's kickdown goes at full
+//! demand (its own [`ShiftSchedule::select`] can stay in a gear that has reached the engine's top speed
+//! while the demand is above 85 % of the next gear's capacity, so it is not asked here); without
+//! kickdown the speed schedule's gear. The time a speed is first reached is interpolated linearly
+//! within the step. The run stops once every speed asked for is reached, or at [`RUN_LIMIT_S`], or when the car
 //! has stopped accelerating below the maximum speed it can reach (a speed above that maximum is never
 //! reached: it is reported as such, never as a number).
 //!
@@ -51,9 +53,7 @@ pub fn times_to_speeds(car: &FullLoad, speeds_m_per_s: &[f64], v_max_m_per_s: f6
             .zip(&times)
             .any(|(s, got)| got.is_none() && reachable(*s))
     {
-        let gear = shift.select(v, f64::INFINITY, |g| {
-            car.powertrain().gear_capacity_w(g, v)
-        });
+        let gear = full_load_gear(car, &mut shift, v);
         let mut rhs = |_t: f64, x: &SVector<f64, 1>| {
             let vx = x[0].max(0.0);
             let f = car.all_sources(gear, vx);
@@ -74,6 +74,21 @@ pub fn times_to_speeds(car: &FullLoad, speeds_m_per_s: &[f64], v_max_m_per_s: f6
         v = v_next;
     }
     times
+}
+
+/// The gear (0 = first) at full load at speed `v` (see the module docs); `shift` is the powertrain's
+/// schedule, stepped along the run for its hysteresis.
+pub fn full_load_gear(car: &FullLoad, shift: &mut ShiftSchedule, speed_m_per_s: f64) -> usize {
+    let pt = car.powertrain();
+    if !shift.kickdown() {
+        return shift.select(speed_m_per_s, f64::INFINITY, |g| pt.gear_capacity_w(g, speed_m_per_s));
+    }
+    (0..car.gear_count())
+        .filter(|&g| !car.over_speed(g, speed_m_per_s))
+        .map(|g| (car.all_sources(g, speed_m_per_s).tractive_n, g))
+        // The lowest gear among equals.
+        .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+        .map_or(0, |(_, g)| g)
 }
 
 /// The maximum speed on the level with every source at its limit, m/s (see the module docs); 0 if the

@@ -68,5 +68,6 @@ fn no_powertrain_is_an_input_error() {
     let e = evaluate(&scenario("road: {flat: {}}\n"), 0).unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, Error::Scenario { .. }), "{msg}");
-    assert!(msg.contains("powertrain") && msg.contains("needs a powertrain"), "{msg}");
+    assert!(msg.contains("powertrain") && msg.contains("need a powertrain"), "{msg}");
 }
+

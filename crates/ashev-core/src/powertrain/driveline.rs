@@ -90,6 +90,11 @@ impl ShiftSchedule {
         }
     }
 
+    /// `true` if the box kicks down when the wheels ask for more than the gear in use gives.
+    pub fn kickdown(&self) -> bool {
+        self.kickdown
+    }
+
     /// The gear the speed schedule asks for (0 = first gear), before kickdown.
     pub fn scheduled_gear_index(&self) -> usize {
         self.gear_index

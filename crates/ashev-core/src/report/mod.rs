@@ -25,7 +25,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use crate::error::{Error, Result};
-use crate::output::StagedDir;
+use crate::output::{write_file_atomic, StagedDir};
 
 pub use figures::Figure;
 pub use results::{
@@ -80,29 +80,10 @@ pub fn write(results_dir: &Path, html: Option<&Path>) -> Result<Written> {
         written.extend(figs.iter().map(|f| dir.join(format!("{}.svg", f.name))));
     }
     let html = html.map_or_else(|| results_dir.join("report.html"), Path::to_path_buf);
-    write_atomic(&html, &page)?;
+    write_file_atomic(&html, &page)?;
     Ok(Written {
         html,
         figures: written,
     })
 }
 
-/// Write `text` to `path` through a temporary file beside it, renamed into place.
-fn write_atomic(path: &Path, text: &str) -> Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        fs::create_dir_all(parent).map_err(Error::io(parent))?;
-    }
-    fs::write(&tmp, text).map_err(Error::io(&tmp))?;
-    fs::rename(&tmp, path).map_err(|e| {
-        let _ = fs::remove_file(&tmp);
-        Error::Io {
-            path: path.to_path_buf(),
-            source: e,
-        }
-    })
-}
