@@ -15,15 +15,35 @@ use std::process::ExitCode;
 const NOT_REACHED: &str = "not reached";
 
 /// A table column: header, the figure, its PNGV verdict.
-type Column = (&'static str, fn(&Performance) -> Option<f64>, fn(&Performance) -> bool);
+type Column = (
+    &'static str,
+    fn(&Performance) -> Option<f64>,
+    fn(&Performance) -> bool,
+);
 
 /// Every column beside its accessor, so that header and value cannot drift.
 const COLUMNS: [Column; 5] = [
-    ("0-60 mph s", |p| p.accel_0_60mph_s, |p| p.pngv.accel_0_60mph),
-    ("40-60 mph s", |p| p.accel_40_60mph_s, |p| p.pngv.accel_40_60mph),
-    ("0-85 mph s", |p| p.accel_0_85mph_s, |p| p.pngv.accel_0_85mph),
+    (
+        "0-60 mph s",
+        |p| p.accel_0_60mph_s,
+        |p| p.pngv.accel_0_60mph,
+    ),
+    (
+        "40-60 mph s",
+        |p| p.accel_40_60mph_s,
+        |p| p.pngv.accel_40_60mph,
+    ),
+    (
+        "0-85 mph s",
+        |p| p.accel_0_85mph_s,
+        |p| p.pngv.accel_0_85mph,
+    ),
     ("max km/h", |p| Some(p.max_speed_kmh), |p| p.pngv.max_speed),
-    ("grade@55mph %", |p| p.grade_at_55mph_pct, |p| p.pngv.grade_at_55mph),
+    (
+        "grade@55mph %",
+        |p| p.grade_at_55mph_pct,
+        |p| p.pngv.grade_at_55mph,
+    ),
 ];
 
 /// Run `ashev perf`.
@@ -76,7 +96,10 @@ pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
     }
     if !quiet {
         print_table(&done);
-        println!("performance written to {}/<scenario>/<variant>/performance.json", out.display());
+        println!(
+            "performance written to {}/<scenario>/<variant>/performance.json",
+            out.display()
+        );
     }
     if failed {
         ExitCode::from(crate::EXIT_RUN_FAILED)

@@ -139,7 +139,10 @@ pub fn evaluate(scenario: &Scenario, index: usize) -> Result<Performance> {
         Error::argument(
             "index",
             index,
-            format!("must be below the scenario's {} variant(s)", scenario.variants.len()),
+            format!(
+                "must be below the scenario's {} variant(s)",
+                scenario.variants.len()
+            ),
         )
     })?;
     let Some(spec) = &v.spec.powertrain else {

@@ -40,7 +40,11 @@ const SPEED_TOLERANCE_M_PER_S: f64 = 1e-6;
 const SCAN_POINTS: usize = 2000;
 
 /// The times a full-load run from rest first reaches each of the speeds asked for, s (None: not reached).
-pub fn times_to_speeds(car: &FullLoad, speeds_m_per_s: &[f64], v_max_m_per_s: f64) -> Vec<Option<f64>> {
+pub fn times_to_speeds(
+    car: &FullLoad,
+    speeds_m_per_s: &[f64],
+    v_max_m_per_s: f64,
+) -> Vec<Option<f64>> {
     let mut shift: ShiftSchedule = car.powertrain().shift_schedule().clone();
     let mut times = vec![None; speeds_m_per_s.len()];
     // Below this the car is taken to have stopped accelerating towards its maximum speed.
@@ -81,7 +85,9 @@ pub fn times_to_speeds(car: &FullLoad, speeds_m_per_s: &[f64], v_max_m_per_s: f6
 pub fn full_load_gear(car: &FullLoad, shift: &mut ShiftSchedule, speed_m_per_s: f64) -> usize {
     let pt = car.powertrain();
     if !shift.kickdown() {
-        return shift.select(speed_m_per_s, f64::INFINITY, |g| pt.gear_capacity_w(g, speed_m_per_s));
+        return shift.select(speed_m_per_s, f64::INFINITY, |g| {
+            pt.gear_capacity_w(g, speed_m_per_s)
+        });
     }
     (0..car.gear_count())
         .filter(|&g| !car.over_speed(g, speed_m_per_s))
@@ -110,7 +116,10 @@ fn top_of_gear(car: &FullLoad, g: usize, excess: impl Fn(f64) -> f64) -> f64 {
         return limit;
     }
     let dv = limit / SCAN_POINTS as f64;
-    let Some(i) = (0..SCAN_POINTS).rev().find(|&i| excess(i as f64 * dv) >= 0.0) else {
+    let Some(i) = (0..SCAN_POINTS)
+        .rev()
+        .find(|&i| excess(i as f64 * dv) >= 0.0)
+    else {
         return 0.0;
     };
     let (mut lo, mut hi) = (i as f64 * dv, (i + 1) as f64 * dv);

@@ -32,7 +32,12 @@ fn judge_is_inclusive_and_fails_what_is_not_reached() {
 #[test]
 fn max_speed_is_where_force_meets_road_load() {
     let s = scenario("powertrain: {conventional: {}}\n");
-    let pt = Powertrain::new(s.variants[0].spec.powertrain.as_ref().unwrap(), &s.variants[0].vehicle, Path::new(".")).unwrap();
+    let pt = Powertrain::new(
+        s.variants[0].spec.powertrain.as_ref().unwrap(),
+        &s.variants[0].vehicle,
+        Path::new("."),
+    )
+    .unwrap();
     let car = FullLoad::new(pt);
     let v = runs::max_speed_m_per_s(&car);
     let best = (0..car.gear_count())
@@ -40,7 +45,10 @@ fn max_speed_is_where_force_meets_road_load() {
         .map(|g| car.all_sources(g, v).tractive_n)
         .fold(0.0, f64::max);
     let road = car.road_force_n(v, 0.0);
-    assert!((best - road).abs() < 1e-3 * road, "force {best} N vs road {road} N at {v} m/s");
+    assert!(
+        (best - road).abs() < 1e-3 * road,
+        "force {best} N vs road {road} N at {v} m/s"
+    );
     let above = v * 1.001;
     assert!((0..car.gear_count())
         .filter(|&g| !car.over_speed(g, above))
@@ -51,7 +59,12 @@ fn max_speed_is_where_force_meets_road_load() {
 #[test]
 fn generating_torque_returns_the_accessory_power() {
     let s = scenario("powertrain: {parallel_hev: {}}\n");
-    let pt = Powertrain::new(s.variants[0].spec.powertrain.as_ref().unwrap(), &s.variants[0].vehicle, Path::new(".")).unwrap();
+    let pt = Powertrain::new(
+        s.variants[0].spec.powertrain.as_ref().unwrap(),
+        &s.variants[0].vehicle,
+        Path::new("."),
+    )
+    .unwrap();
     let e = pt.electric().unwrap();
     let w_in = 300.0;
     let t = full_load::generating_torque_n_m(e, w_in, 700.0);
@@ -68,6 +81,8 @@ fn no_powertrain_is_an_input_error() {
     let e = evaluate(&scenario("road: {flat: {}}\n"), 0).unwrap_err();
     let msg = e.to_string();
     assert!(matches!(e, Error::Scenario { .. }), "{msg}");
-    assert!(msg.contains("powertrain") && msg.contains("need a powertrain"), "{msg}");
+    assert!(
+        msg.contains("powertrain") && msg.contains("need a powertrain"),
+        "{msg}"
+    );
 }
-

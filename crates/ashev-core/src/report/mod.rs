@@ -86,4 +86,3 @@ pub fn write(results_dir: &Path, html: Option<&Path>) -> Result<Written> {
         figures: written,
     })
 }
-
