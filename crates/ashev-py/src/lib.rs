@@ -11,6 +11,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 mod errors;
+mod perf;
 mod result;
 mod run;
 mod scenario;
@@ -175,6 +176,7 @@ fn ashev_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::_run_sweep_task, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_run_sweep_tasks, m)?)?;
     m.add_function(wrap_pyfunction!(_report, m)?)?;
+    m.add_function(wrap_pyfunction!(perf::performance, m)?)?;
     m.add_function(wrap_pyfunction!(maps, m)?)?;
     m.add_function(wrap_pyfunction!(cycles, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles, m)?)?;

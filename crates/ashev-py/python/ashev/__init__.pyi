@@ -238,3 +238,6 @@ def report(
     results: _StrPath | Iterable[Result], path: _StrPath | None = None
 ) -> pathlib.Path:
     """Write the paper's figures as SVG and one HTML page from an output folder or from Results."""
+
+def performance(scenario: _ScenarioLike, variant: str) -> dict[str, Any]:
+    """The PNGV performance of one variant: the keys of `performance.json` (None: not reached)."""
