@@ -27,6 +27,7 @@ to PNG:
 from __future__ import annotations
 
 import argparse
+import importlib
 import sys
 from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
@@ -111,6 +112,31 @@ def violations(perf: dict[str, Any], lim: dict[str, tuple[float, bool]]) -> list
     return g
 
 
+def run_designs(base: ashev.Scenario, X: np.ndarray, executor: Any, workers: int) -> np.ndarray:
+    """The objectives of designs `X` (one row each): one `ashev.sweep` of the points, zipped."""
+    cols = [design_values(x) for x in X]
+    axes = {
+        "axes": {key: [c[key] for c in cols] for key in cols[0]},
+        "combine": "zip",
+        "variants": [VARIANT],
+    }
+    frame = ashev.sweep(base, axes, metrics=list(OBJECTIVES.values()), executor=executor, threads=workers)
+    # A copy: pymoo's objectives are edited in place (a frame's array can be read-only).
+    out: np.ndarray = np.array(frame[list(OBJECTIVES.values())].to_numpy(dtype=float))
+    return out
+
+
+def failed_or(run: Any) -> np.ndarray:
+    """`run()`, or a row of NaN if its design's SOC does not balance."""
+    try:
+        out: np.ndarray = np.asarray(run(), dtype=float)
+        return out
+    except ashev.SimulationError as e:
+        if "SOC not balanced" not in str(e):
+            raise
+        return np.full((1, len(OBJECTIVES)), np.nan)
+
+
 def make_executor(kind: str, workers: int, dask_address: str | None) -> tuple[Any, Any]:
     """(executor for ashev.sweep, something to close afterwards)."""
     if kind == "threads":
@@ -118,13 +144,15 @@ def make_executor(kind: str, workers: int, dask_address: str | None) -> tuple[An
     if kind == "process":
         ex: Executor = ProcessPoolExecutor(max_workers=workers)
         return ex, ex
-    from distributed import Client, LocalCluster
-
+    # distributed, pandas and pymoo ship no type hints: held as Any, so `mypy --strict` checks the rest.
+    distributed: Any = importlib.import_module("distributed")
     if dask_address:
-        client = Client(dask_address)
+        client = distributed.Client(dask_address)
         return client.get_executor(), client
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True)
-    client = Client(cluster)
+    cluster = distributed.LocalCluster(
+        n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    client = distributed.Client(cluster)
     return client.get_executor(), (client, cluster)
 
 
@@ -141,15 +169,18 @@ def close(handle: Any) -> None:
 
 def optimise(args: argparse.Namespace) -> int:
     """Run NSGA-II; write the front (CSV) and its plot (PNG); print a summary."""
-    import pandas as pd
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.core.problem import Problem
-    from pymoo.optimize import minimize
+    pd: Any = importlib.import_module("pandas")
+    NSGA2: Any = importlib.import_module("pymoo.algorithms.moo.nsga2").NSGA2
+    Problem: Any = importlib.import_module("pymoo.core.problem").Problem
+    minimize: Any = importlib.import_module("pymoo.optimize").minimize
 
     base = ashev.load_scenario(args.scenario)
     if VARIANT not in base.variants:
         print(f"error: {args.scenario} has no variant `{VARIANT}`", file=sys.stderr)
         return 2
+    # The zero-ΔSOC iteration gets more runs than the shipped 8: an unusual SOC band or motor can
+    # need them (a design that still does not balance is infeasible, see Design._evaluate).
+    base.set("simulation.soc_balance.max_runs", args.balance_runs, variant=VARIANT)
     lim = limits(base)
     executor, handle = make_executor(args.executor, args.workers, args.dask_address)
     evaluated: list[dict[str, Any]] = []
@@ -161,20 +192,18 @@ def optimise(args: argparse.Namespace) -> int:
             )
 
         def _evaluate(self, X: np.ndarray, out: dict[str, Any], *a: Any, **k: Any) -> None:
-            cols = [design_values(x) for x in X]
-            axes = {
-                "axes": {key: [c[key] for c in cols] for key in cols[0]},
-                "combine": "zip",
-                "variants": [VARIANT],
-            }
-            frame = ashev.sweep(
-                base, axes, metrics=list(OBJECTIVES.values()), executor=executor, threads=args.workers
-            )
-            F = frame[list(OBJECTIVES.values())].to_numpy(dtype=float)
+            try:
+                F = run_designs(base, X, executor, args.workers)
+            except ashev.SimulationError:
+                # A design whose SOC does not balance has no zero-ΔSOC fuel: run one by one, and such a
+                # design is infeasible (never on the front).
+                F = np.vstack([failed_or(lambda x=x: run_designs(base, x[None, :], executor, args.workers))
+                               for x in X])
             G = []
             for x, f in zip(X, F):
                 perf = ashev.performance(candidate(base, x), VARIANT)
-                G.append(violations(perf, lim))
+                G.append(violations(perf, lim) if np.all(np.isfinite(f)) else [1e3] * len(lim))
+                f[~np.isfinite(f)] = 1e9
                 row = dict(zip(VARIABLES, map(float, x)))
                 row.update(zip(OBJECTIVES, map(float, f)))
                 row.update({key: perf[key] for key in [*lim, *REPORTED]})
@@ -194,7 +223,7 @@ def optimise(args: argparse.Namespace) -> int:
         close(handle)
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
-    front = pd.DataFrame(columns=[*VARIABLES, *OBJECTIVES, *lim, *REPORTED, "feasible"])
+    front = pd.DataFrame(columns=[*VARIABLES, *OBJECTIVES, *lim, *REPORTED])
     if res.X is not None:
         X = np.atleast_2d(res.X)
         rows = []
@@ -203,12 +232,12 @@ def optimise(args: argparse.Namespace) -> int:
             perf = ashev.performance(candidate(base, x), VARIANT)
             # pymoo returns the least infeasible design when none is feasible: that is no front.
             if all(g <= 0.0 for g in violations(perf, lim)):
-                rows.append(dict(row, feasible=True))
+                rows.append(row)
         if rows:
             front = pd.DataFrame(rows).sort_values("wk_rms_m_per_s2").reset_index(drop=True)
     csv = out_dir / "pareto_front.csv"
     limits_line = ", ".join(
-        f"{k} {'<=' if at_most else '>='} {v:.4g}" for k, (v, at_most) in lim.items()
+        f"{k} {'<=' if at_most else '>='} {v:.6g}" for k, (v, at_most) in lim.items()
     )
     with open(csv, "w") as f:
         f.write(f"# constraints met by every row: {limits_line}\n")
@@ -250,10 +279,11 @@ def plot(front: Any, everything: Any, png: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--scenario", default=str(SCENARIO), help="a scenario with the variant hev_active")
-    p.add_argument("--population", type=int, default=24, help="NSGA-II population (default 24)")
-    p.add_argument("--generations", type=int, default=10, help="generations (default 10)")
+    p.add_argument("--population", type=int, default=20, help="NSGA-II population (default 20)")
+    p.add_argument("--generations", type=int, default=8, help="generations (default 8)")
     p.add_argument("--small", action="store_true", help="the CI budget: population 6, 2 generations")
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--balance-runs", type=int, default=20, help="zero-ΔSOC runs allowed (default 20)")
     p.add_argument("--executor", choices=["threads", "process", "dask"], default="threads")
     p.add_argument("--workers", type=int, default=2, help="threads or worker processes (default 2)")
     p.add_argument("--dask-address", default=None, help="a running Dask scheduler (with --executor dask)")

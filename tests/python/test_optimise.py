@@ -6,6 +6,7 @@ from __future__ import annotations
 import importlib.util
 import subprocess
 import sys
+from csv import DictReader
 from pathlib import Path
 
 import pytest
@@ -41,8 +42,6 @@ def design(row: dict[str, float]) -> ashev.Scenario:
 
 
 def test_small_budget_front_meets_its_constraints(tmp_path: Path) -> None:
-    import pandas as pd
-
     p = subprocess.run(
         [sys.executable, str(OPTIMISE), "--small", "--out", str(tmp_path)],
         capture_output=True,
@@ -53,21 +52,22 @@ def test_small_budget_front_meets_its_constraints(tmp_path: Path) -> None:
     csv = tmp_path / "pareto_front.csv"
     header = csv.read_text().splitlines()[0]
     assert header.startswith("# constraints met by every row:")
-    front = pd.read_csv(csv, comment="#")
+    lines = csv.read_text().splitlines()[1:]
+    front = [{k: float(v) if v else float("nan") for k, v in r.items()} for r in DictReader(lines)]
     assert len(front) > 0
     assert (tmp_path / "pareto_front.png").stat().st_size > 1000
     # The limits it claims: PNGV, or the study HEV's own figure where the study HEV misses PNGV.
     study = ashev.performance(BUMPY, "hev_active")
     for key, target in PNGV_AT_MOST.items():
-        assert f"{key} <= {max(target, study[key]):.4g}" in header
-    for row in front.to_dict("records"):
+        assert f"{key} <= {max(target, study[key]):.6g}" in header
+    for row in front:
         perf = ashev.performance(design(row), "hev_active")
         for key, target in PNGV_AT_MOST.items():
             assert perf[key] is not None and perf[key] <= max(target, study[key]) * (1 + 1e-12), (key, row)
             assert perf[key] == pytest.approx(row[key], rel=1e-12)
         assert perf["max_speed_kmh"] >= PNGV_MAX_SPEED_KMH
     # The objectives are those of the design's own run (one row, re-run here; zero-ΔSOC on).
-    row = front.to_dict("records")[0]
+    row = front[0]
     s = ashev.run(design(row), "hev_active").summary
     assert s["ride"]["iso2631_wk_rms_m_per_s2"] == pytest.approx(row["wk_rms_m_per_s2"], rel=1e-9)
     assert s["powertrain"]["fuel_l_per_100km"] == pytest.approx(row["fuel_l_per_100km"], rel=1e-9)

@@ -4,7 +4,7 @@
 use crate::errors::{guarded, Failure};
 use crate::scenario::{variant_index, PyScenario, ScenarioData};
 use crate::yaml;
-use ashev_core::performance;
+use ashev_core::performance::evaluate;
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::PyString;
@@ -54,7 +54,7 @@ pub fn performance(
             Source::File(path) => ScenarioData::load(&path)?.core,
         };
         let i = variant_index(&core, &variant)?;
-        let p = guarded(None, || performance::evaluate(&core, i))?;
+        let p = guarded(None, || evaluate(&core, i))?;
         Ok(serde_yaml::to_value(&p).unwrap_or(serde_yaml::Value::Null))
     });
     let value = result.map_err(|f| f.into_py(py))?;

@@ -162,7 +162,7 @@ pub fn evaluate(scenario: &Scenario, index: usize) -> Result<Performance> {
             pt = pt.restarted_at_soc(soc).map_err(|e| {
                 e.within("parallel_hev.strategy")
                     .within("powertrain")
-                    .in_file(&scenario.path.display().to_string())
+                    .in_file(scenario.path.display().to_string())
             })?;
             ("parallel_hev", Some(soc))
         }

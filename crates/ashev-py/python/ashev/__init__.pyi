@@ -23,6 +23,7 @@ __all__ = [
     "cycles",
     "load_scenario",
     "maps",
+    "performance",
     "report",
     "run",
     "run_many",
