@@ -182,6 +182,12 @@ def optimise(args: argparse.Namespace) -> int:
     # need them (a design that still does not balance is infeasible, see Design._evaluate).
     base.set("simulation.soc_balance.max_runs", args.balance_runs, variant=VARIANT)
     lim = limits(base)
+    # The study's own design, for comparison (its values as the scenario has them).
+    soc_low, soc_high = base.get(SOC_LOW, VARIANT), base.get(SOC_HIGH, VARIANT)
+    study_x = np.array(
+        [base.get(C_SKY, VARIANT), base.get(SPRING, VARIANT), soc_low, soc_high - soc_low, base.get(MOTOR, VARIANT)],
+        dtype=float,
+    )
     executor, handle = make_executor(args.executor, args.workers, args.dask_address)
     evaluated: list[dict[str, Any]] = []
 
@@ -202,12 +208,15 @@ def optimise(args: argparse.Namespace) -> int:
             G = []
             for x, f in zip(X, F):
                 perf = ashev.performance(candidate(base, x), VARIANT)
-                G.append(violations(perf, lim) if np.all(np.isfinite(f)) else [1e3] * len(lim))
-                f[~np.isfinite(f)] = 1e9
+                balanced = bool(np.all(np.isfinite(f)))
+                G.append(violations(perf, lim) if balanced else [1e3] * len(lim))
                 row = dict(zip(VARIABLES, map(float, x)))
-                row.update(zip(OBJECTIVES, map(float, f)))
+                row.update(zip(OBJECTIVES, map(float, f)))  # NaN where the SOC did not balance
                 row.update({key: perf[key] for key in [*lim, *REPORTED]})
+                row["meets_constraints"] = balanced and all(g <= 0.0 for g in G[-1])
                 evaluated.append(row)
+                # pymoo needs numbers: an unbalanced design gets a poor one (it is infeasible anyway).
+                f[~np.isfinite(f)] = 1e9
             out["F"] = F
             out["G"] = np.array(G)
 
@@ -219,8 +228,11 @@ def optimise(args: argparse.Namespace) -> int:
             seed=args.seed,
             verbose=False,
         )
+        study_f = run_designs(base, study_x[None, :], executor, args.workers)[0]
     finally:
         close(handle)
+    study = dict(zip(VARIABLES, map(float, study_x)))
+    study.update(zip(OBJECTIVES, map(float, study_f)))
     out_dir = Path(args.out)
     out_dir.mkdir(parents=True, exist_ok=True)
     front = pd.DataFrame(columns=[*VARIABLES, *OBJECTIVES, *lim, *REPORTED])
@@ -229,6 +241,7 @@ def optimise(args: argparse.Namespace) -> int:
         rows = []
         for x in X:
             row = next(r for r in evaluated if np.allclose([r[v] for v in VARIABLES], x))
+            row = {k: v for k, v in row.items() if k != "meets_constraints"}
             perf = ashev.performance(candidate(base, x), VARIANT)
             # pymoo returns the least infeasible design when none is feasible: that is no front.
             if all(g <= 0.0 for g in violations(perf, lim)):
@@ -241,31 +254,38 @@ def optimise(args: argparse.Namespace) -> int:
     )
     with open(csv, "w") as f:
         f.write(f"# constraints met by every row: {limits_line}\n")
+        f.write("# the study's design: " + ", ".join(f"{k} {v:.6g}" for k, v in study.items()) + "\n")
         front.to_csv(f, index=False)
     print(f"{len(evaluated)} designs evaluated, {len(front)} on the Pareto front -> {csv}")
     print(f"constraints: {limits_line}")
+    print("the study's design: " + ", ".join(f"{k} {v:.4g}" for k, v in study.items()))
     if len(front):
         with pd.option_context("display.width", 200, "display.max_columns", 20):
             print(front[[*VARIABLES, *OBJECTIVES, "accel_0_60mph_s"]].to_string(float_format="%.4g"))
     if not args.no_plot:
-        plot(front, pd.DataFrame(evaluated), out_dir / "pareto_front.png")
+        plot(front, pd.DataFrame(evaluated), study, out_dir / "pareto_front.png")
     return 0 if len(front) else 1
 
 
-def plot(front: Any, everything: Any, png: Path) -> None:
-    """Comfort against fuel and against AS energy, every evaluated design grey, the front coloured."""
+def plot(front: Any, everything: Any, study: dict[str, float], png: Path) -> None:
+    """Comfort against fuel and against AS energy: every evaluated design whose SOC balanced in grey
+    (crosses: it violates a constraint), the front coloured by motor power."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.5), constrained_layout=True)
+    ok = everything[everything["meets_constraints"]]
+    bad = everything[~everything["meets_constraints"]].dropna(subset=list(OBJECTIVES))
     for ax, x in zip(axes, ["fuel_l_per_100km", "as_energy_j"]):
-        ax.scatter(everything[x], everything["wk_rms_m_per_s2"], s=8, c="0.8", label="evaluated")
+        ax.scatter(bad[x], bad["wk_rms_m_per_s2"], s=8, marker="x", c="0.75", label="violates a constraint")
+        ax.scatter(ok[x], ok["wk_rms_m_per_s2"], s=8, c="0.55", label="meets the constraints")
         sc = ax.scatter(
             front[x], front["wk_rms_m_per_s2"], s=28, c=front["motor_power_kw"], cmap="viridis",
             label="Pareto front",
         )
+        ax.scatter([study[x]], [study["wk_rms_m_per_s2"]], s=120, marker="*", c="red", label="the study's design")
         ax.set_xlabel({"fuel_l_per_100km": "zero-ΔSOC fuel, L/100 km", "as_energy_j": "AS energy, J"}[x])
         ax.set_ylabel("Wk-weighted bounce RMS, m/s²")
         ax.grid(alpha=0.3)

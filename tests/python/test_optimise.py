@@ -52,7 +52,7 @@ def test_small_budget_front_meets_its_constraints(tmp_path: Path) -> None:
     csv = tmp_path / "pareto_front.csv"
     header = csv.read_text().splitlines()[0]
     assert header.startswith("# constraints met by every row:")
-    lines = csv.read_text().splitlines()[1:]
+    lines = [line for line in csv.read_text().splitlines() if not line.startswith("#")]
     front = [{k: float(v) if v else float("nan") for k, v in r.items()} for r in DictReader(lines)]
     assert len(front) > 0
     assert (tmp_path / "pareto_front.png").stat().st_size > 1000
