@@ -21,7 +21,7 @@ impl CsvTable {
     /// Read and split the file at `path` (named by its display form in errors); [`Error::Io`] if it
     /// cannot be read.
     pub(crate) fn read(path: &Path) -> Result<CsvTable> {
-        let text = std::fs::read_to_string(path).map_err(Error::io(path))?;
+        let text = crate::input::read_text(path, crate::input::FileKind::Csv)?;
         CsvTable::parse(&text, &path.display().to_string())
     }
 

@@ -14,6 +14,7 @@ pub(crate) mod csv_table;
 pub mod cycle;
 pub mod error;
 pub mod fuzzy;
+pub mod input;
 pub mod map_file;
 pub mod numerics;
 pub mod output;

@@ -362,7 +362,7 @@ pub fn load<T: ComponentMap>(name_or_path: &str, base_dir: &Path) -> Result<T> {
             return Err(unknown_builtin(T::KIND, name_or_path, Some(&path)));
         }
     }
-    let text = std::fs::read_to_string(&path).map_err(Error::io(&path))?;
+    let text = crate::input::read_text(&path, crate::input::FileKind::Map)?;
     parse(&text, &path.display().to_string())
 }
 

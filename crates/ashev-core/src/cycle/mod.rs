@@ -100,7 +100,7 @@ impl DriveCycle {
                 } else {
                     base_dir.join(path)
                 };
-                let text = std::fs::read_to_string(&full).map_err(Error::io(&full))?;
+                let text = crate::input::read_text(&full, crate::input::FileKind::Csv)?;
                 let file = full.display().to_string();
                 let (t, v) = parse_csv(&text, &file)?;
                 let c = DriveCycle::from_samples(&name, t, v).map_err(|e| e.in_file(&file))?;

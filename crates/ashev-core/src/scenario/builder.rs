@@ -131,7 +131,7 @@ impl ScenarioBuilder {
         }
         let src = Source {
             path: &path,
-            text: "",
+            positions: Default::default(),
             root: &root,
         };
         first_failure(load_document(&src, self.base_dir)?)

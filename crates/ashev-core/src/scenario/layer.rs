@@ -235,7 +235,7 @@ fn resolve_vehicle(
                     ),
                 ));
             }
-            let t = std::fs::read_to_string(&p).map_err(Error::io(&p))?;
+            let t = crate::input::read_text(&p, crate::input::FileKind::Scenario)?;
             (p, t)
         }
     };

@@ -2,6 +2,7 @@
 //! [`load_lenient`] and their `_str` forms).
 
 use super::layer;
+use super::locate::{NotIndexed, Positions, MAX_DEPTH};
 use super::path::FieldPath;
 use super::source::{short, strip_location, Source};
 use super::spec::{Scenario, SCENARIO_VERSION};
@@ -40,11 +41,41 @@ pub fn load_lenient(path: impl AsRef<Path>) -> Result<(Scenario, Vec<(String, Er
 }
 
 fn read(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(Error::io(path))
+    crate::input::read_text(path, crate::input::FileKind::Scenario)
 }
 
 /// As [`load_lenient`], for text that came from `path`.
 pub fn load_str_lenient(text: &str, path: &Path) -> Result<(Scenario, Vec<(String, Error)>)> {
+    // A byte-order mark is not content (serde_yaml would read a second, empty document before it).
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let at = |(line, column): (usize, usize), field: String, message: String| Error::Scenario {
+        path: path.to_path_buf(),
+        line: Some(line),
+        column: Some(column),
+        field,
+        message,
+    };
+    // One pass first: the depth limit holds before serde_yaml builds anything, and every error
+    // below is located from this one index.
+    let positions = match Positions::of(text) {
+        Ok(p) => p,
+        Err(NotIndexed::TooDeep(l, c)) => {
+            return Err(at(
+                (l, c),
+                String::new(),
+                format!("nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"),
+            ))
+        }
+        // serde_yaml says what is wrong below.
+        Err(NotIndexed::NotYaml) => Positions::default(),
+    };
+    if let Some((field, pos)) = positions.duplicate() {
+        return Err(at(
+            *pos,
+            field.to_string(),
+            "duplicate key: this key is already set in the same mapping above".into(),
+        ));
+    }
     let root: Value = serde_yaml::from_str(text).map_err(|e| Error::Scenario {
         path: path.to_path_buf(),
         line: e.location().map(|l| l.line()),
@@ -56,7 +87,7 @@ pub fn load_str_lenient(text: &str, path: &Path) -> Result<(Scenario, Vec<(Strin
     load_document(
         &Source {
             path,
-            text,
+            positions,
             root: &root,
         },
         base_dir,

@@ -1,42 +1,33 @@
-//! Find the line and column of a field in a YAML document, for error messages about values that were
-//! checked after deserialisation.
+//! Where the fields of a YAML document are: one pass over the document's events ([`Positions::of`])
+//! records the line and column of every node by its field path, checks the nesting depth as it goes
+//! (stopping at the first node past [`MAX_DEPTH`], before anything deeper is read), and notes the first
+//! duplicate key at the duplicate itself. Every error about the document is then located from that one
+//! index, however many errors there are.
 //!
-//! serde_yaml 0.9 keeps no spans, but an error raised by a visitor while serde_yaml is deserialising a
-//! node gets that node's start position attached. [`locate`] therefore re-reads the document with a
-//! [`DeserializeSeed`] that walks mappings by key and sequences by index along the field path and, on
-//! reaching the target, raises a private sentinel error whose [`serde_yaml::Error::location`] is the
-//! answer:
-//!
-//! * the target is a mapping key (`vehicle.sprung_mass_kg`): the sentinel is raised while the *key*
-//!   scalar is being deserialised, so the position is that of the **key** (its first character; for a
-//!   quoted key, the opening quote);
-//! * the target is a sequence element (`variants[2]`): the sentinel is raised as the element starts, so
-//!   the position is that of the **element's first node** (for a block sequence item `- name: x`, the
-//!   `name` after the dash; for a scalar item, the scalar).
-//!
-//! (For comparison: an ordinary serde_yaml type error, e.g. a string where a number is expected, is
-//! reported at the position of the offending *value*.)
+//! Positions follow libyaml's marks (what serde_yaml reports): 1-based lines, 1-based columns counted
+//! in characters; the position of a mapping key is that of the **key** (its first character; for a
+//! quoted key, the opening quote); of a sequence element, that of the **element's first node** (for a
+//! block item `- name: x`, the `name` after the dash). The events come from `yaml-rust2`, whose parser
+//! keeps a mark on every event (serde_yaml 0.9 keeps none).
 
 use super::path::{FieldPath, Segment};
-use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
-use std::fmt;
+use std::collections::HashMap;
+use yaml_rust2::parser::{Event, Parser};
 
-/// The message of the error that signals "found"; contains a NUL so no YAML text can produce it.
-const SENTINEL: &str = "\u{0}ashev-locate";
+/// The deepest nesting of mappings and sequences a scenario, vehicle, map or rule-base file may have
+/// (the shipped files need 8).
+pub const MAX_DEPTH: usize = 64;
 
 /// 1-based (line, column) of `field_path` in `yaml_text`, or of its deepest existing parent; None if
 /// nothing on the path exists or the text is not YAML.
 ///
 /// `field_path` is dotted keys with `[index]` for sequence elements, e.g. `vehicle.sprung_mass_kg`,
-/// `variants[2].road.bumps.height_m`, `variants[1].name`. For a key the position is that of the key
-/// (its first character, the opening quote of a quoted key); for an index, that of the element's first
-/// node. A path whose tail is absent from the document (the field took its default) is located at its
-/// deepest existing prefix. Keys are compared with their YAML scalar text, so a plain key `1` matches
-/// path segment `1`; complex (non-scalar) keys are not supported (the result is then None).
-///
-/// Columns count characters, not bytes (libyaml's marks). A path through an alias (`*name`) is located
-/// inside the anchored node. Text that fails to parse anywhere, or holds more than one document, gives
-/// None, as does a malformed path (`a..b`, `a[x]`).
+/// `variants[2].road.bumps.height_m`, `variants[1].name`. A path whose tail is absent from the document
+/// (the field took its default) is located at its deepest existing prefix. Keys are compared with their
+/// YAML scalar text, so a plain key `1` matches path segment `1`; complex (non-scalar) keys are not
+/// indexed. A path through an alias (`*name`) is located inside the anchored node. Text that fails to
+/// parse anywhere, holds more than one document or nests deeper than [`MAX_DEPTH`] gives None, as does a
+/// malformed path (`a..b`, `a[x]`).
 pub fn locate(yaml_text: &str, field_path: &str) -> Option<(usize, usize)> {
     locate_path(yaml_text, &FieldPath::parse(field_path).ok()?)
 }
@@ -44,229 +35,252 @@ pub fn locate(yaml_text: &str, field_path: &str) -> Option<(usize, usize)> {
 /// As [`locate`], for a parsed path (which may also start at an index of a document that is a
 /// sequence); None for the root.
 pub fn locate_path(yaml_text: &str, path: &FieldPath) -> Option<(usize, usize)> {
-    let segs = path.segments();
-    if segs.is_empty() {
-        return None;
-    }
-    // serde_yaml runs the visitor before it reports a parse error later in the document (and before it
-    // rejects a second document), so check the whole text first.
-    serde_yaml::from_str::<IgnoredAny>(yaml_text).ok()?;
-    (1..=segs.len())
-        .rev()
-        .find_map(|n| locate_exact(yaml_text, &segs[..n]))
+    Positions::of(yaml_text).ok()?.find(path)
 }
 
-/// Position of exactly `path` (non-empty), or None if it is absent or the text is not YAML.
-fn locate_exact(yaml_text: &str, path: &[Segment]) -> Option<(usize, usize)> {
-    let de = serde_yaml::Deserializer::from_str(yaml_text);
-    match (Nav { path }).deserialize(de) {
-        Ok(()) => None,
-        Err(e) if e.to_string().contains(SENTINEL) => e.location().map(|l| (l.line(), l.column())),
-        Err(_) => None,
-    }
+/// Why a text has no [`Positions`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum NotIndexed {
+    /// A mapping or sequence starts deeper than [`MAX_DEPTH`] at (line, column).
+    TooDeep(usize, usize),
+    /// The text is not one YAML document (serde_yaml says why when it reads it).
+    NotYaml,
 }
 
-/// Walks the node it is given along `path` (non-empty); returns the sentinel error when the last
-/// segment is reached and `Ok(())` when the path does not exist below this node.
-struct Nav<'p> {
-    path: &'p [Segment],
+/// The line and column of every node of a YAML document, by field path.
+#[derive(Debug, Default)]
+pub struct Positions {
+    at: HashMap<String, (usize, usize)>,
+    /// Nodes that are aliases: path -> the path of the anchored node.
+    aliases: HashMap<String, String>,
+    /// The first key that repeats a key of its mapping: its path and position.
+    duplicate: Option<(FieldPath, (usize, usize))>,
 }
 
-impl<'de> DeserializeSeed<'de> for Nav<'_> {
-    type Value = ();
-
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_any(self)
-    }
-}
-
-/// Deserialises a mapping key and reports whether it equals the wanted key; if it does and `last`, raises
-/// the sentinel instead (so the position is the key's).
-struct KeySeed<'a> {
-    want: &'a str,
-    last: bool,
-}
-
-impl<'de> DeserializeSeed<'de> for KeySeed<'_> {
-    type Value = bool;
-
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<bool, D::Error> {
-        d.deserialize_str(self)
-    }
-}
-
-impl<'de> Visitor<'de> for KeySeed<'_> {
-    type Value = bool;
-
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("a scalar mapping key")
-    }
-
-    fn visit_str<E: de::Error>(self, v: &str) -> Result<bool, E> {
-        if v != self.want {
-            Ok(false)
-        } else if self.last {
-            Err(E::custom(SENTINEL))
-        } else {
-            Ok(true)
-        }
-    }
-}
-
-/// Raises the sentinel as soon as the node starts (used for a sequence element as the target).
-struct Here;
-
-impl<'de> DeserializeSeed<'de> for Here {
-    type Value = ();
-
-    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_any(self)
-    }
-}
-
-impl<'de> Visitor<'de> for Here {
-    type Value = ();
-
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("any node")
-    }
-
-    fn visit_bool<E: de::Error>(self, _: bool) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_i64<E: de::Error>(self, _: i64) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_u64<E: de::Error>(self, _: u64) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_i128<E: de::Error>(self, _: i128) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_u128<E: de::Error>(self, _: u128) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_f64<E: de::Error>(self, _: f64) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_str<E: de::Error>(self, _: &str) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_bytes<E: de::Error>(self, _: &[u8]) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_unit<E: de::Error>(self) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_none<E: de::Error>(self) -> Result<(), E> {
-        Err(E::custom(SENTINEL))
-    }
-    fn visit_some<D: de::Deserializer<'de>>(self, _: D) -> Result<(), D::Error> {
-        Err(de::Error::custom(SENTINEL))
-    }
-    fn visit_seq<A: SeqAccess<'de>>(self, _: A) -> Result<(), A::Error> {
-        Err(de::Error::custom(SENTINEL))
-    }
-    fn visit_map<A: MapAccess<'de>>(self, _: A) -> Result<(), A::Error> {
-        Err(de::Error::custom(SENTINEL))
-    }
-    fn visit_enum<A: de::EnumAccess<'de>>(self, _: A) -> Result<(), A::Error> {
-        Err(de::Error::custom(SENTINEL))
-    }
-}
-
-impl<'de> Visitor<'de> for Nav<'_> {
-    type Value = ();
-
-    fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str("any YAML node")
-    }
-
-    // Scalars: the path goes deeper than the document; not found here.
-    fn visit_bool<E: de::Error>(self, _: bool) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_i64<E: de::Error>(self, _: i64) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_u64<E: de::Error>(self, _: u64) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_i128<E: de::Error>(self, _: i128) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_u128<E: de::Error>(self, _: u128) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_f64<E: de::Error>(self, _: f64) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_str<E: de::Error>(self, _: &str) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_bytes<E: de::Error>(self, _: &[u8]) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_unit<E: de::Error>(self) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_none<E: de::Error>(self) -> Result<(), E> {
-        Ok(())
-    }
-    fn visit_some<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        self.deserialize(d)
-    }
-    // A tagged node (`!tag value`): look inside the value.
-    fn visit_enum<A: de::EnumAccess<'de>>(self, data: A) -> Result<(), A::Error> {
-        let (IgnoredAny, variant) = data.variant()?;
-        de::VariantAccess::newtype_variant_seed(variant, self)
-    }
-
-    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
-        let (first, rest) = (&self.path[0], &self.path[1..]);
-        match first {
-            Segment::Key(want) => {
-                let mut found = false;
-                while let Some(matched) = map.next_key_seed(KeySeed {
-                    want: want.as_str(),
-                    last: rest.is_empty(),
-                })? {
-                    if matched && !found {
-                        found = true;
-                        map.next_value_seed(Nav { path: rest })?;
-                    } else {
-                        map.next_value::<IgnoredAny>()?;
-                    }
-                }
+/// A path as a map key: each segment tagged so that a key `0` and an index `[0]` differ.
+fn encode(segs: &[Segment]) -> String {
+    let mut s = String::new();
+    for seg in segs {
+        match seg {
+            Segment::Key(k) => {
+                s.push('\u{1}');
+                s.push_str(k);
             }
-            Segment::Index(_) => while map.next_entry::<IgnoredAny, IgnoredAny>()?.is_some() {},
+            Segment::Index(i) => {
+                s.push('\u{2}');
+                s.push_str(&i.to_string());
+            }
         }
-        Ok(())
     }
+    s
+}
 
-    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        let (first, rest) = (&self.path[0], &self.path[1..]);
-        match first {
-            Segment::Index(want) => {
-                let mut i = 0;
-                loop {
-                    let more = if i == *want {
-                        if rest.is_empty() {
-                            seq.next_element_seed(Here)?.is_some()
-                        } else {
-                            seq.next_element_seed(Nav { path: rest })?.is_some()
+/// One open mapping or sequence during the pass.
+struct Frame {
+    /// The container's own path (None inside a complex key: not indexed).
+    path: Option<Vec<Segment>>,
+    kind: Kind,
+    /// A sequence element that is a block mapping: located at its first key (the parser marks a block
+    /// mapping where its first `:` is).
+    first_key_locates: Option<String>,
+}
+
+enum Kind {
+    /// A mapping: the key whose value comes next (None while a key is awaited), the keys seen.
+    Map {
+        key: Option<Option<String>>,
+        seen: Vec<String>,
+    },
+    /// A sequence: the index of the next element.
+    Seq(usize),
+}
+
+impl Positions {
+    /// Index `text` (one document; a leading byte-order mark is skipped).
+    pub fn of(text: &str) -> Result<Positions, NotIndexed> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let mut out = Positions::default();
+        let mut anchors: HashMap<usize, Vec<Segment>> = HashMap::new();
+        let mut stack: Vec<Frame> = Vec::new();
+        let mut documents = 0;
+        let mut parser = Parser::new_from_str(text);
+        loop {
+            let (event, mark) = parser.next_token().map_err(|_| NotIndexed::NotYaml)?;
+            let pos = (mark.line(), mark.col() + 1);
+            let (anchor, alias, opens) = match &event {
+                Event::StreamEnd => break,
+                Event::DocumentStart => {
+                    documents += 1;
+                    if documents > 1 {
+                        return Err(NotIndexed::NotYaml);
+                    }
+                    continue;
+                }
+                Event::MappingEnd | Event::SequenceEnd => {
+                    stack.pop();
+                    out.value_done(&mut stack);
+                    continue;
+                }
+                Event::Scalar(_, _, a, _) => (*a, None, None),
+                Event::Alias(a) => (0, Some(*a), None),
+                Event::MappingStart(a, _) => (*a, None, Some(true)),
+                Event::SequenceStart(a, _) => (*a, None, Some(false)),
+                Event::Nothing | Event::StreamStart | Event::DocumentEnd => continue,
+            };
+            // Where this node sits: as a key, as a value under a key, or as an element.
+            let path = match stack.last_mut() {
+                None => Some(Vec::new()),
+                Some(Frame {
+                    path,
+                    kind,
+                    first_key_locates,
+                }) => match kind {
+                    Kind::Map { key: k @ None, seen } => {
+                        // A key. Only scalar keys are indexed.
+                        let name = match &event {
+                            Event::Scalar(v, ..) => Some(v.clone()),
+                            _ => None,
+                        };
+                        if let Some(element) = first_key_locates.take() {
+                            out.at.insert(element, pos);
                         }
-                    } else {
-                        seq.next_element::<IgnoredAny>()?.is_some()
-                    };
-                    if !more {
-                        break;
+                        if let (Some(p), Some(n)) = (path.as_ref(), &name) {
+                            let mut kp = p.clone();
+                            kp.push(Segment::Key(n.clone()));
+                            if seen.contains(n) {
+                                if out.duplicate.is_none() {
+                                    out.duplicate = Some((kp.into(), pos));
+                                }
+                            } else {
+                                seen.push(n.clone());
+                                out.at.insert(encode(&kp), pos);
+                            }
+                        }
+                        *k = Some(name);
+                        if opens.is_some() {
+                            // A complex key: its contents are not indexed.
+                            stack.push(Frame {
+                                path: None,
+                                kind: new_kind(opens),
+                                first_key_locates: None,
+                            });
+                            check_depth(stack.len(), pos)?;
+                        }
+                        continue;
                     }
-                    i += 1;
+                    Kind::Map { key: Some(k), .. } => match (path.as_ref(), k.as_ref()) {
+                        (Some(p), Some(k)) => {
+                            let mut vp = p.clone();
+                            vp.push(Segment::Key(k.clone()));
+                            Some(vp)
+                        }
+                        _ => None,
+                    },
+                    Kind::Seq(i) => {
+                        let ep = path.as_ref().map(|p| {
+                            let mut ep = p.clone();
+                            ep.push(Segment::Index(*i));
+                            ep
+                        });
+                        if let Some(ep) = &ep {
+                            out.at.insert(encode(ep), pos);
+                        }
+                        *i += 1;
+                        ep
+                    }
+                },
+            };
+            if let Some(p) = &path {
+                if anchor > 0 {
+                    anchors.insert(anchor, p.clone());
+                }
+                if let Some(target) = alias.and_then(|a| anchors.get(&a)) {
+                    out.aliases.insert(encode(p), encode(target));
                 }
             }
-            Segment::Key(_) => while seq.next_element::<IgnoredAny>()?.is_some() {},
+            let in_seq = matches!(stack.last(), Some(Frame { kind: Kind::Seq(_), .. }));
+            match opens {
+                Some(is_map) => {
+                    let first_key_locates = match (is_map && in_seq, &path) {
+                        (true, Some(p)) => Some(encode(p)),
+                        _ => None,
+                    };
+                    stack.push(Frame {
+                        path,
+                        kind: new_kind(opens),
+                        first_key_locates,
+                    });
+                    check_depth(stack.len(), pos)?;
+                }
+                None => out.value_done(&mut stack),
+            }
         }
-        Ok(())
+        Ok(out)
+    }
+
+    /// A value (scalar or closed container) is complete: its mapping awaits the next key.
+    fn value_done(&mut self, stack: &mut [Frame]) {
+        if let Some(Frame {
+            kind: Kind::Map { key, .. },
+            ..
+        }) = stack.last_mut()
+        {
+            *key = None;
+        }
+    }
+
+    /// The first duplicate key of the document: its path and (line, column).
+    pub fn duplicate(&self) -> Option<&(FieldPath, (usize, usize))> {
+        self.duplicate.as_ref()
+    }
+
+    /// (line, column) of `path` or of its deepest existing parent; None for the root or a path of which
+    /// nothing exists.
+    pub fn find(&self, path: &FieldPath) -> Option<(usize, usize)> {
+        let segs = path.segments();
+        (1..=segs.len()).rev().find_map(|n| self.exact(&segs[..n]))
+    }
+
+    fn exact(&self, segs: &[Segment]) -> Option<(usize, usize)> {
+        let key = encode(segs);
+        if let Some(p) = self.at.get(&key) {
+            return Some(*p);
+        }
+        // Through an alias: the same tail inside the anchored node (a bounded number of hops, so a
+        // document of aliases cannot make this loop).
+        let mut key = key;
+        for _ in 0..MAX_DEPTH {
+            let (from, to) = self
+                .aliases
+                .iter()
+                .filter(|(from, _)| key.starts_with(from.as_str()) && key.len() > from.len())
+                .max_by_key(|(from, _)| from.len())?;
+            let rest = &key[from.len()..];
+            if !rest.starts_with(['\u{1}', '\u{2}']) {
+                return None;
+            }
+            key = format!("{to}{rest}");
+            if let Some(p) = self.at.get(&key) {
+                return Some(*p);
+            }
+        }
+        None
+    }
+}
+
+fn new_kind(opens: Option<bool>) -> Kind {
+    match opens {
+        Some(true) => Kind::Map {
+            key: None,
+            seen: Vec::new(),
+        },
+        _ => Kind::Seq(0),
+    }
+}
+
+fn check_depth(depth: usize, pos: (usize, usize)) -> Result<(), NotIndexed> {
+    match depth > MAX_DEPTH {
+        true => Err(NotIndexed::TooDeep(pos.0, pos.1)),
+        false => Ok(()),
     }
 }

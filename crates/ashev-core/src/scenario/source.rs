@@ -2,7 +2,7 @@
 //! the field's line and column (in the variant's override when the value came from there), and the small
 //! text helpers of the messages.
 
-use super::locate::locate_path;
+use super::locate::Positions;
 use super::path::{FieldPath, Segment};
 use crate::error::{Error, Invalid};
 use serde_yaml::Value;
@@ -48,7 +48,8 @@ pub(super) fn invalid_path(inv: &Invalid) -> FieldPath {
 /// What the scenario's text is, for locating fields.
 pub(super) struct Source<'a> {
     pub(super) path: &'a Path,
-    pub(super) text: &'a str,
+    /// Where each field of the text is (one pass over the text, for every error).
+    pub(super) positions: Positions,
     pub(super) root: &'a Value,
 }
 
@@ -70,7 +71,7 @@ impl Source<'_> {
             Some(p) if d_var > 0 && d_var >= d_base => p,
             _ => field.clone(),
         };
-        let loc = locate_path(self.text, &shown);
+        let loc = self.positions.find(&shown);
         Error::Scenario {
             path: self.path.to_path_buf(),
             line: loc.map(|l| l.0),
