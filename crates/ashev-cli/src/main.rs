@@ -1,6 +1,9 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
+mod stdout;
+
 use ashev_core::batch;
+use stdout::say;
 use ashev_core::output::{self, write_result_with, Format};
 use ashev_core::record::{NullSink, Summary};
 use ashev_core::scenario::{self, Scenario, Variant};
@@ -50,6 +53,9 @@ enum Command {
         /// needs the CSV channels.
         #[arg(long)]
         report: bool,
+        /// The step budget of every run (overrides `simulation.max_steps`; default 2e8).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        max_steps: Option<u64>,
     },
     /// Write the report of an output folder: `figures/*.svg` beside each scenario's variants and one
     /// HTML page (Table 3, the figures, the run settings).
@@ -65,6 +71,9 @@ enum Command {
         /// Scenario files (YAML).
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// The step budget of every run (overrides `simulation.max_steps`; default 2e8).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        max_steps: Option<u64>,
     },
     /// List the built-in drive cycles and vehicles.
     List,
@@ -97,12 +106,13 @@ fn main() -> ExitCode {
             threads,
             quiet,
             report,
+            max_steps,
         } => {
             if report && !formats.contains(&ChannelFormat::Csv) {
                 eprintln!("error: --report needs the CSV channels: add csv to --formats");
                 return ExitCode::from(EXIT_BAD_INPUT);
             }
-            let code = run(&files, &out, decimate, &formats, threads, quiet);
+            let code = run(&files, &out, decimate, &formats, threads, quiet, max_steps);
             if report && code == ExitCode::SUCCESS {
                 write_report(&out, None, quiet)
             } else {
@@ -110,7 +120,7 @@ fn main() -> ExitCode {
             }
         }
         Command::Report { results, output } => write_report(&results, output.as_deref(), false),
-        Command::Validate { files } => validate(&files),
+        Command::Validate { files, max_steps } => validate(&files, max_steps),
         Command::List => {
             list();
             ExitCode::SUCCESS
@@ -126,7 +136,7 @@ fn write_report(
     match ashev_core::report::write(results, html) {
         Ok(w) => {
             if !quiet {
-                println!(
+                say!(
                     "report written to {} ({} figure(s))",
                     w.html.display(),
                     w.figures.len()
@@ -141,12 +151,18 @@ fn write_report(
     }
 }
 
-fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>, ExitCode> {
+fn load_all(files: &[PathBuf], max_steps: Option<u64>) -> Result<Vec<Scenario>, ExitCode> {
     let mut out = Vec::new();
     let mut ok = true;
     for f in files {
-        match scenario::load(f) {
-            Ok(s) => out.push(s),
+        match scenario::load_lenient_with(f, max_steps) {
+            Ok((s, failed)) => {
+                for (name, e) in &failed {
+                    eprintln!("error: variant `{name}` of {}: {e}", f.display());
+                }
+                ok &= failed.is_empty();
+                out.push(s);
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 ok = false;
@@ -160,8 +176,8 @@ fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>, ExitCode> {
     }
 }
 
-fn validate(files: &[PathBuf]) -> ExitCode {
-    let scenarios = match load_all(files) {
+fn validate(files: &[PathBuf], max_steps: Option<u64>) -> ExitCode {
+    let scenarios = match load_all(files, max_steps) {
         Ok(s) => s,
         Err(code) => return code,
     };
@@ -180,7 +196,7 @@ fn validate(files: &[PathBuf]) -> ExitCode {
     }
     for s in &scenarios {
         let names: Vec<_> = s.variants.iter().map(|v| v.name.as_str()).collect();
-        println!(
+        say!(
             "{}: ok ({} variant(s): {})",
             s.path.display(),
             names.len(),
@@ -207,17 +223,17 @@ fn list() {
     ];
     let maps = [K::Engine, K::Catalyst, K::Motor, K::Battery, K::Gearbox];
     for (kind, title) in sections {
-        println!("{title}");
+        say!("{title}");
         let kinds: &[K] = if kind == K::Engine { &maps } else { &[kind] };
         for r in kinds.iter().flat_map(|k| of_kind(*k)) {
             if kinds.len() > 1 {
-                println!("  {:<9} {:<16} {}", r.kind.name(), r.name, r.description());
+                say!("  {:<9} {:<16} {}", r.kind.name(), r.name, r.description());
             } else {
-                println!("  {:<16} {}", r.name, r.description());
+                say!("  {:<16} {}", r.name, r.description());
             }
         }
     }
-    println!("Roads (road: {{KIND: {{...}}}}): flat, bumps, sine, iso8608 (classes A-H), csv");
+    say!("Roads (road: {{KIND: {{...}}}}): flat, bumps, sine, iso8608 (classes A-H), csv");
 }
 
 struct Job {
@@ -240,6 +256,7 @@ fn run(
     formats: &[ChannelFormat],
     threads: Option<u64>,
     quiet: bool,
+    max_steps: Option<u64>,
 ) -> ExitCode {
     // A file that cannot be read or whose base is wrong stops everything before anything is written; a
     // variant whose own overrides are wrong is reported and the others still run.
@@ -247,7 +264,7 @@ fn run(
     let mut bad_variants = 0;
     let mut bad_file = false;
     for f in files {
-        match scenario::load_lenient(f) {
+        match scenario::load_lenient_with(f, max_steps) {
             Ok((s, failed)) => {
                 for (name, e) in failed {
                     eprintln!("error: variant `{name}` of {}: {e}", f.display());
@@ -366,7 +383,7 @@ fn run(
             .map(|(_, o)| o.as_ref().map_err(String::clone))
             .collect();
         match output::write_sweep_csv(&out.join(&s.name), sweep, &rows) {
-            Ok(p) if !quiet => println!(
+            Ok(p) if !quiet => say!(
                 "sweep of {} points x {} variant(s) written to {}",
                 sweep.points.len(),
                 sweep.runs.len() / sweep.points.len().max(1),
@@ -381,7 +398,7 @@ fn run(
     }
     if !quiet && !done.is_empty() {
         print_table(&done);
-        println!("results written to {}", out.display());
+        say!("results written to {}", out.display());
     }
     if failed > 0 {
         eprintln!(
@@ -504,8 +521,8 @@ fn print_table(done: &[(&Job, Summary)]) {
     for (name, _) in &cols {
         header.push_str(&format!(" {name:>width$}"));
     }
-    println!("{header}");
-    println!("{}", "-".repeat(header.len()));
+    say!("{header}");
+    say!("{}", "-".repeat(header.len()));
     for (job, s) in done {
         let mut line = format!(
             "{:<label_w$}",
@@ -517,6 +534,6 @@ fn print_table(done: &[(&Job, Summary)]) {
                 None => line.push_str(&format!(" {:>width$}", "-")),
             }
         }
-        println!("{line}");
+        say!("{line}");
     }
 }

@@ -56,6 +56,9 @@ fn refused(path: &Path, message: String) -> Error {
 /// Read the UTF-8 text of the regular file at `path` (symbolic links followed), at most
 /// `kind.cap_bytes()` bytes; anything else is an [`Error::Io`] naming the file and why.
 pub fn read_text(path: &Path, kind: FileKind) -> Result<String> {
+    if path.as_os_str().is_empty() {
+        return Err(refused(path, format!("the path is empty; name {}", kind.label())));
+    }
     let meta = std::fs::metadata(path).map_err(Error::io(path))?;
     check_meta(path, &meta, kind)?;
     let file = std::fs::File::open(path).map_err(Error::io(path))?;

@@ -5,7 +5,11 @@
 
 use crate::csv_table::CsvTable;
 use crate::error::Result;
+use super::spec::MAX_CONSTANT_SPEED_KMH;
 use crate::units::{KMH_PER_MPH, KMH_PER_M_PER_S};
+
+/// Latest sample time of a cycle CSV, s: the bound of `simulation.duration_s`.
+const MAX_TIME_S: f64 = 1e7;
 
 /// A speed column's name and its value in m/s.
 type SpeedColumn = (&'static str, fn(f64) -> f64);
@@ -77,6 +81,21 @@ pub(super) fn parse_csv(text: &str, file: &str) -> Result<(Vec<f64>, Vec<f64>)> 
         }
         if v < 0.0 {
             return Err(csv.cell_error(row, speed_name, format!("speed must be >= 0, got {v}")));
+        }
+        let kmh = to_m_per_s(v) * KMH_PER_M_PER_S;
+        if kmh > MAX_CONSTANT_SPEED_KMH * (1.0 + 1e-12) {
+            return Err(csv.cell_error(
+                row,
+                speed_name,
+                format!("must be at most {MAX_CONSTANT_SPEED_KMH} km/h (as a constant cycle), got {v} ({kmh:.1} km/h)"),
+            ));
+        }
+        if t > MAX_TIME_S {
+            return Err(csv.cell_error(
+                row,
+                "time_s",
+                format!("must be in [0, {MAX_TIME_S:e}] s (as simulation.duration_s), got {t}"),
+            ));
         }
         t_s.push(t);
         v_m_per_s.push(to_m_per_s(v));

@@ -39,6 +39,18 @@ impl StagedDir {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
+        if let Ok(meta) = fs::symlink_metadata(&final_path) {
+            if !meta.is_dir() {
+                return Err(Error::Io {
+                    path: final_path,
+                    source: std::io::Error::new(
+                        std::io::ErrorKind::AlreadyExists,
+                        "is in the way: a file, not a result folder, is where the result goes; move it away",
+                    ),
+                });
+            }
+        }
+        recover_stale(&parent, &name, &final_path)?;
         let tmp_path = parent.join(format!(".{name}.partial-{}", std::process::id()));
         if tmp_path.exists() {
             fs::remove_dir_all(&tmp_path).map_err(Error::io(&tmp_path))?;
@@ -86,6 +98,45 @@ impl StagedDir {
         }
         Ok(self.final_path.clone())
     }
+}
+
+/// Whether the process `pid` is gone (Linux: no `/proc/PID`; elsewhere nothing is known to be gone).
+fn process_gone(pid: u32) -> bool {
+    cfg!(target_os = "linux")
+        && Path::new("/proc/self").exists()
+        && !Path::new(&format!("/proc/{pid}")).exists()
+}
+
+/// Clear what a run that died (killed, or the machine stopped) left beside `final_path` (named `name`
+/// in `parent`): its staging folder `.NAME.partial-PID` is removed; its `.NAME.old-PID` (the previous
+/// result, moved aside just before the new one was to come in) is put back if no result came in, else
+/// removed. Folders of processes still alive are left to them.
+fn recover_stale(parent: &Path, name: &str, final_path: &Path) -> Result<()> {
+    let Ok(entries) = fs::read_dir(parent) else {
+        return Ok(());
+    };
+    for entry in entries.flatten() {
+        let file_name = entry.file_name();
+        let Some(rest) = file_name.to_str().and_then(|f| f.strip_prefix(&format!(".{name}."))) else {
+            continue;
+        };
+        let (is_old, pid) = match (rest.strip_prefix("partial-"), rest.strip_prefix("old-")) {
+            (Some(pid), _) => (false, pid),
+            (_, Some(pid)) => (true, pid),
+            _ => continue,
+        };
+        let Ok(pid) = pid.parse::<u32>() else { continue };
+        if pid == std::process::id() || !process_gone(pid) {
+            continue;
+        }
+        let stale = entry.path();
+        if is_old && !final_path.exists() {
+            fs::rename(&stale, final_path).map_err(Error::io(&stale))?;
+        } else {
+            fs::remove_dir_all(&stale).map_err(Error::io(&stale))?;
+        }
+    }
+    Ok(())
 }
 
 impl Drop for StagedDir {

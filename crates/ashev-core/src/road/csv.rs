@@ -40,8 +40,19 @@ impl Table {
     }
 }
 
+/// Largest |height| of a CSV road, m: the bound of the built-in bumps' height and sine's amplitude.
+pub(crate) const MAX_HEIGHT_M: f64 = 0.5;
+/// Largest |distance| of a CSV road, m: 1e7 m, as far as the longest run (`duration_s` <= 1e7 s) could go
+/// at 1 m/s; past the last point the road holds its last height.
+const MAX_DISTANCE_M: f64 = 1e7;
+
 /// What a road CSV's header must hold, for messages.
 const ROAD_COLUMNS: &str = "columns distance_m and either height_m or left_m, right_m";
+
+/// Reads the CSV road profile at `path` only to check it (when its variant is loaded).
+pub(crate) fn check_csv(path: &Path) -> Result<()> {
+    read_profile(path).map(|_| ())
+}
 
 /// Reads a CSV road profile.
 pub(crate) fn read_profile(path: &Path) -> Result<Table> {
@@ -86,8 +97,23 @@ pub(crate) fn read_profile(path: &Path) -> Result<Table> {
             }
         }
         x.push(v);
+        if v.abs() > MAX_DISTANCE_M {
+            return Err(csv.cell_error(
+                row,
+                "distance_m",
+                format!("must be in [-{MAX_DISTANCE_M:e}, {MAX_DISTANCE_M:e}] m, got {v}"),
+            ));
+        }
         for (&(c, name), track) in tracks.iter().zip(z.iter_mut()) {
-            track.push(csv.number(row, c, name)?);
+            let h = csv.number(row, c, name)?;
+            if h.abs() > MAX_HEIGHT_M {
+                return Err(csv.cell_error(
+                    row,
+                    name,
+                    format!("must be in [-{MAX_HEIGHT_M}, {MAX_HEIGHT_M}] m (as a bump's height or a sine's amplitude), got {h}"),
+                ));
+            }
+            track.push(h);
         }
     }
     if csv.len() < 2 {

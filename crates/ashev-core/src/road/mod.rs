@@ -14,6 +14,7 @@ mod profile;
 mod shape;
 mod spec;
 
+pub(crate) use csv::check_csv;
 pub use profile::Road;
 pub use spec::{
     BumpTracks, BumpsSpec, CsvRoadSpec, FlatSpec, Iso8608Spec, IsoClass, IsoTracks, RawRoadSpec,

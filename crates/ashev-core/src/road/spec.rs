@@ -338,7 +338,9 @@ fn validate_iso(i: &Iso8608Spec) -> Result<(), Invalid> {
         ));
     }
     if let Some(g) = i.g_d_n0_m3 {
-        check::positive("g_d_n0_m3", g, "m^3")?;
+        // The roughest class the standard names (H) bounds it, as the class list does.
+        let h = IsoClass::H.g_d_n0_m3();
+        check::in_range_open_low("g_d_n0_m3", g, 0.0, h, "m^3 (class H's)")?;
     }
     check::in_range_open_low("spacing_m", i.spacing_m, 0.0, 1.0, "m")?;
     check::positive("n_min_cycles_per_m", i.n_min_cycles_per_m, "cycle/m")?;

@@ -124,6 +124,16 @@ pub(super) fn build_variant(
     let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi).map_err(Refused::Vehicle)?;
     let ride_model =
         check_spec(&spec, &vehicle).map_err(|inv| Refused::At(invalid_path(&inv), inv.message))?;
+    super::run_length::check(&spec, base_dir).map_err(|(f, m)| Refused::At(f, m))?;
+    if let Some(crate::road::RoadSpec::Csv(c)) = &spec.road {
+        // Read when the variant is loaded, so a bad profile is this variant's error, at its line.
+        crate::road::check_csv(&base_dir.join(&c.path)).map_err(|e| {
+            Refused::At(
+                FieldPath::root().key("road").key("csv").key("path"),
+                e.to_string(),
+            )
+        })?;
+    }
     Ok(Variant {
         name: name.to_string(),
         spec,

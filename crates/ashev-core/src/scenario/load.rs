@@ -44,8 +44,26 @@ fn read(path: &Path) -> Result<String> {
     crate::input::read_text(path, crate::input::FileKind::Scenario)
 }
 
+/// As [`load_lenient`], with the step budget of every variant set to `max_steps` (the command line's
+/// `--max-steps`, over any `simulation.max_steps` of the file); None keeps the file's.
+pub fn load_lenient_with(
+    path: impl AsRef<Path>,
+    max_steps: Option<u64>,
+) -> Result<(Scenario, Vec<(String, Error)>)> {
+    let path = path.as_ref();
+    load_text(&read(path)?, path, max_steps)
+}
+
 /// As [`load_lenient`], for text that came from `path`.
 pub fn load_str_lenient(text: &str, path: &Path) -> Result<(Scenario, Vec<(String, Error)>)> {
+    load_text(text, path, None)
+}
+
+fn load_text(
+    text: &str,
+    path: &Path,
+    max_steps: Option<u64>,
+) -> Result<(Scenario, Vec<(String, Error)>)> {
     // A byte-order mark is not content (serde_yaml would read a second, empty document before it).
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let at = |(line, column): (usize, usize), field: String, message: String| Error::Scenario {
@@ -76,13 +94,16 @@ pub fn load_str_lenient(text: &str, path: &Path) -> Result<(Scenario, Vec<(Strin
             "duplicate key: this key is already set in the same mapping above".into(),
         ));
     }
-    let root: Value = serde_yaml::from_str(text).map_err(|e| Error::Scenario {
+    let mut root: Value = serde_yaml::from_str(text).map_err(|e| Error::Scenario {
         path: path.to_path_buf(),
         line: e.location().map(|l| l.line()),
         column: e.location().map(|l| l.column()),
         field: String::new(),
         message: strip_location(&e.to_string()),
     })?;
+    if let Some(m) = max_steps {
+        set_max_steps(&mut root, m);
+    }
     let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     load_document(
         &Source {
@@ -175,4 +196,22 @@ pub(super) fn load_document(
         },
         failed,
     ))
+}
+
+/// `simulation.max_steps: m` in the base document and none in the variants' overrides.
+fn set_max_steps(root: &mut Value, m: u64) {
+    let Value::Mapping(map) = root else { return };
+    let sim = map
+        .entry("simulation".into())
+        .or_insert_with(|| Value::Mapping(Default::default()));
+    if let Value::Mapping(sim) = sim {
+        sim.insert("max_steps".into(), m.into());
+    }
+    if let Some(Value::Sequence(vs)) = map.get_mut("variants") {
+        for v in vs {
+            if let Some(Value::Mapping(sim)) = v.get_mut("simulation") {
+                sim.remove("max_steps");
+            }
+        }
+    }
 }

@@ -99,6 +99,10 @@ impl Positions {
     /// Index `text` (one document; a leading byte-order mark is skipped).
     pub fn of(text: &str) -> Result<Positions, NotIndexed> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        // The parser's cost grows with the flow depth at every token: bound that first, in one scan.
+        if let Some(pos) = flow_too_deep(text) {
+            return Err(NotIndexed::TooDeep(pos.0, pos.1));
+        }
         let mut out = Positions::default();
         let mut anchors: HashMap<usize, Vec<Segment>> = HashMap::new();
         let mut stack: Vec<Frame> = Vec::new();
@@ -283,4 +287,40 @@ fn check_depth(depth: usize, pos: (usize, usize)) -> Result<(), NotIndexed> {
         true => Err(NotIndexed::TooDeep(pos.0, pos.1)),
         false => Ok(()),
     }
+}
+
+/// The (line, column) of the first `[` or `{` that opens a flow collection deeper than [`MAX_DEPTH`],
+/// found in one linear scan that skips quoted scalars and comments (brackets inside a block scalar are
+/// counted too: only a text with more than 64 of them unclosed is refused for that).
+fn flow_too_deep(text: &str) -> Option<(usize, usize)> {
+    let (mut depth, mut line, mut col) = (0usize, 1usize, 0usize);
+    let mut quote: Option<char> = None;
+    let mut comment = false;
+    let mut prev = '\n';
+    for c in text.chars() {
+        col += 1;
+        if c == '\n' {
+            (line, col, comment, prev) = (line + 1, 0, false, c);
+            continue;
+        }
+        match quote {
+            Some(q) if c == q => quote = None,
+            Some(_) => {}
+            None if comment => {}
+            None => match c {
+                '#' if prev.is_whitespace() => comment = true,
+                '"' | '\'' if !prev.is_alphanumeric() => quote = Some(c),
+                '[' | '{' => {
+                    depth += 1;
+                    if depth > MAX_DEPTH {
+                        return Some((line, col));
+                    }
+                }
+                ']' | '}' => depth = depth.saturating_sub(1),
+                _ => {}
+            },
+        }
+        prev = c;
+    }
+    None
 }

@@ -19,6 +19,7 @@ mod axes;
 mod builder;
 mod layer;
 mod load;
+mod run_length;
 pub mod locate;
 pub mod path;
 mod source;
@@ -26,10 +27,10 @@ mod spec;
 pub mod sweep;
 
 pub use builder::ScenarioBuilder;
-pub use load::{load, load_lenient, load_str, load_str_lenient};
+pub use load::{load, load_lenient, load_lenient_with, load_str, load_str_lenient};
 pub use spec::{
     Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
-    SCENARIO_VERSION,
+    DEFAULT_MAX_STEPS, SCENARIO_VERSION,
 };
 
 #[cfg(test)]

@@ -43,7 +43,17 @@ pub struct SimulationSpec {
     /// With a parallel HEV: run the zero-ΔSOC iteration (DESIGN §9) and report the balanced run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soc_balance: Option<SocBalanceSpec>,
+    /// The step budget: most base steps (duration_s / dt_s) a run may take, in [1, 1e12] (default
+    /// [`DEFAULT_MAX_STEPS`]); a longer run is refused before it starts. `--max-steps` overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
 }
+
+/// The default step budget (`simulation.max_steps`): 2e8 steps, 55 h simulated at the default 1 ms step,
+/// some 90 s of computing at the coupled run's ~0.45 µs a step (docs/PERFORMANCE.md).
+pub const DEFAULT_MAX_STEPS: u64 = 200_000_000;
+/// The largest step budget that may be asked for.
+pub const MAX_MAX_STEPS: u64 = 1_000_000_000_000;
 
 fn default_balance_tolerance() -> f64 {
     0.001
@@ -100,6 +110,7 @@ impl Default for SimulationSpec {
             output_decimation: default_decimation(),
             powertrain_every_n_steps: default_pt_every(),
             soc_balance: None,
+            max_steps: None,
         }
     }
 }
@@ -119,6 +130,14 @@ impl SimulationSpec {
         }
         if let Some(b) = &self.soc_balance {
             b.validate().map_err(|e| e.within("soc_balance"))?;
+        }
+        if let Some(m) = self.max_steps {
+            if !(1..=MAX_MAX_STEPS).contains(&m) {
+                return Err(Invalid::new(
+                    "max_steps",
+                    format!("must be an integer in [1, {MAX_MAX_STEPS}], got {m}"),
+                ));
+            }
         }
         if !(1..=100_000).contains(&self.powertrain_every_n_steps) {
             return Err(Invalid::new(

@@ -9,6 +9,7 @@
 //! SOCs until the SOC ends where it started.
 
 mod balance;
+mod finite;
 mod prepare;
 mod run;
 

@@ -2,6 +2,7 @@
 //! it to the recorder, steps the powertrain every n ride steps with the supply energy of those steps,
 //! and streams every `decimation`-th row to the sink.
 
+use super::finite;
 use super::prepare::{Prepared, RidePart};
 use crate::cycle::{Cursor, DriveCycle};
 use crate::error::{Error, Result};
@@ -157,7 +158,8 @@ impl Prepared {
         let mut row = vec![0.0; names.len()];
         let ride_start = BASE_CHANNELS.len();
         let mut pt_values: Vec<f64> = Vec::with_capacity(names.len() - pt_start);
-        let mut last_step = PowertrainStep::default();
+        // The t = 0 row shows the powertrain's initial state, not zeros.
+        let mut last_step = pt.as_ref().map_or_else(PowertrainStep::default, initial_step);
         let mut pt_t0 = 0.0;
         let mut pt_cursor = Cursor::default();
         let mut row_cursor = Cursor::default();
@@ -181,6 +183,7 @@ impl Prepared {
                         let as_load = ride
                             .as_mut()
                             .map_or(AsLoad::default(), |(_, run)| run.hand_over());
+                        finite::check_as_load(&as_load, t)?;
                         p.step_into(
                             t - pt_t0,
                             cycle.speed_m_per_s_from(pt_t0, &mut pt_cursor),
@@ -211,6 +214,7 @@ impl Prepared {
                     p.channel_values(&last_step, &mut pt_values);
                     row[pt_start..].copy_from_slice(&pt_values);
                 }
+                finite::check_row(&names, &row, t)?;
                 sink.row(&row)?;
             }
             to_row -= 1;
@@ -222,6 +226,8 @@ impl Prepared {
         let (ride_m, as_m) = match &ride {
             Some((_, run)) => {
                 let (r, a) = run.recorder.metrics(&run.frame, duration);
+                finite::check_section("ride", &r, duration)?;
+                finite::check_section("active_suspension", &a, duration)?;
                 (Some(r), Some(a))
             }
             None => (None, None),
@@ -245,4 +251,18 @@ impl Prepared {
             powertrain: pt.map(|p| p.summary()),
         })
     }
+}
+
+/// The channels of the powertrain at rest before its first step: the initial SOC and the battery's
+/// open-circuit voltage (HEV), the engine's and catalyst's initial temperatures; flows are zero.
+fn initial_step(p: &Powertrain) -> PowertrainStep {
+    let mut s = PowertrainStep::default();
+    let thermal = p.engine().thermal();
+    s.engine.thermal.engine_temp_c = thermal.engine_temp_c();
+    s.engine.thermal.catalyst_temp_c = thermal.catalyst_temp_c();
+    if let Some(e) = p.electric() {
+        s.soc = e.soc();
+        s.battery.voltage_v = e.voc_v(e.soc());
+    }
+    s
 }
