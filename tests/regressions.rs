@@ -75,13 +75,10 @@ fn a_step_the_wk_filter_cannot_take_is_refused_at_load_not_at_run_time() {
 fn a_run_longer_than_its_cycle_is_refused() {
     let yaml = "version: 1\nvehicle: {base: small_car}\nroad: {flat: {}}\ncycle: {constant: {speed_kmh: 80, duration_s: 10}}\n\
                 simulation: {duration_s: 20}\n";
-    let s = scenario::load_str(yaml, Path::new("s.yaml")).unwrap();
-    let e = ashev_core::sim::Prepared::new(&s.name, &s.variants[0], &s.base_dir)
-        .err()
-        .expect("refused")
-        .to_string();
+    // Refused when the variant is loaded (issue 16), at the line and column of the key.
+    let e = error_of(yaml, Path::new("")).to_string();
     assert!(
-        e.contains("simulation.duration_s") && e.contains("(0, 10]"),
+        e.starts_with("s.yaml:5:14: simulation.duration_s: must be in (0, 10]"),
         "{e}"
     );
 }

@@ -100,11 +100,20 @@ impl StagedDir {
     }
 }
 
-/// Whether the process `pid` is gone (Linux: no `/proc/PID`; elsewhere nothing is known to be gone).
+/// Whether the process `pid` is gone (Linux: no `/proc/PID`, or a zombie waiting to be reaped;
+/// elsewhere nothing is known to be gone).
 fn process_gone(pid: u32) -> bool {
-    cfg!(target_os = "linux")
-        && Path::new("/proc/self").exists()
-        && !Path::new(&format!("/proc/{pid}")).exists()
+    if !cfg!(target_os = "linux") || !Path::new("/proc/self").exists() {
+        return false;
+    }
+    match fs::read_to_string(format!("/proc/{pid}/stat")) {
+        // The state follows the command name in parentheses: `PID (comm) S ...`.
+        Ok(stat) => stat
+            .rsplit_once(')')
+            .and_then(|(_, rest)| rest.trim_start().chars().next())
+            .is_some_and(|state| state == 'Z' || state == 'X'),
+        Err(_) => true,
+    }
 }
 
 /// Clear what a run that died (killed, or the machine stopped) left beside `final_path` (named `name`
