@@ -209,3 +209,205 @@ fn a_non_finite_value_is_a_divergence_not_a_result() {
         "simulation diverged at t = 1.5 s: bounce_acc_m_per_s2 is not finite"
     );
 }
+
+// ---- messages (issue 16, item 5) ------------------------------------------------------------------
+
+const FLAT: &str = "road: {flat: {}}\ncycle: {constant: {speed_kmh: 40, duration_s: 1}}\n";
+
+#[test]
+fn a_wrong_type_where_a_name_belongs_lists_the_names() {
+    let e = refused(&format!("{HEAD}{FLAT}suspension: {{mode: 1}}\n"));
+    assert_eq!(
+        e,
+        "s.yaml:5:14: suspension.mode: invalid type: integer `1`, expected `passive` or `skyhook`"
+    );
+}
+
+#[test]
+fn no_rust_type_names_in_messages() {
+    let e = refused(&format!(
+        "{HEAD}road: 5\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\n"
+    ));
+    assert!(
+        e.ends_with("road: invalid type: integer `5`, expected a mapping (key: value)"),
+        "{e}"
+    );
+    let e = refused(&format!(
+        "{HEAD}{FLAT}simulation: {{output_decimation: 99999999999999999999999999999}}\n"
+    ));
+    assert!(
+        e.ends_with("simulation.output_decimation: the integer 99999999999999999999999999999 is out of range (integers up to 2^64 - 1 are read)"),
+        "{e}"
+    );
+    let e = refused(&format!("{HEAD}{FLAT}simulation: {{dt_s: 1e400}}\n"));
+    assert!(
+        e.ends_with("simulation.dt_s: the number 1e400 is out of range (a number must be at most 1.8e308 in magnitude)"),
+        "{e}"
+    );
+    for bad in ["Value::Tagged", "struct Raw", "u128", "f64"] {
+        assert!(!e.contains(bad));
+    }
+}
+
+#[test]
+fn a_scenario_name_with_a_dot_is_the_scenarios_name_not_a_variants() {
+    let e = refused(&format!(
+        "{HEAD}name: a.b\n{FLAT}variants:\n  - name: one\n"
+    ));
+    assert!(
+        e.starts_with("s.yaml:3:1: name: must be letters, digits, '_' or '-', got `a.b`"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_step_limit_set_by_the_control_law_is_not_called_wheel_hop() {
+    let e = refused(&format!(
+        "{HEAD}road: {{bumps: {{}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\nsuspension: {{control: {{lqr: {{weights: {{force: 1e-12}}}}}}}}\n"
+    ));
+    assert!(
+        e.contains("to resolve a mode of the suspension's control law at"),
+        "{e}"
+    );
+    assert!(e.contains("(the passive car's wheel hop is at"), "{e}");
+}
+
+// ---- generated documents (proptest) ---------------------------------------------------------------
+
+use proptest::prelude::*;
+
+/// Every refusal names where: a file with a line, or a field.
+fn names_a_place(e: &Error) -> bool {
+    match e {
+        Error::Scenario { line, field, .. } => line.is_some() || !field.is_empty(),
+        Error::Data { file, field, .. } => !file.is_empty() && !field.is_empty(),
+        Error::Io { path, .. } => !path.as_os_str().is_empty(),
+        _ => true,
+    }
+}
+
+fn shipped() -> Vec<(String, String)> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut out: Vec<(String, String)> = std::fs::read_dir(&d)
+        .unwrap()
+        .flatten()
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "yaml"))
+        .map(|p| {
+            let t = std::fs::read_to_string(&p).unwrap();
+            (p.display().to_string(), t)
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// One mutation of a document's text, chosen by `kind` at the place `at` (a fraction of its length).
+fn mutate(text: &str, kind: u8, at: f64, extreme: &str) -> String {
+    let lines: Vec<&str> = text.lines().collect();
+    let i = ((lines.len() as f64 * at) as usize).min(lines.len().saturating_sub(1));
+    let mut out: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    match kind % 5 {
+        // Delete a line (a key with it).
+        0 => {
+            out.remove(i);
+        }
+        // Truncate the text.
+        1 => {
+            let cut = (text.len() as f64 * at) as usize;
+            let cut = (0..=cut).rev().find(|c| text.is_char_boundary(*c)).unwrap_or(0);
+            return text[..cut].to_string();
+        }
+        // Replace the line's first number by an extreme one.
+        2 => {
+            let l = &out[i];
+            if let Some(s) = l.find(|c: char| c.is_ascii_digit()) {
+                let e = l[s..]
+                    .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == 'e' || c == '-'))
+                    .map_or(l.len(), |e| s + e);
+                out[i] = format!("{}{extreme}{}", &l[..s], &l[e..]);
+            }
+        }
+        // Swap a value's type: a list, a mapping, a string.
+        3 => {
+            if let Some((k, _)) = out[i].split_once(": ") {
+                out[i] = format!("{k}: {extreme}");
+            }
+        }
+        // Nest deeply.
+        _ => {
+            let depth = 50 + (at * 200.0) as usize;
+            out.insert(i, format!("deep: {}{}", "[".repeat(depth), "]".repeat(depth)));
+        }
+    }
+    out.join("\n") + "\n"
+}
+
+const EXTREMES: &[&str] = &[
+    "1e308", "-1e308", "1e400", "0", "-1", ".nan", ".inf", "99999999999999999999999", "[1, 2]",
+    "{a: 1}", "''", "~", "yes", "-0.0", "1e-300",
+];
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Mutated shipped scenarios: never a panic; every refusal names a place.
+    #[test]
+    fn mutated_shipped_scenarios_are_refused_with_a_place_or_accepted(
+        which in 0usize..9, kind in 0u8..5, at in 0.0f64..1.0, x in 0usize..EXTREMES.len()
+    ) {
+        let files = shipped();
+        let (path, text) = &files[which % files.len()];
+        let doc = mutate(text, kind, at, EXTREMES[x]);
+        match scenario::load_str_lenient(&doc, Path::new(path)) {
+            Err(e) => prop_assert!(names_a_place(&e), "{e}"),
+            Ok((_, failed)) => {
+                for (_, e) in failed {
+                    prop_assert!(names_a_place(&e), "{e}");
+                }
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, failure_persistence: None, ..ProptestConfig::default() })]
+
+    /// Valid documents with random in-range values: accepted, and the run is finite or `Diverged`.
+    #[test]
+    fn random_in_range_scenarios_run_finite_or_diverge(
+        road in 0u8..3, h in 0.001f64..0.5, len in 0.2f64..20.0, speed in 1.0f64..300.0,
+        dt in 1e-4f64..1e-3, mode in 0u8..2, c_sky in 0.0f64..2e4, duration in 0.01f64..0.5,
+    ) {
+        let road = match road {
+            0 => "{flat: {}}".to_string(),
+            1 => format!("{{bumps: {{height_m: {h}, length_m: {len}, spacing_m: {}, first_at_m: 1}}}}", len * 2.0),
+            _ => format!("{{sine: {{amplitude_m: {h}, wavelength_m: {len}}}}}"),
+        };
+        let mode = ["passive", "skyhook"][mode as usize];
+        let yaml = format!(
+            "{HEAD}road: {road}\ncycle: {{constant: {{speed_kmh: {speed}, duration_s: 1}}}}\n\
+             suspension: {{mode: {mode}, c_sky_n_s_per_m: {c_sky}}}\nsimulation: {{dt_s: {dt}, duration_s: {duration}}}\n"
+        );
+        let s = match scenario::load_str(&yaml, Path::new("s.yaml")) {
+            Ok(s) => s,
+            // A step too large for the model is refused by a check naming it, not run.
+            Err(e) => {
+                prop_assert!(names_a_place(&e) && e.to_string().contains("simulation.dt_s"), "{e}");
+                return Ok(());
+            }
+        };
+        let p = ashev_core::sim::Prepared::new(&s.name, &s.variants[0], &s.base_dir).unwrap();
+        let mut sink = ashev_core::record::MemorySink::default();
+        match p.run(&mut sink) {
+            Ok(summary) => {
+                let json = ashev_core::output::summary_json(&summary);
+                prop_assert!(!json.contains("null"), "{json}");
+                for c in &sink.columns {
+                    prop_assert!(c.iter().all(|v| v.is_finite()));
+                }
+            }
+            Err(e) => prop_assert!(matches!(e, Error::Diverged { .. }), "{e}"),
+        }
+    }
+}

@@ -1,5 +1,6 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
+mod interrupt;
 mod stdout;
 
 use ashev_core::batch;
@@ -112,6 +113,7 @@ fn main() -> ExitCode {
                 eprintln!("error: --report needs the CSV channels: add csv to --formats");
                 return ExitCode::from(EXIT_BAD_INPUT);
             }
+            interrupt::clean_up_on_signal(&out);
             let code = run(&files, &out, decimate, &formats, threads, quiet, max_steps);
             if report && code == ExitCode::SUCCESS {
                 write_report(&out, None, quiet)

@@ -117,8 +117,9 @@ pub(super) fn build_variant(
     name: &str,
     base_dir: &Path,
 ) -> std::result::Result<Variant, Refused> {
-    let spec: ScenarioSpec = serde_path_to_error::deserialize(doc).map_err(|e| {
+    let spec: ScenarioSpec = serde_path_to_error::deserialize(doc.clone()).map_err(|e| {
         let (segs, msg) = serde_failure(e);
+        let msg = with_alternatives(&doc, &segs, msg);
         Refused::At(segs, msg)
     })?;
     let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi).map_err(Refused::Vehicle)?;
@@ -140,6 +141,33 @@ pub(super) fn build_variant(
         vehicle,
         ride_model,
     })
+}
+
+/// A value of the wrong type where one of a list of names belongs (`suspension: {mode: 1}`): serde
+/// names no alternatives then, so the document is read once more with a name that is none of them at
+/// that field, and the list serde gives for it is added.
+fn with_alternatives(doc: &Value, at: &FieldPath, msg: String) -> String {
+    if !msg.ends_with("expected one of the allowed names") {
+        return msg;
+    }
+    let mut probe = doc.clone();
+    if at.set(&mut probe, Value::String("\u{1}".into())).is_err() {
+        return msg;
+    }
+    match serde_path_to_error::deserialize::<_, ScenarioSpec>(probe) {
+        Err(e) => {
+            let (_, again) = serde_failure(e);
+            // `unknown variant `\u{1}`, expected `a` or `b`` (or `expected one of `a`, `b`, `c``).
+            match again.split_once("`, expected ") {
+                Some((head, list)) if head.starts_with("unknown variant") => format!(
+                    "{}{list}",
+                    msg.trim_end_matches("one of the allowed names")
+                ),
+                _ => msg,
+            }
+        }
+        Ok(_) => msg,
+    }
 }
 
 /// The checks that span sections or need the model; returns the ride model (built here, once).
@@ -204,11 +232,25 @@ pub(super) fn check_spec(
         .map_err(|e| e.within("suspension"))?;
         let max_dt = model.max_step_s();
         if spec.simulation.dt_s > max_dt {
-            let f_max = model.max_eigen_rad_per_s() / (2.0 * std::f64::consts::PI);
+            let two_pi = 2.0 * std::f64::consts::PI;
+            let f_max = model.max_eigen_rad_per_s() / two_pi;
+            // The passive car's fastest mode is its wheel hop; a faster one is the control law's.
+            let passive = RideModel::build(
+                &vehicle.ride,
+                &crate::ride::SuspensionSpec::default(),
+                vehicle.road_load.gravity_m_per_s2,
+            )
+            .map(|m| m.max_eigen_rad_per_s() / two_pi)
+            .unwrap_or(f_max);
+            let mode = if f_max > 1.5 * passive {
+                format!("a mode of the suspension's control law at {f_max:.2} Hz (the passive car's wheel hop is at {passive:.2} Hz)")
+            } else {
+                format!("the fastest (wheel-hop) mode at {f_max:.2} Hz")
+            };
             return Err(Invalid::new(
                 "simulation.dt_s",
                 format!(
-                    "must be in (0, {max_dt:.6}] s to resolve the fastest (wheel-hop) mode at {f_max:.2} Hz, got {}",
+                    "must be in (0, {max_dt:.6}] s to resolve {mode}, got {}",
                     spec.simulation.dt_s
                 ),
             ));

@@ -4,7 +4,7 @@
 use super::layer;
 use super::locate::{NotIndexed, Positions, MAX_DEPTH};
 use super::path::FieldPath;
-use super::source::{short, strip_location, Source};
+use super::source::{plain, short, strip_location, Source};
 use super::spec::{Scenario, SCENARIO_VERSION};
 use super::sweep::{self, Sweep};
 use crate::error::{Error, Result};
@@ -99,7 +99,7 @@ fn load_text(
         line: e.location().map(|l| l.line()),
         column: e.location().map(|l| l.column()),
         field: String::new(),
-        message: strip_location(&e.to_string()),
+        message: plain(&strip_location(&e.to_string())),
     })?;
     if let Some(m) = max_steps {
         set_max_steps(&mut root, m);

@@ -23,7 +23,7 @@ pub(super) fn serde_failure(
             serde_path_to_error::Segment::Unknown => {}
         }
     }
-    let msg = strip_location(&e.into_inner().to_string());
+    let msg = plain(&strip_location(&e.into_inner().to_string()));
     // The unknown (or missing) key itself is the field to point at.
     if let Some(rest) = msg
         .strip_prefix("unknown field `")
@@ -62,7 +62,11 @@ impl Source<'_> {
         field: &FieldPath,
         message: String,
     ) -> Error {
-        let in_variant = variant.map(|i| FieldPath::root().key("variants").index(i).join(field));
+        // A variant's own `name` is its name, not an override of the scenario's `name`.
+        let scenario_name = *field == FieldPath::root().key("name");
+        let in_variant = variant
+            .filter(|_| !scenario_name)
+            .map(|i| FieldPath::root().key("variants").index(i).join(field));
         let d_base = field.depth_in(self.root);
         let d_var = in_variant
             .as_ref()
@@ -71,7 +75,11 @@ impl Source<'_> {
             Some(p) if d_var > 0 && d_var >= d_base => p,
             _ => field.clone(),
         };
-        let loc = self.positions.find(&shown);
+        // An error about the document as a whole points at its start.
+        let loc = match shown.is_empty() {
+            true => Some((1, 1)),
+            false => self.positions.find(&shown),
+        };
         Error::Scenario {
             path: self.path.to_path_buf(),
             line: loc.map(|l| l.0),
@@ -99,5 +107,67 @@ pub(super) fn strip_location(msg: &str) -> String {
     match msg.find(" at line ") {
         Some(p) => msg[..p].to_string(),
         None => msg.to_string(),
+    }
+}
+
+/// serde's wording without the Rust internals it leaks (type names, `u128`, `Value::Tagged`), in terms
+/// of the YAML the user wrote.
+pub(super) fn plain(msg: &str) -> String {
+    // serde_yaml may put the node's path in front (`simulation.dt_s: invalid type: ...`).
+    if let Some((path, rest)) = msg.split_once(": ") {
+        if !path.is_empty()
+            && path
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c))
+        {
+            return format!("{path}: {}", plain_message(rest));
+        }
+    }
+    plain_message(msg)
+}
+
+fn plain_message(msg: &str) -> String {
+    // `invalid type: integer `1e30...` as u128, expected any YAML value`: too large for any number.
+    if let Some(rest) = msg.strip_prefix("invalid type: integer `") {
+        if let Some((n, _)) = rest.split_once("` as u128") {
+            return format!("the integer {n} is out of range (integers up to 2^64 - 1 are read)");
+        }
+    }
+    // `invalid type: string "1e400", expected f64`: a number beyond the largest f64 reads as text.
+    if let Some(rest) = msg.strip_prefix("invalid type: string \"") {
+        if let Some((text, expected)) = rest.split_once("\", expected ") {
+            if text.parse::<f64>().is_ok_and(f64::is_infinite) {
+                return format!(
+                    "the number {text} is out of range (a number must be at most 1.8e308 in magnitude)"
+                );
+            }
+            if let Some(what) = expected_in_yaml(expected) {
+                return format!("invalid type: string \"{text}\", expected {what}");
+            }
+        }
+    }
+    // `..., expected struct RawRoadSpec` / `expected a Value::Tagged enum` / `expected f64`.
+    if let Some((head, expected)) = msg.rsplit_once(", expected ") {
+        if let Some(what) = expected_in_yaml(expected) {
+            return format!("{head}, expected {what}");
+        }
+    }
+    msg.to_string()
+}
+
+/// What serde's `expected ...` of a Rust type means in YAML; None when it already reads as YAML.
+fn expected_in_yaml(expected: &str) -> Option<&'static str> {
+    if expected.starts_with("struct ") || expected == "a map" {
+        Some("a mapping (key: value)")
+    } else if expected.contains("Value::Tagged") || expected.starts_with("enum ") {
+        Some("one of the allowed names")
+    } else if expected == "f64" || expected == "f32" {
+        Some("a number")
+    } else if ["u8", "u16", "u32", "u64", "usize"].contains(&expected) {
+        Some("a non-negative integer")
+    } else if ["i8", "i16", "i32", "i64", "isize"].contains(&expected) {
+        Some("an integer")
+    } else {
+        None
     }
 }
