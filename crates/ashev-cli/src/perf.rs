@@ -48,7 +48,7 @@ const COLUMNS: [Column; 5] = [
 
 /// Run `ashev perf`.
 pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
-    let scenarios = match load_all(files) {
+    let scenarios = match load_all(files, None) {
         Ok(s) => s,
         Err(code) => return code,
     };

@@ -2,8 +2,9 @@
 //! [`load_lenient`] and their `_str` forms).
 
 use super::layer;
+use super::locate::{NotIndexed, Positions, MAX_DEPTH};
 use super::path::FieldPath;
-use super::source::{short, strip_location, Source};
+use super::source::{plain, short, strip_location, Source};
 use super::spec::{Scenario, SCENARIO_VERSION};
 use super::sweep::{self, Sweep};
 use crate::error::{Error, Result};
@@ -40,23 +41,74 @@ pub fn load_lenient(path: impl AsRef<Path>) -> Result<(Scenario, Vec<(String, Er
 }
 
 fn read(path: &Path) -> Result<String> {
-    std::fs::read_to_string(path).map_err(Error::io(path))
+    crate::input::read_text(path, crate::input::FileKind::Scenario)
+}
+
+/// As [`load_lenient`], with the step budget of every variant set to `max_steps` (the command line's
+/// `--max-steps`, over any `simulation.max_steps` of the file); None keeps the file's.
+pub fn load_lenient_with(
+    path: impl AsRef<Path>,
+    max_steps: Option<u64>,
+) -> Result<(Scenario, Vec<(String, Error)>)> {
+    let path = path.as_ref();
+    load_text(&read(path)?, path, max_steps)
 }
 
 /// As [`load_lenient`], for text that came from `path`.
 pub fn load_str_lenient(text: &str, path: &Path) -> Result<(Scenario, Vec<(String, Error)>)> {
-    let root: Value = serde_yaml::from_str(text).map_err(|e| Error::Scenario {
+    load_text(text, path, None)
+}
+
+fn load_text(
+    text: &str,
+    path: &Path,
+    max_steps: Option<u64>,
+) -> Result<(Scenario, Vec<(String, Error)>)> {
+    // A byte-order mark is not content (serde_yaml would read a second, empty document before it).
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let at = |(line, column): (usize, usize), field: String, message: String| Error::Scenario {
+        path: path.to_path_buf(),
+        line: Some(line),
+        column: Some(column),
+        field,
+        message,
+    };
+    // One pass first: the depth limit holds before serde_yaml builds anything, and every error
+    // below is located from this one index.
+    let positions = match Positions::of(text) {
+        Ok(p) => p,
+        Err(NotIndexed::TooDeep(l, c)) => {
+            return Err(at(
+                (l, c),
+                String::new(),
+                format!("nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"),
+            ))
+        }
+        // serde_yaml says what is wrong below.
+        Err(NotIndexed::NotYaml) => Positions::default(),
+    };
+    if let Some((field, pos)) = positions.duplicate() {
+        return Err(at(
+            *pos,
+            field.to_string(),
+            "duplicate key: this key is already set in the same mapping above".into(),
+        ));
+    }
+    let mut root: Value = serde_yaml::from_str(text).map_err(|e| Error::Scenario {
         path: path.to_path_buf(),
         line: e.location().map(|l| l.line()),
         column: e.location().map(|l| l.column()),
         field: String::new(),
-        message: strip_location(&e.to_string()),
+        message: plain(&strip_location(&e.to_string())),
     })?;
+    if let Some(m) = max_steps {
+        set_max_steps(&mut root, m);
+    }
     let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     load_document(
         &Source {
             path,
-            text,
+            positions,
             root: &root,
         },
         base_dir,
@@ -144,4 +196,22 @@ pub(super) fn load_document(
         },
         failed,
     ))
+}
+
+/// `simulation.max_steps: m` in the base document and none in the variants' overrides.
+fn set_max_steps(root: &mut Value, m: u64) {
+    let Value::Mapping(map) = root else { return };
+    let sim = map
+        .entry("simulation".into())
+        .or_insert_with(|| Value::Mapping(Default::default()));
+    if let Value::Mapping(sim) = sim {
+        sim.insert("max_steps".into(), m.into());
+    }
+    if let Some(Value::Sequence(vs)) = map.get_mut("variants") {
+        for v in vs {
+            if let Some(Value::Mapping(sim)) = v.get_mut("simulation") {
+                sim.remove("max_steps");
+            }
+        }
+    }
 }
