@@ -12,6 +12,10 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+mod modes;
+mod table;
+mod validate;
+
 #[derive(Parser)]
 #[command(
     name = "ashev",
@@ -27,7 +31,7 @@ struct Cli {
 enum Command {
     /// Run every variant of every scenario file, print a comparison table and write the results.
     Run {
-        /// Scenario files (YAML).
+        /// Scenario files (YAML), or `builtin:NAME` for a shipped scenario (`ashev list`).
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Output folder; each variant writes `OUT/<scenario>/<variant>/`, a sweep also
@@ -50,6 +54,10 @@ enum Command {
         /// needs the CSV channels.
         #[arg(long)]
         report: bool,
+        /// Form of the comparison table on standard output (csv and json: full precision; the
+        /// "results written" line then goes to standard error).
+        #[arg(long, value_enum, default_value = "text")]
+        table: table::TableForm,
     },
     /// Write the report of an output folder: `figures/*.svg` beside each scenario's variants and one
     /// HTML page (Table 3, the figures, the run settings).
@@ -62,12 +70,18 @@ enum Command {
     },
     /// Check scenario files without running them.
     Validate {
-        /// Scenario files (YAML).
+        /// Scenario files (YAML), or `builtin:NAME`.
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
     /// List the built-in drive cycles and vehicles.
     List,
+    /// Print each variant's ride modes: natural and damped frequency, damping ratio, shape.
+    Modes {
+        /// Scenario files (YAML), or `builtin:NAME`.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
 }
 
 /// A channel file format.
@@ -97,12 +111,13 @@ fn main() -> ExitCode {
             threads,
             quiet,
             report,
+            table,
         } => {
             if report && !formats.contains(&ChannelFormat::Csv) {
                 eprintln!("error: --report needs the CSV channels: add csv to --formats");
                 return ExitCode::from(EXIT_BAD_INPUT);
             }
-            let code = run(&files, &out, decimate, &formats, threads, quiet);
+            let code = run(&files, &out, decimate, &formats, threads, quiet, table);
             if report && code == ExitCode::SUCCESS {
                 write_report(&out, None, quiet)
             } else {
@@ -110,11 +125,20 @@ fn main() -> ExitCode {
             }
         }
         Command::Report { results, output } => write_report(&results, output.as_deref(), false),
-        Command::Validate { files } => validate(&files),
+        Command::Validate { files } => validate::validate(&files),
         Command::List => {
             list();
             ExitCode::SUCCESS
         }
+        Command::Modes { files } => match load_all(&files) {
+            Ok(scenarios) => {
+                for s in &scenarios {
+                    print!("{}", modes::render(s));
+                }
+                ExitCode::SUCCESS
+            }
+            Err(code) => code,
+        },
     }
 }
 
@@ -145,7 +169,7 @@ fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>, ExitCode> {
     let mut out = Vec::new();
     let mut ok = true;
     for f in files {
-        match scenario::load(f) {
+        match scenario::load_any(f) {
             Ok(s) => out.push(s),
             Err(e) => {
                 eprintln!("error: {e}");
@@ -158,36 +182,6 @@ fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>, ExitCode> {
     } else {
         Err(ExitCode::from(EXIT_BAD_INPUT))
     }
-}
-
-fn validate(files: &[PathBuf]) -> ExitCode {
-    let scenarios = match load_all(files) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    // Build every variant too (maps, rule bases, road and cycle files), without running it.
-    let mut ok = true;
-    for s in &scenarios {
-        for v in &s.variants {
-            if let Err(e) = Prepared::new(&s.name, v, &s.base_dir) {
-                eprintln!("error: variant `{}` of {}: {e}", v.name, s.path.display());
-                ok = false;
-            }
-        }
-    }
-    if !ok {
-        return ExitCode::from(EXIT_BAD_INPUT);
-    }
-    for s in &scenarios {
-        let names: Vec<_> = s.variants.iter().map(|v| v.name.as_str()).collect();
-        println!(
-            "{}: ok ({} variant(s): {})",
-            s.path.display(),
-            names.len(),
-            names.join(", ")
-        );
-    }
-    ExitCode::SUCCESS
 }
 
 fn list() {
@@ -203,7 +197,10 @@ fn list() {
             K::RuleBase,
             "Fuzzy rule bases (strategy: {fuzzy: {rule_base: NAME}}):",
         ),
-        (K::Scenario, "Shipped scenarios (scenarios/NAME.yaml):"),
+        (
+            K::Scenario,
+            "Shipped scenarios (builtin:NAME or scenarios/NAME.yaml):",
+        ),
     ];
     let maps = [K::Engine, K::Catalyst, K::Motor, K::Battery, K::Gearbox];
     for (kind, title) in sections {
@@ -240,6 +237,7 @@ fn run(
     formats: &[ChannelFormat],
     threads: Option<u64>,
     quiet: bool,
+    table: table::TableForm,
 ) -> ExitCode {
     // A file that cannot be read or whose base is wrong stops everything before anything is written; a
     // variant whose own overrides are wrong is reported and the others still run.
@@ -247,7 +245,7 @@ fn run(
     let mut bad_variants = 0;
     let mut bad_file = false;
     for f in files {
-        match scenario::load_lenient(f) {
+        match scenario::load_any_lenient(f) {
             Ok((s, failed)) => {
                 for (name, e) in failed {
                     eprintln!("error: variant `{name}` of {}: {e}", f.display());
@@ -380,8 +378,16 @@ fn run(
         }
     }
     if !quiet && !done.is_empty() {
-        print_table(&done);
-        println!("results written to {}", out.display());
+        let rows: Vec<(&str, &str, Summary)> = done
+            .iter()
+            .map(|(j, s)| (j.scenario.as_str(), j.variant.as_str(), s.clone()))
+            .collect();
+        print!("{}", table::render(&rows, table));
+        if matches!(table, table::TableForm::Text | table::TableForm::Markdown) {
+            println!("results written to {}", out.display());
+        } else {
+            eprintln!("results written to {}", out.display());
+        }
     }
     if failed > 0 {
         eprintln!(
@@ -435,88 +441,5 @@ fn draw_progress(jobs: &[Job], all_done: &std::sync::atomic::AtomicBool) {
     }
     for b in &bars {
         b.finish_and_clear();
-    }
-}
-
-/// A table column: header and how to read its value from a summary (None: not simulated).
-type Column = (&'static str, fn(&Summary) -> Option<f64>);
-
-/// The comparison table, in the manner of the study's Table 3: only columns some variant has.
-fn print_table(done: &[(&Job, Summary)]) {
-    let cols: [Column; 16] = [
-        ("fuel L/100km", |s| {
-            s.powertrain.as_ref().map(|p| p.fuel_l_per_100km)
-        }),
-        ("fuel corr L/100km", |s| {
-            s.powertrain
-                .as_ref()
-                .map(|p| p.fuel_l_per_100km_soc_corrected)
-        }),
-        ("HC g/km", |s| s.powertrain.as_ref().map(|p| p.hc_g_per_km)),
-        ("CO g/km", |s| s.powertrain.as_ref().map(|p| p.co_g_per_km)),
-        ("NOx g/km", |s| {
-            s.powertrain.as_ref().map(|p| p.nox_g_per_km)
-        }),
-        ("AS energy kJ", |s| {
-            s.active_suspension.as_ref().map(|a| a.energy_j * 1e-3)
-        }),
-        ("AS mean W", |s| {
-            s.active_suspension.as_ref().map(|a| a.mean_power_w)
-        }),
-        ("AS peak W", |s| {
-            s.active_suspension.as_ref().map(|a| a.peak_power_w)
-        }),
-        ("bounce rms m/s2", |s| {
-            s.ride.as_ref().map(|r| r.bounce_acc_rms_m_per_s2)
-        }),
-        ("pitch rms rad/s2", |s| {
-            s.ride.as_ref().map(|r| r.pitch_acc_rms_rad_per_s2)
-        }),
-        ("roll rms rad/s2", |s| {
-            s.ride.as_ref().map(|r| r.roll_acc_rms_rad_per_s2)
-        }),
-        ("Wk rms m/s2", |s| {
-            s.ride.as_ref().map(|r| r.iso2631_wk_rms_m_per_s2)
-        }),
-        ("lift-off s", |s| {
-            s.ride.as_ref().map(|r| r.tyre_contact_loss_s)
-        }),
-        ("shortage kJ", |s| {
-            s.powertrain.as_ref().map(|p| p.shortage_energy_j * 1e-3)
-        }),
-        ("SOC start", |s| {
-            s.powertrain.as_ref().and_then(|p| p.soc_start)
-        }),
-        ("SOC end", |s| s.powertrain.as_ref().and_then(|p| p.soc_end)),
-    ];
-    let cols: Vec<&Column> = cols
-        .iter()
-        .filter(|(_, f)| done.iter().any(|(_, s)| f(s).is_some()))
-        .collect();
-    let label_w = done
-        .iter()
-        .map(|(j, _)| j.scenario.len() + j.variant.len() + 3)
-        .max()
-        .unwrap_or(10)
-        .max(18);
-    let width = cols.iter().map(|(n, _)| n.len()).max().unwrap_or(8).max(10);
-    let mut header = format!("{:<label_w$}", "scenario / variant");
-    for (name, _) in &cols {
-        header.push_str(&format!(" {name:>width$}"));
-    }
-    println!("{header}");
-    println!("{}", "-".repeat(header.len()));
-    for (job, s) in done {
-        let mut line = format!(
-            "{:<label_w$}",
-            format!("{} / {}", job.scenario, job.variant)
-        );
-        for (_, f) in &cols {
-            match f(s) {
-                Some(v) => line.push_str(&format!(" {v:>width$.4}")),
-                None => line.push_str(&format!(" {:>width$}", "-")),
-            }
-        }
-        println!("{line}");
     }
 }

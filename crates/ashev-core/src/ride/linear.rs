@@ -18,7 +18,10 @@ pub struct Mode {
     pub kind: &'static str,
     /// Index (0..7) of the generalised coordinate that dominates the mode's kinetic energy.
     pub dominant_dof: usize,
-    /// Undamped natural frequency |λ| / 2π, Hz.
+    /// Natural frequency |λ| / 2π, Hz, of the eigenvalue λ = -ζ ω_n ± i ω_n √(1 - ζ²) of the damped
+    /// (closed-loop) state matrix: ω_n = |λ|. It is the undamped frequency of a single-DOF oscillator; for
+    /// this coupled model with non-proportional damping it is not the frequency of the undamped
+    /// system (M, K), only close to it when the damping is light.
     pub natural_hz: f64,
     /// Damped frequency Im(λ) / 2π, Hz.
     pub damped_hz: f64,

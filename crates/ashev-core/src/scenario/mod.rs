@@ -12,20 +12,24 @@
 //!
 //! `spec.rs` holds the types, `load.rs` reads a file and its variant list, `layer.rs` merges a variant
 //! over the base and resolves its vehicle, `source.rs` points an error at its line and column (with
-//! `locate.rs`), `path.rs` is the one dotted field path, `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`: the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
+//! `locate.rs`), `path.rs` is the one dotted field path, `builtin.rs` reads `builtin:NAME` (a shipped scenario), `modes.rs` labels a variant's ride modes, `shadow.rs` finds settings that take no effect, `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`: the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
 //! through the same checks.
 
 mod axes;
 mod builder;
+mod builtin;
 mod layer;
 mod load;
 pub mod locate;
+pub mod modes;
 pub mod path;
+pub mod shadow;
 mod source;
 mod spec;
 pub mod sweep;
 
 pub use builder::ScenarioBuilder;
+pub use builtin::{builtin_text, load_any, load_any_lenient, read_text, BUILTIN_PREFIX};
 pub use load::{load, load_lenient, load_str, load_str_lenient};
 pub use spec::{
     Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,

@@ -1,0 +1,44 @@
+//! `ashev modes FILE...`: each variant's ride modes (natural frequency |λ|/2π, damped frequency Im λ/2π,
+//! damping ratio, shape label), from the core's eigen-analysis of the linearised model
+//! (`ashev_core::scenario::modes`).
+use ashev_core::scenario::{modes, Scenario};
+
+/// The modes of every variant of `s` as text; a scenario without a road says it has no ride model.
+pub fn render(s: &Scenario) -> String {
+    let mut out = String::new();
+    for v in &s.variants {
+        out.push_str(&format!(
+            "{} / {} ({})\n",
+            s.name,
+            v.name,
+            v.spec.suspension.describe()
+        ));
+        match modes::modes(v) {
+            None => out.push_str("  no ride model (the scenario has no road)\n"),
+            Some(m) if m.is_empty() => {
+                out.push_str("  the eigenvalue iteration did not converge: no modes\n")
+            }
+            Some(m) => {
+                out.push_str(&format!(
+                    "  {:<26} {:>10} {:>9} {:>13}\n",
+                    "mode", "natural Hz", "damped Hz", "damping ratio"
+                ));
+                for mode in &m {
+                    out.push_str(&format!(
+                        "  {:<26} {:>10.3} {:>9.3} {:>13.3}\n",
+                        modes::label(mode),
+                        mode.natural_hz,
+                        mode.damped_hz,
+                        mode.damping_ratio
+                    ));
+                }
+                for kind in modes::not_oscillating(&m) {
+                    out.push_str(&format!(
+                        "  {kind:<26} over-damped (real eigenvalues: no oscillation)\n"
+                    ));
+                }
+            }
+        }
+    }
+    out
+}

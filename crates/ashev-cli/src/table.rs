@@ -1,0 +1,460 @@
+//! The comparison table of `ashev run`, laid out as the study's Table 3: a block per scenario, one row
+//! per metric (its unit beside it), one column per variant and, after each variant but the first, its
+//! change in per cent against the first variant of the block.
+//!
+//! Forms (`--table`): `text` (aligned, values to [`SIGNIFICANT`] significant digits, under 100 columns
+//! for four variants), `markdown` (the same cells as a GitHub table), `csv` (one row per scenario, metric
+//! and variant, full precision, for Python's `csv` module or pandas) and `json` (the blocks as data, full
+//! precision). Δ % is `100 (v - v_first) / |v_first|`, absent when the first variant's value is 0 or
+//! either value is missing.
+use ashev_core::record::Summary;
+use serde_json::json;
+
+/// Significant digits of the text and Markdown forms.
+pub const SIGNIFICANT: usize = 4;
+
+/// How the table is printed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableForm {
+    /// Aligned plain text.
+    Text,
+    /// A GitHub Markdown table per scenario.
+    Markdown,
+    /// Comma-separated values: scenario, metric, unit, variant, value, delta_pct.
+    Csv,
+    /// The blocks as one JSON document.
+    Json,
+}
+
+/// A metric row: its label, its unit and how to read it from a summary (None: not simulated). The
+/// label and unit sit beside the accessor so they cannot drift apart.
+struct Metric {
+    label: &'static str,
+    unit: &'static str,
+    value: fn(&Summary) -> Option<f64>,
+}
+
+const METRICS: [Metric; 16] = [
+    Metric {
+        label: "fuel",
+        unit: "L/100km",
+        value: |s| s.powertrain.as_ref().map(|p| p.fuel_l_per_100km),
+    },
+    Metric {
+        label: "fuel corr.",
+        unit: "L/100km",
+        value: |s| {
+            s.powertrain
+                .as_ref()
+                .map(|p| p.fuel_l_per_100km_soc_corrected)
+        },
+    },
+    Metric {
+        label: "HC",
+        unit: "g/km",
+        value: |s| s.powertrain.as_ref().map(|p| p.hc_g_per_km),
+    },
+    Metric {
+        label: "CO",
+        unit: "g/km",
+        value: |s| s.powertrain.as_ref().map(|p| p.co_g_per_km),
+    },
+    Metric {
+        label: "NOx",
+        unit: "g/km",
+        value: |s| s.powertrain.as_ref().map(|p| p.nox_g_per_km),
+    },
+    Metric {
+        label: "AS energy",
+        unit: "kJ",
+        value: |s| s.active_suspension.as_ref().map(|a| a.energy_j * 1e-3),
+    },
+    Metric {
+        label: "AS mean power",
+        unit: "W",
+        value: |s| s.active_suspension.as_ref().map(|a| a.mean_power_w),
+    },
+    Metric {
+        label: "AS peak power",
+        unit: "W",
+        value: |s| s.active_suspension.as_ref().map(|a| a.peak_power_w),
+    },
+    Metric {
+        label: "bounce acc RMS",
+        unit: "m/s²",
+        value: |s| s.ride.as_ref().map(|r| r.bounce_acc_rms_m_per_s2),
+    },
+    Metric {
+        label: "pitch acc RMS",
+        unit: "rad/s²",
+        value: |s| s.ride.as_ref().map(|r| r.pitch_acc_rms_rad_per_s2),
+    },
+    Metric {
+        label: "roll acc RMS",
+        unit: "rad/s²",
+        value: |s| s.ride.as_ref().map(|r| r.roll_acc_rms_rad_per_s2),
+    },
+    Metric {
+        label: "Wk acc RMS",
+        unit: "m/s²",
+        value: |s| s.ride.as_ref().map(|r| r.iso2631_wk_rms_m_per_s2),
+    },
+    Metric {
+        label: "tyre lift-off",
+        unit: "s",
+        value: |s| s.ride.as_ref().map(|r| r.tyre_contact_loss_s),
+    },
+    Metric {
+        label: "power shortage",
+        unit: "kJ",
+        value: |s| s.powertrain.as_ref().map(|p| p.shortage_energy_j * 1e-3),
+    },
+    Metric {
+        label: "SOC start",
+        unit: "-",
+        value: |s| s.powertrain.as_ref().and_then(|p| p.soc_start),
+    },
+    Metric {
+        label: "SOC end",
+        unit: "-",
+        value: |s| s.powertrain.as_ref().and_then(|p| p.soc_end),
+    },
+];
+
+/// One scenario's block: its variants in run order and the metrics some variant has.
+struct Block<'a> {
+    scenario: &'a str,
+    variants: Vec<(&'a str, &'a Summary)>,
+    metrics: Vec<&'static Metric>,
+}
+
+impl Block<'_> {
+    fn values(&self, m: &Metric) -> Vec<Option<f64>> {
+        self.variants.iter().map(|(_, s)| (m.value)(s)).collect()
+    }
+}
+
+/// Group `(scenario, variant, summary)` rows into blocks, scenarios in order of first appearance.
+fn blocks<'a>(done: &'a [(&'a str, &'a str, Summary)]) -> Vec<Block<'a>> {
+    let mut out: Vec<Block<'a>> = Vec::new();
+    for (scenario, variant, summary) in done {
+        let at = match out.iter().position(|b| b.scenario == *scenario) {
+            Some(i) => i,
+            None => {
+                out.push(Block {
+                    scenario,
+                    variants: Vec::new(),
+                    metrics: Vec::new(),
+                });
+                out.len() - 1
+            }
+        };
+        out[at].variants.push((variant, summary));
+    }
+    for b in &mut out {
+        b.metrics = METRICS
+            .iter()
+            .filter(|m| b.variants.iter().any(|(_, s)| (m.value)(s).is_some()))
+            .collect();
+    }
+    out
+}
+
+/// `100 (v - first) / |first|`; None when either is missing or `first` is 0.
+fn delta_pct(first: Option<f64>, v: Option<f64>) -> Option<f64> {
+    match (first, v) {
+        (Some(a), Some(b)) if a != 0.0 => Some(100.0 * (b - a) / a.abs()),
+        _ => None,
+    }
+}
+
+/// `v` to `digits` significant digits, in plain notation for magnitudes in [1e-3, 1e6) and in
+/// scientific notation outside it; `0` for zero.
+pub fn significant(v: f64, digits: usize) -> String {
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    let digits = digits.max(1);
+    let magnitude = v.abs().log10().floor() as i32;
+    if !(-3..6).contains(&magnitude) {
+        return format!("{:.*e}", digits - 1, v);
+    }
+    let decimals = (digits as i32 - 1 - magnitude).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    // Rounding may carry into a new digit (9.99996 -> 10.000): one decimal fewer keeps the count.
+    let carried = s
+        .parse::<f64>()
+        .is_ok_and(|r| r.abs() >= 10f64.powi(magnitude + 1));
+    if carried && decimals > 0 {
+        format!("{v:.*}", decimals - 1)
+    } else {
+        s
+    }
+}
+
+fn cell(v: Option<f64>) -> String {
+    v.map_or_else(|| "-".to_string(), |v| significant(v, SIGNIFICANT))
+}
+
+fn delta_cell(d: Option<f64>) -> String {
+    d.map_or_else(|| "-".to_string(), |d| format!("{d:+.1}"))
+}
+
+/// The cells of a block: a header row and one row per metric, label first.
+fn grid(b: &Block<'_>) -> Vec<Vec<String>> {
+    let mut header = vec![b.scenario.to_string()];
+    for (i, (name, _)) in b.variants.iter().enumerate() {
+        header.push((*name).to_string());
+        if i > 0 {
+            header.push("Δ %".to_string());
+        }
+    }
+    let mut rows = vec![header];
+    for m in &b.metrics {
+        let vals = b.values(m);
+        let mut row = vec![format!("{} [{}]", m.label, m.unit)];
+        for (i, v) in vals.iter().enumerate() {
+            row.push(cell(*v));
+            if i > 0 {
+                row.push(delta_cell(delta_pct(vals[0], *v)));
+            }
+        }
+        rows.push(row);
+    }
+    rows
+}
+
+/// Width a header name may take on one line before it wraps at its underscores.
+const NAME_WRAP: usize = 10;
+
+/// A variant name as header lines: its `_`-separated words filled greedily into lines of at most
+/// `NAME_WRAP` characters (a longer word keeps its own line).
+fn wrap_name(name: &str) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    for word in name.split('_') {
+        match lines.last_mut() {
+            Some(l) if l.chars().count() + 1 + word.chars().count() <= NAME_WRAP => {
+                l.push('_');
+                l.push_str(word);
+            }
+            _ => lines.push(word.to_string()),
+        }
+    }
+    lines
+}
+
+fn text(blocks: &[Block<'_>]) -> String {
+    let mut out = String::new();
+    for (k, b) in blocks.iter().enumerate() {
+        if k > 0 {
+            out.push('\n');
+        }
+        let rows = grid(b);
+        // The header's variant names wrap at underscores, bottom-aligned; the scenario name is on top.
+        let header: Vec<Vec<String>> = rows[0]
+            .iter()
+            .enumerate()
+            .map(|(c, h)| {
+                if c == 0 {
+                    vec![h.clone()]
+                } else {
+                    wrap_name(h)
+                }
+            })
+            .collect();
+        let depth = header.iter().map(Vec::len).max().unwrap_or(1);
+        let n = rows[0].len();
+        let width = |c: usize| {
+            let body = rows[1..]
+                .iter()
+                .map(|r| r[c].chars().count())
+                .max()
+                .unwrap_or(0);
+            let head = header[c]
+                .iter()
+                .map(|l| l.chars().count())
+                .max()
+                .unwrap_or(0);
+            body.max(head)
+        };
+        let widths: Vec<usize> = (0..n).map(width).collect();
+        let is_delta = |c: usize| c >= 3 && (c - 3) % 2 == 0;
+        let line = |cells: &[String]| {
+            let mut l = String::new();
+            for (c, s) in cells.iter().enumerate() {
+                let pad = widths[c] - s.chars().count();
+                if c == 0 {
+                    l.push_str(s);
+                    l.push_str(&" ".repeat(pad));
+                } else {
+                    l.push_str(if is_delta(c) { " " } else { "  " });
+                    l.push_str(&" ".repeat(pad));
+                    l.push_str(s);
+                }
+            }
+            l.trim_end().to_string()
+        };
+        for d in 0..depth {
+            let cells: Vec<String> = header
+                .iter()
+                .enumerate()
+                .map(|(c, h)| {
+                    let top = depth - h.len();
+                    if c == 0 {
+                        if d == 0 {
+                            h[0].clone()
+                        } else {
+                            String::new()
+                        }
+                    } else if d >= top {
+                        h[d - top].clone()
+                    } else {
+                        String::new()
+                    }
+                })
+                .collect();
+            out.push_str(&line(&cells));
+            out.push('\n');
+        }
+        let total: usize = widths.iter().sum::<usize>()
+            + (1..n)
+                .map(|c| if is_delta(c) { 1 } else { 2 })
+                .sum::<usize>();
+        out.push_str(&"-".repeat(total));
+        out.push('\n');
+        for row in &rows[1..] {
+            out.push_str(&line(row));
+            out.push('\n');
+        }
+    }
+    out
+}
+
+fn markdown(blocks: &[Block<'_>]) -> String {
+    let mut out = String::new();
+    for (k, b) in blocks.iter().enumerate() {
+        if k > 0 {
+            out.push('\n');
+        }
+        let rows = grid(b);
+        for (r, row) in rows.iter().enumerate() {
+            out.push_str(&format!("| {} |\n", row.join(" | ")));
+            if r == 0 {
+                let rule: Vec<&str> = (0..row.len())
+                    .map(|c| if c == 0 { ":--" } else { "--:" })
+                    .collect();
+                out.push_str(&format!("|{}|\n", rule.join("|")));
+            }
+        }
+    }
+    out
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+fn number(v: Option<f64>) -> String {
+    v.map_or_else(String::new, |v| format!("{v:?}"))
+}
+
+fn csv(blocks: &[Block<'_>]) -> String {
+    let mut out = String::from("scenario,metric,unit,variant,value,delta_pct\n");
+    for b in blocks {
+        for m in &b.metrics {
+            let vals = b.values(m);
+            for (i, ((variant, _), v)) in b.variants.iter().zip(&vals).enumerate() {
+                let d = if i == 0 { None } else { delta_pct(vals[0], *v) };
+                let fields = [
+                    csv_field(b.scenario),
+                    csv_field(m.label),
+                    csv_field(m.unit),
+                    csv_field(variant),
+                    number(*v),
+                    number(d),
+                ];
+                out.push_str(&fields.join(","));
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
+fn json_form(blocks: &[Block<'_>]) -> String {
+    let doc: Vec<serde_json::Value> = blocks
+        .iter()
+        .map(|b| {
+            let metrics: Vec<serde_json::Value> = b
+                .metrics
+                .iter()
+                .map(|m| {
+                    let vals = b.values(m);
+                    let deltas: Vec<Option<f64>> = vals
+                        .iter()
+                        .enumerate()
+                        .map(|(i, v)| if i == 0 { None } else { delta_pct(vals[0], *v) })
+                        .collect();
+                    json!({"metric": m.label, "unit": m.unit, "values": vals, "delta_pct": deltas})
+                })
+                .collect();
+            let variants: Vec<&str> = b.variants.iter().map(|(n, _)| *n).collect();
+            json!({"scenario": b.scenario, "variants": variants, "metrics": metrics})
+        })
+        .collect();
+    let mut s = serde_json::to_string_pretty(&doc).unwrap_or_else(|_| "[]".to_string());
+    s.push('\n');
+    s
+}
+
+/// The table of `(scenario, variant, summary)` rows in the form asked for.
+pub fn render(done: &[(&str, &str, Summary)], form: TableForm) -> String {
+    let b = blocks(done);
+    match form {
+        TableForm::Text => text(&b),
+        TableForm::Markdown => markdown(&b),
+        TableForm::Csv => csv(&b),
+        TableForm::Json => json_form(&b),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn significant_digits_by_hand() {
+        assert_eq!(significant(6.98765, 4), "6.988");
+        assert_eq!(significant(0.0123456, 4), "0.01235");
+        assert_eq!(significant(1234.56, 4), "1235");
+        assert_eq!(significant(123456.0, 4), "123456");
+        assert_eq!(significant(-2.5, 4), "-2.500");
+        assert_eq!(significant(9.99996, 4), "10.00");
+        assert_eq!(significant(0.0, 4), "0");
+        assert_eq!(significant(1.5e-5, 4), "1.500e-5");
+        assert_eq!(significant(2.0e7, 4), "2.000e7");
+    }
+
+    #[test]
+    fn delta_is_against_the_first_and_absent_for_a_zero_base() {
+        assert_eq!(delta_pct(Some(2.0), Some(3.0)), Some(50.0));
+        assert_eq!(delta_pct(Some(-2.0), Some(-1.0)), Some(50.0));
+        assert_eq!(delta_pct(Some(0.0), Some(1.0)), None);
+        assert_eq!(delta_pct(None, Some(1.0)), None);
+    }
+
+    #[test]
+    fn csv_fields_are_quoted_only_when_needed() {
+        assert_eq!(csv_field("a,b"), "\"a,b\"");
+        assert_eq!(csv_field("say \"x\""), "\"say \"\"x\"\"\"");
+        assert_eq!(csv_field("plain"), "plain");
+    }
+}
