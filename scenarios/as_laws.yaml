@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # A study beyond the paper (issue 12, DESIGN §9): which active-suspension law buys the most comfort per
 # joule on the study's Disturbance I (the bumpy road at ECE-15, cold start, as scenarios/bumpy_ece.yaml),
 # what a physical actuator and regeneration change, on the HEV (variants named by the law) and on the

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # Disturbance I of the study (Table 2): the bumpy road traced at the speed of ECE-15 from a cold start,
 # ride and powertrain simulated together. The bumpy road is not specified in the paper; ashev's default
 # (DESIGN §4) is a road hump: 1-cos, 5 cm high, 5 m long, one every 25 m on both tracks.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # Design study (issue 13): the skyhook gain C_sky x the active car's spring scale on Disturbance I (the
 # bumpy road at ECE-15, cold start), both cars with the active suspension. 6 x 3 = 18 points, 36 runs;
 # the powertrain steps every 10 ride steps (10 ms), the study's comparison at a tenth of the cost.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # Powertrain only (no ride): the study's conventional car and its parallel hybrid on ECE-15 from a cold
 # start (engine and catalyst at 20 degC). Figures and their discussion: docs/VALIDATION.md.
 version: 1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # Powertrain only (no ride): the study's conventional car and its parallel hybrid on UDDS from a hot start
 # (engine at its thermostat, catalyst warm). Figures and their discussion: docs/VALIDATION.md.
 version: 1

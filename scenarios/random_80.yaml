@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # Disturbance II of the study (Table 2): an ISO 8608 class C random road (left and right tracks independent,
 # seeded) at a constant 80 km/h for 195 s (the length of ECE-15) from a hot start, ride and powertrain
 # simulated together, {conventional, HEV} x {passive, active}.

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # Ride only: disturbance II of the study's Table 2 without the powertrain: an ISO 8608 class C random
 # road (left and right tracks independent, seeded) at a constant 80 km/h for 195 s (the length of ECE-15).
 version: 1

@@ -1,3 +1,4 @@
+# yaml-language-server: $schema=./scenario.schema.json
 # Design study (issue 13): where does the paper's finding 2 (the active suspension's power is small on
 # a random road at constant speed) hold? ISO 8608 classes A-E x 40, 60 and 80 km/h for 195 s (the length
 # of ECE-15), hot start, {conventional, HEV} x {passive, active}: 15 points, 60 runs, the powertrain

@@ -13,6 +13,7 @@ use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 mod modes;
+mod schema;
 mod table;
 mod validate;
 
@@ -76,6 +77,8 @@ enum Command {
     },
     /// List the built-in drive cycles and vehicles.
     List,
+    /// Write the JSON Schema of scenario files to standard output (for editors: yaml-language-server).
+    Schema,
     /// Print each variant's ride modes: natural and damped frequency, damping ratio, shape.
     Modes {
         /// Scenario files (YAML), or `builtin:NAME`.
@@ -128,6 +131,10 @@ fn main() -> ExitCode {
         Command::Validate { files } => validate::validate(&files),
         Command::List => {
             list();
+            ExitCode::SUCCESS
+        }
+        Command::Schema => {
+            print!("{}", schema::render());
             ExitCode::SUCCESS
         }
         Command::Modes { files } => match load_all(&files) {

@@ -35,7 +35,7 @@ pub(super) fn builtin(name: &str) -> Option<&'static Resource> {
 /// plus an optional sibling key in the same mapping, `repeat: 10` (default 1), to run the cycle N times back
 /// to back. Deserialisation checks the shape only (unknown keys, exactly one kind); [`CycleSpec::validate`]
 /// checks the values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawCycleSpec", into = "RawCycleSpec")]
 pub struct CycleSpec {
     /// Which cycle.
@@ -73,21 +73,21 @@ impl Default for CycleSpec {
     }
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct ConstantSpec {
     speed_kmh: f64,
     duration_s: f64,
 }
 
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct CsvCycleSpec {
     path: PathBuf,
 }
 
 /// The YAML shape of [`CycleSpec`] (serde_yaml 0.9 cannot read externally tagged enums written as maps).
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct RawCycleSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -125,7 +125,7 @@ impl EngineSideSpec {
 
 /// The conventional car (DESIGN §5): the engine side alone. Read from YAML through its flat file form
 /// (the engine-side keys directly in `conventional:`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(from = "RawConventionalSpec", into = "RawConventionalSpec")]
 pub struct ConventionalSpec {
     /// Engine, catalyst, gearbox, thermal start, accessories (default 700 W mechanical).
@@ -143,7 +143,7 @@ impl Default for ConventionalSpec {
 /// The parallel HEV (DESIGN §5, §6): the conventional car's engine side plus a motor on the engine shaft
 /// through the torque coupler, a battery, an electrical bus and an energy-management strategy. Read from
 /// YAML through its flat file form.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(from = "RawHevSpec", into = "RawHevSpec")]
 pub struct HevSpec {
     /// Engine, catalyst, gearbox, thermal start (its ambient is also the battery's temperature); no
@@ -246,7 +246,7 @@ impl HevSpec {
 macro_rules! raw_car_spec {
     ($(#[$doc:meta])* $raw:ident for $spec:ident = $expecting:literal { $($mid:tt)* } { $($tail:tt)* }) => {
         $(#[$doc])*
-        #[derive(Debug, Clone, Serialize, Deserialize)]
+        #[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
         #[serde(default, deny_unknown_fields, expecting = $expecting)]
         struct $raw {
             engine: String,

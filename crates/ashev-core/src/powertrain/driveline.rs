@@ -230,7 +230,7 @@ pub const DEFAULT_UPSHIFT_KMH: [f64; 4] = [24.0, 40.0, 64.0, 75.0];
 /// Gear `g` shifts up to `g + 1` when the step's mean vehicle speed reaches `upshift_kmh[g-1]`, and down
 /// to `g - 1` when it falls below `upshift_kmh[g-2] - hysteresis_kmh`. Standing still selects first gear.
 /// With `kickdown` a lower gear is taken under full load (see [`ShiftSchedule`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct ShiftSpec {
     /// Upshift speeds, km/h, one per gear change (gear count − 1 values), strictly increasing, in (0, 400].

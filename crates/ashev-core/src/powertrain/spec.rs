@@ -31,7 +31,7 @@ pub use crate::powertrain::driveline::{ShiftSpec, DEFAULT_UPSHIFT_KMH};
 /// What the user writes under `powertrain:` (see the module docs). Every field has its default, so
 /// `powertrain: {conventional: {}}` is the study's conventional car and `powertrain: {parallel_hev: {}}` its
 /// HEV.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawPowertrainSpec", into = "RawPowertrainSpec")]
 pub enum PowertrainSpec {
     /// Engine-only car.
@@ -48,7 +48,7 @@ impl Default for PowertrainSpec {
 }
 
 /// The YAML shape of [`PowertrainSpec`]: exactly one of the keys.
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct RawPowertrainSpec {
     #[serde(

@@ -16,7 +16,7 @@ use crate::error::Invalid;
 use serde::{Deserialize, Serialize};
 
 /// `ideal: {efficiency}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct IdealActuatorSpec {
     /// Supply efficiency η: the supply delivers `max(P, 0) / η`, in (0, 1].
@@ -24,7 +24,7 @@ pub struct IdealActuatorSpec {
 }
 
 /// `electromagnetic: {force_constant_n_per_a, resistance_ohm}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ElectromagneticSpec {
     /// Force constant `k_F` (force per coil current), N/A, in (0, 1e5].
@@ -34,7 +34,7 @@ pub struct ElectromagneticSpec {
 }
 
 /// `suspension.actuator`: limit, lag and electrical model of the four actuators.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ActuatorSpec {
     /// Largest force per corner, N, in (0, 1e6] (default: unlimited).
@@ -116,7 +116,7 @@ impl ActuatorSpec {
 }
 
 /// `suspension.regeneration: {efficiency}`.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RegenerationSpec {
     /// Share of the actuators' negative electrical power returned, in [0, 1] (default 0).

@@ -22,7 +22,7 @@ pub const CONTROL_KINDS: [&str; 5] = ["skyhook", "groundhook", "hybrid", "semi_a
 const GAIN_MAX: f64 = 1e6;
 
 /// The control law under `suspension.control`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawControlSpec", into = "RawControlSpec")]
 pub enum ControlSpec {
     /// Fully active skyhook.
@@ -38,7 +38,7 @@ pub enum ControlSpec {
 }
 
 /// `skyhook: {c_sky_n_s_per_m}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SkyhookSpec {
     /// Skyhook gain per corner, N s/m, in [0, 1e6].
@@ -46,7 +46,7 @@ pub struct SkyhookSpec {
 }
 
 /// `groundhook: {c_gnd_n_s_per_m}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct GroundhookSpec {
     /// Groundhook gain per corner, N s/m, in [0, 1e6].
@@ -54,7 +54,7 @@ pub struct GroundhookSpec {
 }
 
 /// `hybrid: {c_sky_n_s_per_m, c_gnd_n_s_per_m, alpha}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct HybridSpec {
     /// Skyhook gain per corner, N s/m, in [0, 1e6].
@@ -66,7 +66,7 @@ pub struct HybridSpec {
 }
 
 /// The law a semi-active damper tries to follow.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum DesiredLaw {
     /// `-C_sky ż_b`.
@@ -80,7 +80,7 @@ pub enum DesiredLaw {
 /// `semi_active: {law, c_sky_n_s_per_m | c_gnd_n_s_per_m | alpha (as the law needs), c_min_n_s_per_m,
 /// c_max_n_s_per_m}`: the damper's force is `-c (ż_b - ż_w)` with `c` in `[c_min, c_max]`, the value
 /// nearest to the desired force; it never supplies energy.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SemiActiveSpec {
     /// The desired law.
@@ -122,7 +122,7 @@ fn w_force() -> f64 {
 /// Weights of the LQR cost `J = ∫ (Σ w_k y_k² + w_force Σ F_i²) dt`, each in 1 / (its output's unit)²:
 /// body accelerations at the CG (bounce per (m/s²)², pitch and roll per (rad/s²)²), suspension travel
 /// and tyre deflection at each corner (per m²), actuator force at each corner (per N²).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LqrWeights {
     /// On the bounce acceleration, s⁴/m², in [0, 1e12] (default 1).
@@ -159,7 +159,7 @@ impl Default for LqrWeights {
 }
 
 /// `lqr: {weights: {...}}`.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LqrSpec {
     /// The cost's weights (defaults: see [`LqrWeights`]).
@@ -168,7 +168,7 @@ pub struct LqrSpec {
 }
 
 /// The raw one-key-per-kind form of [`ControlSpec`] as it appears in YAML.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawControlSpec {
     /// `skyhook: {...}`.

@@ -9,7 +9,9 @@ use crate::error::Invalid;
 use serde::{Deserialize, Serialize};
 
 /// How the suspension is controlled.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum SuspensionMode {
     /// Springs and dampers only.
@@ -30,7 +32,7 @@ fn one() -> f64 {
 }
 
 /// The suspension as the scenario sets it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SuspensionSpec {
     /// `passive` (default) or `skyhook`.

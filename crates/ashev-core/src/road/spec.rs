@@ -8,7 +8,7 @@ use std::path::PathBuf;
 /// What the user writes under `road:`: a mapping with exactly one key naming the kind, e.g.
 /// `{bumps: {height_m: 0.05}}`, `{sine: {amplitude_m: 0.01, wavelength_m: 10.0}}`,
 /// `{iso8608: {class: C, seed: 1}}`, `{csv: {path: profile.csv}}` or `{flat: {}}`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawRoadSpec", into = "RawRoadSpec")]
 pub enum RoadSpec {
     /// Level road, 0 m everywhere.
@@ -24,12 +24,12 @@ pub enum RoadSpec {
 }
 
 /// `flat:` takes no fields (`flat: {}`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct FlatSpec {}
 
 /// The raw one-key-per-kind form of [`RoadSpec`] as it appears in YAML.
-#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct RawRoadSpec {
     /// `flat: {}`.
@@ -91,7 +91,9 @@ impl From<RoadSpec> for RawRoadSpec {
 }
 
 /// Which tracks carry the bumps; the other track is flat.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum BumpTracks {
     /// Both tracks (pure heave and pitch).
@@ -104,7 +106,7 @@ pub enum BumpTracks {
 }
 
 /// 1-cos bumps: z = h/2 (1 - cos 2π s/λ) for s in [0, λ] from each bump start, 0 between bumps.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct BumpsSpec {
     /// Bump height h, m, in (0, 0.5]. Default 0.05 m.
@@ -137,7 +139,7 @@ impl Default for BumpsSpec {
 
 /// Sine road: z = A w(x) sin(2π x/λ + φ), φ = 0 on the left and `phase_right_rad` on the right track.
 /// The ramp w(x) = (1 - cos(π x/λ))/2 over the first wavelength (1 beyond) keeps z and dz/dx zero at x = 0.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SineSpec {
     /// Amplitude A, m, in (0, 0.5] (peak-to-peak is 2A). Required.
@@ -150,7 +152,7 @@ pub struct SineSpec {
 }
 
 /// ISO 8608 road class; the class's geometric-mean G_d(n0) is 16·4^k × 10⁻⁶ m³ for A (k = 0) .. H (k = 7).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
 pub enum IsoClass {
     /// G_d(n0) = 16e-6 m³ (very good).
     A,
@@ -178,7 +180,9 @@ impl IsoClass {
 }
 
 /// Left/right relation of an ISO 8608 road.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum IsoTracks {
     /// Left and right from different random streams (uncorrelated).
@@ -190,7 +194,7 @@ pub enum IsoTracks {
 
 /// Random road with G_d(n) = G_d(n0) (n/n0)^-2, n0 = 0.1 cycle/m, synthesised as a sum of cosines with
 /// amplitudes √(2 G_d(n_k) Δn) and seeded random phases on a periodic grid (see [`super::Road::build`]).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct Iso8608Spec {
     /// Road class `A`..`H`. Give at most one of `class` and `g_d_n0_m3`; if neither, class C.
@@ -240,7 +244,7 @@ impl Iso8608Spec {
 /// `right_m`; `#` starts a comment line. Distances strictly increasing. The road is 0 m before the first
 /// point (and at x <= 0), linear between points, and holds the last value beyond the last point; a
 /// non-zero first height is therefore a step, so start a profile at 0 m height.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CsvRoadSpec {
     /// The file, relative to the scenario file's folder (or absolute). Required.

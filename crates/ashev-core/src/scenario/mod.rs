@@ -12,7 +12,7 @@
 //!
 //! `spec.rs` holds the types, `load.rs` reads a file and its variant list, `layer.rs` merges a variant
 //! over the base and resolves its vehicle, `source.rs` points an error at its line and column (with
-//! `locate.rs`), `path.rs` is the one dotted field path, `builtin.rs` reads `builtin:NAME` (a shipped scenario), `modes.rs` labels a variant's ride modes, `shadow.rs` finds settings that take no effect, `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`: the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
+//! `locate.rs`), `path.rs` is the one dotted field path, `builtin.rs` reads `builtin:NAME` (a shipped scenario), `modes.rs` labels a variant's ride modes, `shadow.rs` finds settings that take no effect, `schema.rs` is the JSON Schema of the files (schemars), `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`: the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
 //! through the same checks.
 
 mod axes;
@@ -23,6 +23,7 @@ mod load;
 pub mod locate;
 pub mod modes;
 pub mod path;
+pub mod schema;
 pub mod shadow;
 mod source;
 mod spec;

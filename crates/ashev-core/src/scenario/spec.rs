@@ -24,7 +24,7 @@ fn default_decimation() -> u32 {
 }
 
 /// Time stepping and output rate.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
     /// Suspension (ride) step, s (default 0.001). Must resolve the fastest (wheel-hop) mode.
@@ -54,7 +54,7 @@ fn default_balance_runs() -> u32 {
 
 /// `simulation.soc_balance`: iterate the initial SOC (secant on SOC_end - SOC_start) until
 /// |SOC_end - SOC_start| <= `tolerance`, in at most `max_runs` runs; more is an error, not a result.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SocBalanceSpec {
     /// Largest |SOC_end - SOC_start| accepted, in (0, 0.1] (default 0.001, ADVISOR's).
@@ -134,21 +134,23 @@ impl SimulationSpec {
 }
 
 /// The `vehicle:` mapping of a scenario: a base vehicle and overrides of its values.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct VehicleSelection {
     /// A built-in vehicle name (see `ashev list`) or a vehicle YAML file relative to the scenario.
     pub base: String,
     /// Overrides of the base's `ride` values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Option<std::collections::BTreeMap<String, f64>>")]
     pub ride: Option<Value>,
     /// Overrides of the base's `road_load` values.
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Option<std::collections::BTreeMap<String, f64>>")]
     pub road_load: Option<Value>,
 }
 
 /// One variant's scenario after layering, as deserialised.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioSpec {
     /// Format version; must be 1.

@@ -65,11 +65,13 @@ pub use super::axes::MAX_POINTS;
 
 pub use super::spec::{Point, Sweep, SweepRun};
 
-#[derive(Deserialize)]
+#[derive(Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
-struct RawSweep {
+pub(super) struct RawSweep {
+    #[schemars(with = "std::collections::BTreeMap<String, serde_json::Value>")]
     axes: Mapping,
     #[serde(default)]
+    #[schemars(with = "Option<serde_json::Value>")]
     combine: Option<Value>,
     #[serde(default)]
     metrics: Option<Vec<String>>,

@@ -22,7 +22,9 @@ fn default_true() -> bool {
 }
 
 /// Cold (nodes at ambient) or hot (warmed-up) start.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "snake_case")]
 pub enum StartCondition {
     /// Engine and catalyst at ambient.
@@ -33,7 +35,7 @@ pub enum StartCondition {
 }
 
 /// Under `thermal:` in a powertrain spec.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ThermalSpec {
     /// Cold or hot start (default cold).

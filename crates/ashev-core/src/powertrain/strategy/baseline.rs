@@ -9,7 +9,7 @@ use crate::error::Invalid;
 use crate::powertrain::strategy::manager::{EnergyManager, SplitDecision, SplitRequest};
 
 /// Parameters of [`BaselineStrategy`] (`strategy: {baseline: {...}}`); defaults are ADVISOR's `PTC_PAR`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct BaselineSpec {
     /// Lower edge of the charge-sustaining band, in [0, 1) (default 0.6, `cs_lo_soc`).

@@ -73,7 +73,7 @@ use crate::powertrain::strategy::optimal_line::{OptimalLine, OptimalLineSpec};
 const RULE_BASE_FIELD: &str = "parallel_hev.strategy.fuzzy.rule_base";
 
 /// Parameters of [`FuzzyStrategy`] (`strategy: {fuzzy: {...}}`); every key has its default.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(default, deny_unknown_fields)]
 pub struct FuzzySpec {
     /// Rule base: a built-in name (`fuzzy_efficiency`, `fuzzy_fuel`, `fuzzy_emissions`; default

@@ -19,7 +19,7 @@ use crate::powertrain::engine::species::Species;
 use serde::{Deserialize, Serialize};
 
 /// Weights of Eq. (6), one per quantity (dimensionless, ≥ 0, not all zero).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CostWeights {
     /// Weight of brake-specific fuel consumption (default 1).
@@ -52,7 +52,7 @@ impl Default for CostWeights {
 }
 
 /// Normalisation targets of Eq. (6), g/kWh; `None` = the map's best value of that quantity.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CostTargets {
     /// Target brake-specific fuel consumption, g/kWh.
@@ -74,7 +74,7 @@ fn default_samples() -> u32 {
 }
 
 /// How the optimal line is computed (under `optimal_line:` in an HEV strategy).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct OptimalLineSpec {
     /// Weights of Eq. (6).

@@ -15,7 +15,7 @@ use crate::powertrain::strategy::manager::EnergyManager;
 /// Which strategy drives the HEV: `strategy:` is a mapping with exactly one key, `fuzzy` (the default,
 /// [`FuzzyStrategy`], DESIGN §6) or `baseline` ([`BaselineStrategy`], for comparison). `fuzzy:` or
 /// `baseline:` with no value takes that strategy's defaults.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawStrategySpec", into = "RawStrategySpec")]
 pub enum StrategySpec {
     /// [`BaselineStrategy`].
@@ -31,7 +31,7 @@ impl Default for StrategySpec {
     }
 }
 
-#[derive(Debug, Clone, Serialize, Deserialize)]
+#[derive(Debug, Clone, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 struct RawStrategySpec {
     #[serde(
