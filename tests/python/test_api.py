@@ -108,7 +108,9 @@ def test_the_actuator_and_regeneration_are_set_by_path_and_reported_by_name() ->
 
 def test_setting_the_base_reaches_the_variants_that_do_not_override_it() -> None:
     sc = ashev.load_scenario(RIDE_BUMP)
-    sc["suspension.c_sky_n_s_per_m"] = 3000.0
+    # No run reads it (passive ignores a gain, active sets its own): written, with a warning.
+    with pytest.warns(ashev.ShadowedSettingWarning, match="no variant runs with it"):
+        sc["suspension.c_sky_n_s_per_m"] = 3000.0
     assert sc["suspension.c_sky_n_s_per_m"] == 3000.0  # as written in the base now
     assert sc.get("suspension.c_sky_n_s_per_m", variant="passive") == 3000.0
     # The active variant writes its own gain, which wins.
@@ -198,14 +200,16 @@ def test_run_with_a_variant_returns_one_result() -> None:
     assert r.summary["run"]["suspension"].startswith("skyhook")
 
 
-def test_a_file_without_variants_gives_one_result(tmp_path: Path) -> None:
+def test_a_file_without_variants_gives_a_list_of_one_result(tmp_path: Path) -> None:
     f = tmp_path / "plain.yaml"
     f.write_text(
         "version: 1\nvehicle: {base: small_car}\nroad: {sine: {amplitude_m: 0.01, wavelength_m: 8}}\n"
         "cycle: {constant: {speed_kmh: 30, duration_s: 2}}\n"
     )
-    r = ashev.run(f)
-    assert isinstance(r, ashev.Result)
+    results = ashev.run(f)
+    # Always a list without a variant (issue 17): the type does not depend on the file.
+    assert isinstance(results, list) and len(results) == 1
+    r = results[0]
     assert (r.scenario, r.variant) == ("plain", "base")
     assert ashev.load_scenario(f).variants == ["base"]
     sc = ashev.load_scenario(f)
@@ -223,7 +227,6 @@ def test_run_accepts_str_pathlike_and_scenario_alike() -> None:
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
 def test_every_summary_equals_the_cli_summary_json_exactly(path: Path, cli_out: Path) -> None:
     results = ashev.run(path)
-    results = results if isinstance(results, list) else [results]
     assert results, path
     for r in results:
         assert r.summary == cli_summary(cli_out, r.scenario, r.variant), (r.scenario, r.variant)
@@ -258,11 +261,21 @@ def test_channels_are_float64_arrays_of_the_right_length() -> None:
         np.testing.assert_allclose(regular, d * r.summary["run"]["dt_s"])
 
 
-def test_channels_are_fresh_copies() -> None:
+def test_channels_are_read_only_views_without_a_copy() -> None:
     r = ashev.run(RIDE_BUMP, "active")
     a = r.channels["bounce_acc_m_per_s2"]
-    a[:] = 0.0
+    # Every access sees the same memory (nothing copied), and nobody can change it through one.
+    assert np.shares_memory(a, r.channels["bounce_acc_m_per_s2"])
+    assert np.shares_memory(a, r.channel("bounce_acc_m_per_s2"))
+    with pytest.raises(ValueError, match="read-only"):
+        a[:] = 0.0
+    mine = np.array(a)
+    mine[:] = 0.0
     assert r.channel("bounce_acc_m_per_s2").any()
+    # The array keeps its Result alive.
+    del r
+    assert a.any() and a.dtype == np.float64
+    r = ashev.run(RIDE_BUMP, "active")
     np.testing.assert_array_equal(r.channel("time_s"), r.channels["time_s"])
     with pytest.raises(KeyError, match="no channel `nope`"):
         r.channel("nope")

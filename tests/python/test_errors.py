@@ -75,8 +75,10 @@ def test_a_bad_value_set_raises_at_once_and_changes_nothing() -> None:
     assert sc.to_yaml() == before
     assert ashev.run(sc, "active").summary == ashev.run(RIDE_BUMP, "active").summary
     # Both variants of ride_bump write their own mode, so the base's is never used: checking the
-    # scenario finds nothing wrong with it (the check is of what runs).
-    sc.set("suspension.mode", "magic")
+    # scenario finds nothing wrong with it (the check is of what runs), and the setting is reported as
+    # taking no effect (issue 17).
+    with pytest.warns(ashev.ShadowedSettingWarning, match=r"`suspension\.mode`.*`active` sets its own"):
+        sc.set("suspension.mode", "magic")
     assert sc["suspension.mode"] == "magic"
 
 

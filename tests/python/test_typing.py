@@ -121,5 +121,5 @@ def test_summary_typeddicts_match_the_runtime_keys(path: Path) -> None:
     runtime, stub = _declared(ashev.Summary), _stub_declared("Summary")
     assert runtime == stub
     results = ashev.run(path, decimate=1000)
-    for r in results if isinstance(results, list) else [results]:
+    for r in results:
         _check(dict(r.summary), runtime, frozenset(ashev.Summary.__required_keys__), r.variant)

@@ -59,6 +59,13 @@ pub enum Error {
         /// The quantity that became non-finite.
         channel: String,
     },
+    /// The run was stopped from outside (its [`Observer`](crate::sim::Observer)'s cancel flag: Ctrl-C
+    /// in Python) before it finished; nothing of it is kept.
+    #[error("run cancelled at t = {t_s} s")]
+    Cancelled {
+        /// Simulated time at which the run stopped, s.
+        t_s: f64,
+    },
     /// The zero-ΔSOC iteration (`simulation.soc_balance`) did not bring the SOC change within its
     /// tolerance in the runs it was allowed: the balanced fuel does not exist for this case.
     #[error("SOC not balanced after {runs} runs: SOC_end - SOC_start = {delta_soc} at SOC_start = {soc_initial} (tolerance {tolerance}); raise simulation.soc_balance.max_runs or the tolerance")]

@@ -45,6 +45,16 @@ create_exception!(
          t_s: Simulated time of the failure in s, or None.\n\
          channel: The quantity that stopped being finite, or None."
 );
+create_exception!(
+    ashev,
+    ShadowedSettingWarning,
+    pyo3::exceptions::PyUserWarning,
+    "A setting was written that no run reads: every variant overrides it with its own value or its\n\
+     suspension ignores it (e.g. a skyhook gain on a passive car).\n\n\
+     Issued by `Scenario.set` (and `scenario[path] = value`) after the change was made and checked; the\n\
+     message names the path and which variants override or ignore it. Turn it into an error with\n\
+     `warnings.simplefilter(\"error\", ashev.ShadowedSettingWarning)`."
+);
 
 /// The attributes every instance of each exception class has (class-level defaults: None).
 pub const SCENARIO_ATTRS: [&str; 4] = ["file", "field", "line", "column"];
@@ -265,5 +275,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("AshevError", py.get_type::<AshevError>())?;
     m.add("ScenarioError", scenario)?;
     m.add("SimulationError", simulation)?;
+    m.add(
+        "ShadowedSettingWarning",
+        py.get_type::<ShadowedSettingWarning>(),
+    )?;
     Ok(())
 }

@@ -11,6 +11,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 mod errors;
+mod interrupt;
 mod result;
 mod run;
 mod scenario;
@@ -34,6 +35,19 @@ fn version() -> &'static str {
 fn cycles(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     for r in of_kind(ResourceKind::Cycle) {
+        d.set_item(r.name, r.description())?;
+    }
+    Ok(d)
+}
+
+/// The shipped scenarios (usable as `load_scenario("builtin:NAME")`, and by the command line).
+///
+/// Returns:
+///     dict[str, str]: scenario name to a one-line description.
+#[pyfunction]
+fn scenarios(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    for r in of_kind(ResourceKind::Scenario) {
         d.set_item(r.name, r.description())?;
     }
     Ok(d)
@@ -178,6 +192,7 @@ fn ashev_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(maps, m)?)?;
     m.add_function(wrap_pyfunction!(cycles, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles, m)?)?;
+    m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_test, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

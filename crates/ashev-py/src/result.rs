@@ -49,10 +49,19 @@ impl PyRunResult {
             channels,
         }
     }
+}
 
-    fn array<'py>(&self, py: Python<'py>, i: usize) -> Bound<'py, PyArray1<f64>> {
-        PyArray1::from_slice(py, &self.channels.columns[i])
-    }
+/// Column `i` of `slf` as a read-only numpy array over the result's own memory (no copy): the array
+/// keeps the Result alive, and a frozen Result never changes or moves its columns.
+fn array<'py>(slf: &Bound<'py, PyRunResult>, i: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let column = numpy::ndarray::ArrayView1::from(&slf.get().channels.columns[i][..]);
+    // SAFETY: `slf` is frozen (no `&mut` access) and its columns are never resized after it was made,
+    // so the memory stays valid and in place while the array holds `slf` as its base object.
+    let a = unsafe { PyArray1::borrow_from_array(&column, slf.clone().into_any()) };
+    let kwargs = PyDict::new(slf.py());
+    kwargs.set_item("write", false)?;
+    a.call_method("setflags", (), Some(&kwargs))?;
+    Ok(a)
 }
 
 /// What a pickled `Result` carries: scenario, variant, headline, summary.json text, channel names,
@@ -108,12 +117,14 @@ impl PyRunResult {
     }
 
     /// The channels: channel name (unit in the name, e.g. `bounce_acc_m_per_s2`) to a 1-D numpy
-    /// float64 array, in the column order of `channels.csv`. New arrays on every access.
+    /// float64 array, in the column order of `channels.csv`. The arrays are read-only views of the
+    /// Result's own memory (nothing is copied; `np.array(a)` makes a writable copy). Empty for a run
+    /// with `record=False`.
     #[getter]
-    fn channels<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let d = PyDict::new(py);
-        for (i, name) in self.channels.names.iter().enumerate() {
-            d.set_item(name, self.array(py, i))?;
+    fn channels<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(slf.py());
+        for (i, name) in slf.get().channels.names.iter().enumerate() {
+            d.set_item(name, array(slf, i)?)?;
         }
         Ok(d)
     }
@@ -128,7 +139,7 @@ impl PyRunResult {
         Ok(d)
     }
 
-    /// One channel as a new numpy array.
+    /// One channel as a numpy array (a read-only view, as in `channels`).
     ///
     /// Args:
     ///     name: Channel name, e.g. `as_supply_power_w` (see `units` for all names).
@@ -138,12 +149,13 @@ impl PyRunResult {
     ///
     /// Raises:
     ///     KeyError: there is no channel of that name.
-    fn channel<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        match self.channels.names.iter().position(|n| n == name) {
-            Some(i) => Ok(self.array(py, i)),
+    fn channel<'py>(slf: &Bound<'py, Self>, name: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let names = &slf.get().channels.names;
+        match names.iter().position(|n| n == name) {
+            Some(i) => array(slf, i),
             None => Err(PyKeyError::new_err(format!(
                 "no channel `{name}` (channels: {})",
-                self.channels.names.join(", ")
+                names.join(", ")
             ))),
         }
     }
@@ -156,7 +168,9 @@ impl PyRunResult {
     ///
     /// Raises:
     ///     ImportError: pandas is not installed (`pip install pandas`).
-    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        let py = slf.py();
+        let this = slf.get();
         let pd = py.import("pandas").map_err(|e| {
             if e.is_instance_of::<PyImportError>(py) {
                 let err = PyImportError::new_err(
@@ -169,11 +183,11 @@ impl PyRunResult {
                 e
             }
         })?;
-        let df = pd.getattr("DataFrame")?.call1((self.channels(py)?,))?;
+        let df = pd.getattr("DataFrame")?.call1((Self::channels(slf)?,))?;
         let attrs = df.getattr("attrs")?;
-        attrs.set_item("units", self.units(py)?)?;
-        attrs.set_item("scenario", self.scenario())?;
-        attrs.set_item("variant", self.variant())?;
+        attrs.set_item("units", this.units(py)?)?;
+        attrs.set_item("scenario", this.scenario())?;
+        attrs.set_item("variant", this.variant())?;
         Ok(df)
     }
 

@@ -3,15 +3,17 @@
 //! GIL released.
 
 use crate::errors::{guarded, Failure, RunId};
+use crate::interrupt::{interruptible, steps_done, Progress};
 use crate::result::PyRunResult;
 use crate::scenario::{variant_index, PyScenario, ScenarioData};
 use ashev_core::batch;
-use ashev_core::record::{MemorySink, Summary};
-use ashev_core::sim::Prepared;
+use ashev_core::record::{MemorySink, NullSink, Summary};
+use ashev_core::sim::{Observer, Prepared};
 use pyo3::exceptions::{PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyList, PyString, PyTuple};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, AtomicU64};
 
 /// Where a scenario comes from.
 enum Source {
@@ -67,16 +69,11 @@ fn request_of(item: &Bound<'_, PyAny>) -> PyResult<Request> {
     })
 }
 
-/// Check the scenario (again) and build the variants asked for. `single` says whether `run` returns
-/// one result rather than a list: a variant was named, or the file declares no variants.
-fn plan(req: &Request, decimate: Option<u64>) -> Result<(Vec<Job>, bool), Failure> {
-    let (core, declares) = match &req.source {
-        Source::Data(d) => (d.recheck()?, d.declares_variants()),
-        Source::Path(p) => {
-            let d = ScenarioData::load(p)?;
-            let declares = d.declares_variants();
-            (d.core, declares)
-        }
+/// Check the scenario (again) and build the variants asked for.
+fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
+    let core = match &req.source {
+        Source::Data(d) => d.recheck()?,
+        Source::Path(p) => ScenarioData::load(p)?.core,
     };
     let picked: Vec<usize> = match &req.variant {
         Some(name) => vec![variant_index(&core, name)?],
@@ -95,13 +92,19 @@ fn plan(req: &Request, decimate: Option<u64>) -> Result<(Vec<Job>, bool), Failur
         }
         jobs.push(Job { id, prepared });
     }
-    Ok((jobs, req.variant.is_some() || !declares))
+    Ok(jobs)
 }
 
-fn execute(job: &Job) -> Output {
+/// Run one job, watched by `obs`; with `record` false the rows go nowhere (summary only, no channel
+/// memory).
+fn execute(job: &Job, record: bool, obs: Observer<'_>) -> Output {
     guarded(Some(&job.id), || {
         let mut sink = MemorySink::default();
-        let summary = job.prepared.run(&mut sink)?;
+        let summary = if record {
+            job.prepared.run_watched(&mut sink, obs)?
+        } else {
+            job.prepared.run_watched(&mut NullSink, obs)?
+        };
         Ok((summary, sink))
     })
 }
@@ -112,20 +115,41 @@ fn plan_all(
     requests: &[Request],
     threads: usize,
     decimate: Option<u64>,
-) -> Result<Vec<(Vec<Job>, bool)>, Failure> {
+) -> Result<Vec<Vec<Job>>, Failure> {
     batch::map(requests, threads, |r| plan(r, decimate))
         .into_iter()
         .map(|p| p.unwrap_or_else(|p| Err(Failure::panic(p.message, None))))
         .collect()
 }
 
-/// Run every job on up to `threads` worker threads; outputs in job order.
-fn execute_all(jobs: &[Job], threads: usize) -> Vec<Output> {
-    batch::map(jobs, threads, execute)
+/// Run every job on up to `threads` worker threads; outputs in job order. Ctrl-C cancels them all
+/// (`KeyboardInterrupt`), and `progress` is told the steps done (see [`crate::interrupt`]).
+fn execute_all(
+    py: Python<'_>,
+    jobs: &[Job],
+    threads: usize,
+    record: bool,
+    progress: Option<Bound<'_, PyAny>>,
+) -> PyResult<Vec<Output>> {
+    let total = jobs.iter().map(|j| j.prepared.steps()).sum();
+    let progress = Progress::from_arg(py, progress, total)?;
+    let counters: Vec<AtomicU64> = jobs.iter().map(|_| AtomicU64::new(0)).collect();
+    let cancel = AtomicBool::new(false);
+    let work = || {
+        let indexed: Vec<usize> = (0..jobs.len()).collect();
+        batch::map(&indexed, threads, |&i| {
+            let obs = Observer {
+                steps: Some(&counters[i]),
+                cancel: Some(&cancel),
+            };
+            execute(&jobs[i], record, obs)
+        })
         .into_iter()
         .zip(jobs)
         .map(|(o, job)| o.unwrap_or_else(|p| Err(Failure::panic(p.message, Some(job.id.clone())))))
         .collect()
+    };
+    interruptible(py, &cancel, work, progress, || steps_done(&counters), total)
 }
 
 fn positive(name: &str, v: Option<i64>) -> PyResult<Option<u64>> {
@@ -158,34 +182,43 @@ fn into_results(py: Python<'_>, outputs: Vec<Output>) -> PyResult<Vec<Py<PyRunRe
 ///     variant: The variant to run, or None for all of them.
 ///     decimate: Keep every n-th step (and the last) in the channels (default: the scenario's
 ///         `simulation.output_decimation`); the summary does not depend on it.
+///     record: False for the summary only: no channels are kept (`Result.channels` is empty), so a
+///         long run needs no memory for them; the summary is the same.
+///     progress: None; a callable `progress(done_steps, total_steps)`, called from this thread about
+///         every 50 ms while the runs go on (an exception from it stops the runs and is raised); or True
+///         for a tqdm bar (needs tqdm).
 ///
 /// Returns:
-///     Result | list[Result]: one Result if `variant` is given or the file declares no variants, else a
-///     list with one Result per variant, in file order.
+///     Result | list[Result]: one Result if `variant` is given, else a list with one Result per
+///     variant in file order (one item for a file that declares no variants: its variant `base`).
 ///
 /// Raises:
 ///     ScenarioError: the scenario is not valid, a file it names is missing or wrong, or there is no
 ///         variant of that name.
 ///     SimulationError: a run failed (e.g. the solution diverged).
+///     KeyboardInterrupt: Ctrl-C while running (the runs stop within about 0.1 s; nothing is kept).
 #[pyfunction]
-#[pyo3(signature = (scenario, variant = None, *, decimate = None))]
-pub fn run(
-    py: Python<'_>,
-    scenario: &Bound<'_, PyAny>,
+#[pyo3(signature = (scenario, variant = None, *, decimate = None, record = true, progress = None))]
+pub fn run<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
     variant: Option<String>,
     decimate: Option<i64>,
+    record: bool,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Py<PyAny>> {
     let decimate = positive("decimate", decimate)?;
     let req = Request {
         source: source_of(scenario)?,
         variant,
     };
-    let (jobs, single) = py
+    let single = req.variant.is_some();
+    let jobs = py
         .detach(|| plan(&req, decimate))
         .map_err(|f| f.into_py(py))?;
-    let outputs = py.detach(|| execute_all(&jobs, 1));
+    let outputs = execute_all(py, &jobs, 1, record, progress)?;
     let mut results = into_results(py, outputs)?;
-    if single && results.len() == 1 {
+    if single {
         if let Some(r) = results.pop() {
             return Ok(r.into_any());
         }
@@ -205,6 +238,8 @@ pub fn run(
 ///         contributes all of its variants, in file order (as the command line's `ashev run` does).
 ///     threads: Number of worker threads (default: one per CPU core), at least 1.
 ///     decimate: Keep every n-th step (and the last) in the channels (default: each scenario's own).
+///     record: False for summaries only (no channels kept), as for `run`.
+///     progress: As for `run`, over the steps of every run.
 ///
 /// Returns:
 ///     list[Result]: one Result per variant run, in the order of `items` (and of the variants within
@@ -213,13 +248,16 @@ pub fn run(
 /// Raises:
 ///     ScenarioError: an item is not a valid scenario, or names a variant it does not have.
 ///     SimulationError: a run failed.
+///     KeyboardInterrupt: Ctrl-C while running (every run stops; nothing is kept).
 #[pyfunction]
-#[pyo3(signature = (items, threads = None, *, decimate = None))]
-pub fn run_many(
-    py: Python<'_>,
-    items: &Bound<'_, PyAny>,
+#[pyo3(signature = (items, threads = None, *, decimate = None, record = true, progress = None))]
+pub fn run_many<'py>(
+    py: Python<'py>,
+    items: &Bound<'py, PyAny>,
     threads: Option<i64>,
     decimate: Option<i64>,
+    record: bool,
+    progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Vec<Py<PyRunResult>>> {
     let threads = positive("threads", threads)?;
     let decimate = positive("decimate", decimate)?;
@@ -235,8 +273,8 @@ pub fn run_many(
         .detach(|| plan_all(&requests, threads, decimate))
         .map_err(|f| f.into_py(py))?
         .into_iter()
-        .flat_map(|(jobs, _)| jobs)
+        .flatten()
         .collect();
-    let outputs = py.detach(|| execute_all(&jobs, threads));
+    let outputs = execute_all(py, &jobs, threads, record, progress)?;
     into_results(py, outputs)
 }

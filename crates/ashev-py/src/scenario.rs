@@ -1,14 +1,15 @@
 //! `ashev.Scenario`: a scenario file held as its YAML document, inspected and edited by dotted field
 //! path, and re-checked by the core's loader after every edit (so an edited scenario is always runnable).
 
-use crate::errors::Failure;
+use crate::errors::{Failure, ShadowedSettingWarning};
 use crate::yaml;
-use ashev_core::scenario::path::FieldPath;
+use ashev_core::scenario::modes;
+use ashev_core::scenario::path::{FieldPath, Segment};
+use ashev_core::scenario::shadow::{self, Shadowed};
 use ashev_core::scenario::{self, Scenario as CoreScenario};
-use ashev_core::Error;
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
 use serde_yaml::Value;
 use std::path::{Path, PathBuf};
 
@@ -26,14 +27,9 @@ pub struct ScenarioData {
 }
 
 impl ScenarioData {
-    /// Read and check a scenario file.
+    /// Read and check a scenario file, or the shipped scenario `builtin:NAME`.
     pub fn load(path: &Path) -> Result<Self, Failure> {
-        let text = std::fs::read_to_string(path).map_err(|source| {
-            Failure::core(Error::Io {
-                path: path.to_path_buf(),
-                source,
-            })
-        })?;
+        let text = scenario::read_text(path).map_err(Failure::core)?;
         Self::from_text(text, path.to_path_buf())
     }
 
@@ -214,7 +210,7 @@ impl PyScenario {
         path: &str,
         value: Value,
         variant: Option<&str>,
-    ) -> Result<(), Failure> {
+    ) -> Result<Option<Shadowed>, Failure> {
         let d = &self.data;
         let mut segs =
             FieldPath::parse(path).map_err(|e| Failure::scenario(&d.path, path, e.to_string()))?;
@@ -228,7 +224,25 @@ impl PyScenario {
         segs.set(&mut doc, value)
             .map_err(|m| Failure::scenario(&d.path, &segs.to_string(), m))?;
         self.data = d.with_doc(doc)?;
-        Ok(())
+        Ok(self.shadowed(&segs))
+    }
+
+    /// Whether the setting at `at` (a path into the document) takes no effect.
+    fn shadowed(&self, at: &FieldPath) -> Option<Shadowed> {
+        let d = &self.data;
+        let segs = at.segments();
+        match segs {
+            [Segment::Key(k), Segment::Index(i), rest @ ..] if k == "variants" => {
+                let name = d.doc.get("variants")?.get(*i)?.get("name")?.as_str()?;
+                let tail = rest.iter().fold(FieldPath::root(), |p, s| match s {
+                    Segment::Key(k) => p.key(k.clone()),
+                    Segment::Index(j) => p.index(*j),
+                });
+                shadow::shadowed_at(&d.doc, &d.core, &tail, Some(name))
+            }
+            _ if d.declares_variants() => shadow::shadowed_at(&d.doc, &d.core, at, None),
+            _ => shadow::shadowed_at(&d.doc, &d.core, at, Some("base")),
+        }
     }
 }
 
@@ -336,6 +350,11 @@ impl PyScenario {
     ///     value: None, bool, int, float, str, or a list or dict of these.
     ///     variant: A variant name (see `variants`), or None for the base scenario.
     ///
+    /// Warns:
+    ///     ShadowedSettingWarning: the change was made, but no run reads the setting: every variant
+    ///         overrides it with its own value, or the suspension of every variant it reaches ignores it
+    ///         (a skyhook gain on a passive car, a `mode` beside a `control` law).
+    ///
     /// Raises:
     ///     ScenarioError: the value is not allowed, the key is unknown, the path cannot be reached,
     ///         or there is no variant of that name.
@@ -349,7 +368,63 @@ impl PyScenario {
         variant: Option<&str>,
     ) -> PyResult<()> {
         let v = yaml::from_py(value)?;
-        self.set_value(path, v, variant).map_err(|f| f.into_py(py))
+        let shadowed = self
+            .set_value(path, v, variant)
+            .map_err(|f| f.into_py(py))?;
+        if let Some(s) = shadowed {
+            let msg = std::ffi::CString::new(format!(
+                "`{}` of scenario `{}` takes no effect: {}",
+                s.path, self.data.core.name, s.reason
+            ))
+            .unwrap_or_default();
+            PyErr::warn(
+                py,
+                py.get_type::<ShadowedSettingWarning>().as_any(),
+                &msg,
+                1,
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The ride modes of a variant: the eigen-analysis of its linearised ride model with its control
+    /// law's linear gain closed around it (passive and semi-active: the passive car), as `ashev modes`
+    /// prints them.
+    ///
+    /// Args:
+    ///     variant: A variant name (see `variants`; `base` when the file declares none).
+    ///
+    /// Returns:
+    ///     list[dict]: one dict per mode, lowest natural frequency first: `label` (`bounce`, `pitch`,
+    ///     `roll`, `wheel hop fl` ...), `natural_hz` (|λ|/2π, Hz), `damped_hz` (Im λ/2π, Hz),
+    ///     `damping_ratio` (-Re λ/|λ|) and `shape` (the position part of the mode shape over bounce
+    ///     (m), pitch (rad), roll (rad) and the four wheels (m), dominant entry +1). Empty if the
+    ///     eigenvalue iteration did not converge.
+    ///
+    /// Raises:
+    ///     ScenarioError: there is no variant of that name, or the scenario has no road (no ride model).
+    fn modes<'py>(&self, py: Python<'py>, variant: &str) -> PyResult<Bound<'py, PyList>> {
+        let d = &self.data;
+        let i = d.variant_index(variant).map_err(|f| f.into_py(py))?;
+        let Some(found) = modes::modes(&d.core.variants[i]) else {
+            return Err(Failure::scenario(
+                &d.path,
+                "road",
+                format!("variant `{variant}` has no road, so no ride model and no modes"),
+            )
+            .into_py(py));
+        };
+        let out = PyList::empty(py);
+        for m in &found {
+            let item = PyDict::new(py);
+            item.set_item("label", modes::label(m))?;
+            item.set_item("natural_hz", m.natural_hz)?;
+            item.set_item("damped_hz", m.damped_hz)?;
+            item.set_item("damping_ratio", m.damping_ratio)?;
+            item.set_item("shape", m.shape.to_vec())?;
+            out.append(item)?;
+        }
+        Ok(out)
     }
 
     /// The scenario (with every change made through `set`) as YAML text; comments are not kept.
@@ -422,10 +497,11 @@ impl PyScenario {
     }
 }
 
-/// Load and check a scenario file.
+/// Load and check a scenario file, or a shipped scenario by name.
 ///
 /// Args:
-///     path: The scenario YAML file (str or os.PathLike).
+///     path: The scenario YAML file (str or os.PathLike), or `"builtin:NAME"` for a scenario that ships
+///         with ashev (`ashev.scenarios()` lists them); it needs no file and works from any folder.
 ///
 /// Returns:
 ///     Scenario: the checked scenario, ready to inspect, change and run.

@@ -4,17 +4,20 @@
 //! executor sends them. The pure-Python half (`ashev/__init__.py`) builds the DataFrame.
 
 use crate::errors::{guarded, Failure, RunId};
+use crate::interrupt::{interruptible, Progress};
 use crate::scenario::PyScenario;
 use crate::yaml;
 use ashev_core::batch;
 use ashev_core::output::metric_values;
 use ashev_core::record::NullSink;
 use ashev_core::scenario;
+use ashev_core::sim::Observer;
 use ashev_core::sim::Prepared;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
 
 /// One run of a sweep: a one-variant scenario as YAML, the file it is taken to come from, and the
 /// run's name (for messages).
@@ -101,7 +104,11 @@ pub fn _sweep_plan<'py>(
     Ok(d)
 }
 
-fn run_task(task: &Task, metrics: &[String]) -> Result<Vec<Option<f64>>, Failure> {
+fn run_task(
+    task: &Task,
+    metrics: &[String],
+    obs: Observer<'_>,
+) -> Result<Vec<Option<f64>>, Failure> {
     let (text, path, name) = task;
     let path = PathBuf::from(path);
     let s = guarded(None, || scenario::load_str(text, Path::new(&path)))?;
@@ -111,7 +118,7 @@ fn run_task(task: &Task, metrics: &[String]) -> Result<Vec<Option<f64>>, Failure
     };
     let v = &s.variants[0];
     guarded(Some(&id), || {
-        let summary = Prepared::new(&s.name, v, &s.base_dir)?.run(&mut NullSink)?;
+        let summary = Prepared::new(&s.name, v, &s.base_dir)?.run_watched(&mut NullSink, obs)?;
         Ok(metric_values(&summary, metrics))
     })
 }
@@ -124,12 +131,24 @@ pub fn _run_sweep_task(
     task: Task,
     metrics: Vec<String>,
 ) -> PyResult<Vec<Option<f64>>> {
-    py.detach(|| run_task(&task, &metrics))
-        .map_err(|f| f.into_py(py))
+    let cancel = AtomicBool::new(false);
+    let obs = Observer {
+        steps: None,
+        cancel: Some(&cancel),
+    };
+    interruptible(
+        py,
+        &cancel,
+        || run_task(&task, &metrics, obs),
+        Progress::Off,
+        || 0,
+        0,
+    )?
+    .map_err(|f| f.into_py(py))
 }
 
 /// Run sweep tasks on up to `threads` worker threads of the core's pool, GIL released; rows in task
-/// order, or the first failure in task order.
+/// order, or the first failure in task order. Ctrl-C stops every task (`KeyboardInterrupt`).
 #[pyfunction]
 #[pyo3(signature = (tasks, metrics, threads = None))]
 pub fn _run_sweep_tasks(
@@ -141,11 +160,16 @@ pub fn _run_sweep_tasks(
     let threads = threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .max(1);
-    let out = py.detach(|| {
-        batch::map(&tasks, threads, |t| run_task(t, &metrics))
+    let cancel = AtomicBool::new(false);
+    let obs = Observer {
+        steps: None,
+        cancel: Some(&cancel),
+    };
+    let work = || {
+        batch::map(&tasks, threads, |t| run_task(t, &metrics, obs))
             .into_iter()
             .map(|r| r.unwrap_or_else(|p| Err(Failure::panic(p.message, None))))
             .collect::<Result<Vec<_>, Failure>>()
-    });
-    out.map_err(|f| f.into_py(py))
+    };
+    interruptible(py, &cancel, work, Progress::Off, || 0, 0)?.map_err(|f| f.into_py(py))
 }

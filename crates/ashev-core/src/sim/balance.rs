@@ -9,12 +9,12 @@
 //! runs stream nothing; for a sink that keeps nothing the search run's summary is the result); none within
 //! `max_runs` runs is [`Error::NotBalanced`], never a silently unbalanced result.
 
+use super::observe::Observer;
 use super::prepare::Prepared;
 use crate::error::{Error, Result};
 use crate::powertrain::SocBalance;
 use crate::record::{NullSink, Sink, Summary};
 use crate::scenario::SocBalanceSpec;
-use std::sync::atomic::AtomicU64;
 
 /// The range of an initial SOC (`parallel_hev.soc_initial`).
 const SOC_RANGE: (f64, f64) = (0.05, 0.95);
@@ -25,7 +25,7 @@ impl Prepared {
         &self,
         spec: &SocBalanceSpec,
         sink: &mut dyn Sink,
-        progress: Option<&AtomicU64>,
+        progress: Observer<'_>,
     ) -> Result<Summary> {
         let pt = self.powertrain.as_ref().ok_or_else(|| {
             Error::argument(

@@ -6,10 +6,12 @@
 //! The flow is one way: a checked [`Variant`](crate::scenario::Variant) is built into a [`Prepared`] run
 //! (`prepare`), which the loop (`run`) steps, handing each step to the recorder ([`crate::record`]).
 //! `balance` is the zero-ΔSOC iteration of an HEV (DESIGN §9): runs of the loop from other initial
-//! SOCs until the SOC ends where it started.
+//! SOCs until the SOC ends where it started. `observe` is how another thread follows a run and cancels it.
 
 mod balance;
+mod observe;
 mod prepare;
 mod run;
 
+pub use observe::{Observer, CHECK_EVERY};
 pub use prepare::Prepared;

@@ -2,6 +2,7 @@
 //! it to the recorder, steps the powertrain every n ride steps with the supply energy of those steps,
 //! and streams every `decimation`-th row to the sink.
 
+use super::observe::Observer;
 use super::prepare::{Prepared, RidePart};
 use crate::cycle::{Cursor, DriveCycle};
 use crate::error::{Error, Result};
@@ -11,7 +12,7 @@ use crate::record::{
     write_channels, BaseFrame, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS, RIDE_CHANNELS,
 };
 use crate::ride::{State, I_COPPER_J, N_MECH};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::AtomicU64;
 
 /// The ride's running state during a run: the frame of the last step and its recorder.
 struct RideRun {
@@ -118,6 +119,15 @@ impl Prepared {
         sink: &mut dyn Sink,
         progress: Option<&AtomicU64>,
     ) -> Result<Summary> {
+        let observer = Observer {
+            steps: progress,
+            cancel: None,
+        };
+        self.run_watched(sink, observer)
+    }
+
+    /// As [`Prepared::run`], watched by `progress` (a step count, a cancel flag: [`Observer`]).
+    pub fn run_watched(&self, sink: &mut dyn Sink, progress: Observer<'_>) -> Result<Summary> {
         match &self.soc_balance {
             Some(spec) => self.run_balanced(spec, sink, progress),
             None => self.run_from(self.powertrain.clone(), sink, progress),
@@ -130,7 +140,7 @@ impl Prepared {
         &self,
         mut pt: Option<Powertrain>,
         sink: &mut dyn Sink,
-        progress: Option<&AtomicU64>,
+        progress: Observer<'_>,
     ) -> Result<Summary> {
         let h = self.dt_s;
         let cycle = &self.cycle;
@@ -164,12 +174,8 @@ impl Prepared {
         // Countdowns instead of `n % k` (a 64-bit division per test and step).
         let (mut to_pt, mut to_row) = (self.powertrain_every, 0u64);
         for n in 0..=self.steps {
-            if n & 4095 == 0 {
-                if let Some(p) = progress {
-                    p.store(n, Ordering::Relaxed);
-                }
-            }
             let t = n as f64 * h;
+            progress.at(n, t)?;
             if n > 0 {
                 if let Some((part, run)) = ride.as_mut() {
                     run.advance(part, cycle, t, h)?;
@@ -215,9 +221,7 @@ impl Prepared {
             }
             to_row -= 1;
         }
-        if let Some(p) = progress {
-            p.store(self.steps, Ordering::Relaxed);
-        }
+        progress.done(self.steps);
         let duration = self.steps as f64 * h;
         let (ride_m, as_m) = match &ride {
             Some((_, run)) => {

@@ -26,6 +26,7 @@ from ._ashev import (
     Result,
     Scenario,
     ScenarioError,
+    ShadowedSettingWarning,
     SimulationError,
     __version__,
     _raise_for_test,  # noqa: F401  (a test hook for tests/python, not public API)
@@ -34,6 +35,7 @@ from ._ashev import (
     maps,
     run,
     run_many,
+    scenarios,
     vehicles,
     version,
 )
@@ -87,6 +89,16 @@ class ActiveSuspensionMetrics(TypedDict):
     force_limited_s: float
 
 
+class Mode(TypedDict):
+    """One ride mode of a variant (`Scenario.modes`)."""
+
+    label: str
+    natural_hz: float
+    damped_hz: float
+    damping_ratio: float
+    shape: List[float]
+
+
 class _SummaryRequired(TypedDict):
     run: RunInfo
 
@@ -110,8 +122,10 @@ __all__ = [
     "Result",
     "RideMetrics",
     "RunInfo",
+    "Mode",
     "Scenario",
     "ScenarioError",
+    "ShadowedSettingWarning",
     "SimulationError",
     "Summary",
     "__version__",
@@ -121,6 +135,7 @@ __all__ = [
     "report",
     "run",
     "run_many",
+    "scenarios",
     "sweep",
     "vehicles",
     "version",

@@ -3,7 +3,7 @@ examples, and mypy's stubtest against the built module)."""
 
 import os
 import pathlib
-from typing import Any, Iterable, Sequence, TypedDict, Union, final, overload
+from typing import Any, Callable, Iterable, Sequence, TypedDict, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -15,8 +15,10 @@ __all__ = [
     "Result",
     "RideMetrics",
     "RunInfo",
+    "Mode",
     "Scenario",
     "ScenarioError",
+    "ShadowedSettingWarning",
     "SimulationError",
     "Summary",
     "__version__",
@@ -26,6 +28,7 @@ __all__ = [
     "report",
     "run",
     "run_many",
+    "scenarios",
     "sweep",
     "vehicles",
     "version",
@@ -35,6 +38,8 @@ _StrPath = Union[str, os.PathLike[str]]
 _ScenarioLike = Union["Scenario", str, os.PathLike[str]]
 _Item = Union["Scenario", str, os.PathLike[str], tuple[Union["Scenario", str, os.PathLike[str]], Union[str, None]]]
 _FloatArray = npt.NDArray[np.float64]
+# progress=: None or False (off), True (a tqdm bar), or progress(done_steps, total_steps).
+_Progress = Union[bool, Callable[[int, int], object], None]
 
 class RunInfo(TypedDict):
     """The `run` section of a summary: what was run (key names are public interface)."""
@@ -95,6 +100,18 @@ class Summary(_SummaryRequired, total=False):
     active_suspension: ActiveSuspensionMetrics
     powertrain: dict[str, Any]
 
+class ShadowedSettingWarning(UserWarning):
+    """A setting was written that no run reads (every variant overrides it, or its suspension ignores it)."""
+
+class Mode(TypedDict):
+    """One ride mode of a variant (`Scenario.modes`)."""
+
+    label: str
+    natural_hz: float
+    damped_hz: float
+    damping_ratio: float
+    shape: list[float]
+
 class AshevError(Exception):
     """Base class of every error ashev raises on purpose."""
 
@@ -140,6 +157,9 @@ class Scenario:
     def set(self, path: str, value: Any, variant: str | None = None) -> None:
         """Change a setting and check the scenario at once (ScenarioError if not allowed)."""
 
+    def modes(self, variant: str) -> list[Mode]:
+        """The variant's ride modes (natural and damped frequency, damping ratio, shape), lowest first."""
+
     def to_yaml(self) -> str:
         """The scenario, with every change, as YAML text."""
 
@@ -173,14 +193,14 @@ class Result:
 
     @property
     def channels(self) -> dict[str, _FloatArray]:
-        """Channel name to a 1-D numpy float64 array (new arrays on every access)."""
+        """Channel name to a 1-D read-only numpy float64 array over the Result's memory (no copy)."""
 
     @property
     def units(self) -> dict[str, str]:
         """Channel name to its unit, e.g. `m/s^2`."""
 
     def channel(self, name: str) -> _FloatArray:
-        """One channel as a new numpy array (KeyError if there is none)."""
+        """One channel as a read-only numpy array, no copy (KeyError if there is none)."""
 
     def to_pandas(self) -> Any:
         """The channels as a `pandas.DataFrame` (ImportError without pandas)."""
@@ -196,16 +216,33 @@ class Result:
     def __len__(self) -> int: ...
 
 def load_scenario(path: _StrPath) -> Scenario:
-    """Load and check a scenario file."""
+    """Load and check a scenario file, or a shipped one as `"builtin:NAME"`."""
 
 @overload
-def run(scenario: _ScenarioLike, variant: str, *, decimate: int | None = None) -> Result: ...
+def run(
+    scenario: _ScenarioLike,
+    variant: str,
+    *,
+    decimate: int | None = None,
+    record: bool = True,
+    progress: _Progress = None,
+) -> Result: ...
 @overload
 def run(
-    scenario: _ScenarioLike, variant: None = None, *, decimate: int | None = None
-) -> Result | list[Result]: ...
+    scenario: _ScenarioLike,
+    variant: None = None,
+    *,
+    decimate: int | None = None,
+    record: bool = True,
+    progress: _Progress = None,
+) -> list[Result]: ...
 def run_many(
-    items: Iterable[_Item], threads: int | None = None, *, decimate: int | None = None
+    items: Iterable[_Item],
+    threads: int | None = None,
+    *,
+    decimate: int | None = None,
+    record: bool = True,
+    progress: _Progress = None,
 ) -> list[Result]:
     """Run many scenarios on worker threads, with the GIL released; results in input order."""
 
@@ -214,6 +251,9 @@ def maps() -> dict[str, dict[str, str]]:
 
 def cycles() -> dict[str, str]:
     """The built-in drive cycles: name to description."""
+
+def scenarios() -> dict[str, str]:
+    """The shipped scenarios (`load_scenario("builtin:NAME")`): name to description."""
 
 def vehicles() -> dict[str, str]:
     """The built-in vehicles: name to description."""
