@@ -4,7 +4,6 @@ mod interrupt;
 mod stdout;
 
 use ashev_core::batch;
-use stdout::say;
 use ashev_core::output::{self, write_result_with, Format};
 use ashev_core::record::{NullSink, Summary};
 use ashev_core::scenario::{self, Scenario, Variant};
@@ -15,8 +14,13 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
+use stdout::say;
 
+mod modes;
 mod perf;
+mod schema;
+mod table;
+mod validate;
 
 #[derive(Parser)]
 #[command(
@@ -33,7 +37,7 @@ struct Cli {
 enum Command {
     /// Run every variant of every scenario file, print a comparison table and write the results.
     Run {
-        /// Scenario files (YAML).
+        /// Scenario files (YAML), or `builtin:NAME` for a shipped scenario (`ashev list`).
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// Output folder; each variant writes `OUT/<scenario>/<variant>/`, a sweep also
@@ -59,6 +63,10 @@ enum Command {
         /// The step budget of every run (overrides `simulation.max_steps`; default 2e8).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         max_steps: Option<u64>,
+        /// Form of the comparison table on standard output (csv and json: full precision; the
+        /// "results written" line then goes to standard error).
+        #[arg(long, value_enum, default_value = "text")]
+        table: table::TableForm,
     },
     /// Write the report of an output folder: `figures/*.svg` beside each scenario's variants and one
     /// HTML page (Table 3, the figures, the run settings).
@@ -84,7 +92,7 @@ enum Command {
     },
     /// Check scenario files without running them.
     Validate {
-        /// Scenario files (YAML).
+        /// Scenario files (YAML), or `builtin:NAME`.
         #[arg(required = true)]
         files: Vec<PathBuf>,
         /// The step budget of every run (overrides `simulation.max_steps`; default 2e8).
@@ -93,6 +101,14 @@ enum Command {
     },
     /// List the built-in drive cycles and vehicles.
     List,
+    /// Write the JSON Schema of scenario files to standard output (for editors: yaml-language-server).
+    Schema,
+    /// Print each variant's ride modes: natural and damped frequency, damping ratio, shape.
+    Modes {
+        /// Scenario files (YAML), or `builtin:NAME`.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
 }
 
 /// A channel file format.
@@ -123,13 +139,16 @@ fn main() -> ExitCode {
             quiet,
             report,
             max_steps,
+            table,
         } => {
             if report && !formats.contains(&ChannelFormat::Csv) {
                 eprintln!("error: --report needs the CSV channels: add csv to --formats");
                 return ExitCode::from(EXIT_BAD_INPUT);
             }
             interrupt::clean_up_on_signal(&out);
-            let code = run(&files, &out, decimate, &formats, threads, quiet, max_steps);
+            let code = run(
+                &files, &out, decimate, &formats, threads, quiet, max_steps, table,
+            );
             if report && code == ExitCode::SUCCESS {
                 write_report(&out, None, quiet)
             } else {
@@ -138,11 +157,24 @@ fn main() -> ExitCode {
         }
         Command::Report { results, output } => write_report(&results, output.as_deref(), false),
         Command::Perf { files, out, quiet } => perf::perf(&files, &out, quiet),
-        Command::Validate { files, max_steps } => validate(&files, max_steps),
+        Command::Validate { files, max_steps } => validate::validate(&files, max_steps),
         Command::List => {
             list();
             ExitCode::SUCCESS
         }
+        Command::Schema => {
+            say!("{}", (schema::render()).trim_end_matches('\n'));
+            ExitCode::SUCCESS
+        }
+        Command::Modes { files } => match load_all(&files, None) {
+            Ok(scenarios) => {
+                for s in &scenarios {
+                    say!("{}", (modes::render(s)).trim_end_matches('\n'));
+                }
+                ExitCode::SUCCESS
+            }
+            Err(code) => code,
+        },
     }
 }
 
@@ -173,7 +205,7 @@ fn load_all(files: &[PathBuf], max_steps: Option<u64>) -> Result<Vec<Scenario>, 
     let mut out = Vec::new();
     let mut ok = true;
     for f in files {
-        match scenario::load_lenient_with(f, max_steps) {
+        match scenario::load_any_lenient_with(f, max_steps) {
             Ok((s, failed)) => {
                 for (name, e) in &failed {
                     eprintln!("error: variant `{name}` of {}: {e}", f.display());
@@ -194,36 +226,6 @@ fn load_all(files: &[PathBuf], max_steps: Option<u64>) -> Result<Vec<Scenario>, 
     }
 }
 
-fn validate(files: &[PathBuf], max_steps: Option<u64>) -> ExitCode {
-    let scenarios = match load_all(files, max_steps) {
-        Ok(s) => s,
-        Err(code) => return code,
-    };
-    // Build every variant too (maps, rule bases, road and cycle files), without running it.
-    let mut ok = true;
-    for s in &scenarios {
-        for v in &s.variants {
-            if let Err(e) = Prepared::new(&s.name, v, &s.base_dir) {
-                eprintln!("error: variant `{}` of {}: {e}", v.name, s.path.display());
-                ok = false;
-            }
-        }
-    }
-    if !ok {
-        return ExitCode::from(EXIT_BAD_INPUT);
-    }
-    for s in &scenarios {
-        let names: Vec<_> = s.variants.iter().map(|v| v.name.as_str()).collect();
-        say!(
-            "{}: ok ({} variant(s): {})",
-            s.path.display(),
-            names.len(),
-            names.join(", ")
-        );
-    }
-    ExitCode::SUCCESS
-}
-
 fn list() {
     use ashev_core::resources::{of_kind, ResourceKind as K};
     let sections = [
@@ -237,7 +239,10 @@ fn list() {
             K::RuleBase,
             "Fuzzy rule bases (strategy: {fuzzy: {rule_base: NAME}}):",
         ),
-        (K::Scenario, "Shipped scenarios (scenarios/NAME.yaml):"),
+        (
+            K::Scenario,
+            "Shipped scenarios (builtin:NAME or scenarios/NAME.yaml):",
+        ),
     ];
     let maps = [K::Engine, K::Catalyst, K::Motor, K::Battery, K::Gearbox];
     for (kind, title) in sections {
@@ -275,6 +280,7 @@ fn run(
     threads: Option<u64>,
     quiet: bool,
     max_steps: Option<u64>,
+    table: table::TableForm,
 ) -> ExitCode {
     // A file that cannot be read or whose base is wrong stops everything before anything is written; a
     // variant whose own overrides are wrong is reported and the others still run.
@@ -282,7 +288,7 @@ fn run(
     let mut bad_variants = 0;
     let mut bad_file = false;
     for f in files {
-        match scenario::load_lenient_with(f, max_steps) {
+        match scenario::load_any_lenient_with(f, max_steps) {
             Ok((s, failed)) => {
                 for (name, e) in failed {
                     eprintln!("error: variant `{name}` of {}: {e}", f.display());
@@ -415,8 +421,16 @@ fn run(
         }
     }
     if !quiet && !done.is_empty() {
-        print_table(&done);
-        say!("results written to {}", out.display());
+        let rows: Vec<(&str, &str, Summary)> = done
+            .iter()
+            .map(|(j, s)| (j.scenario.as_str(), j.variant.as_str(), s.clone()))
+            .collect();
+        say!("{}", (table::render(&rows, table)).trim_end_matches('\n'));
+        if matches!(table, table::TableForm::Text | table::TableForm::Markdown) {
+            say!("results written to {}", out.display());
+        } else {
+            eprintln!("results written to {}", out.display());
+        }
     }
     if failed > 0 {
         eprintln!(
@@ -470,88 +484,5 @@ fn draw_progress(jobs: &[Job], all_done: &std::sync::atomic::AtomicBool) {
     }
     for b in &bars {
         b.finish_and_clear();
-    }
-}
-
-/// A table column: header and how to read its value from a summary (None: not simulated).
-type Column = (&'static str, fn(&Summary) -> Option<f64>);
-
-/// The comparison table, in the manner of the study's Table 3: only columns some variant has.
-fn print_table(done: &[(&Job, Summary)]) {
-    let cols: [Column; 16] = [
-        ("fuel L/100km", |s| {
-            s.powertrain.as_ref().map(|p| p.fuel_l_per_100km)
-        }),
-        ("fuel corr L/100km", |s| {
-            s.powertrain
-                .as_ref()
-                .map(|p| p.fuel_l_per_100km_soc_corrected)
-        }),
-        ("HC g/km", |s| s.powertrain.as_ref().map(|p| p.hc_g_per_km)),
-        ("CO g/km", |s| s.powertrain.as_ref().map(|p| p.co_g_per_km)),
-        ("NOx g/km", |s| {
-            s.powertrain.as_ref().map(|p| p.nox_g_per_km)
-        }),
-        ("AS energy kJ", |s| {
-            s.active_suspension.as_ref().map(|a| a.energy_j * 1e-3)
-        }),
-        ("AS mean W", |s| {
-            s.active_suspension.as_ref().map(|a| a.mean_power_w)
-        }),
-        ("AS peak W", |s| {
-            s.active_suspension.as_ref().map(|a| a.peak_power_w)
-        }),
-        ("bounce rms m/s2", |s| {
-            s.ride.as_ref().map(|r| r.bounce_acc_rms_m_per_s2)
-        }),
-        ("pitch rms rad/s2", |s| {
-            s.ride.as_ref().map(|r| r.pitch_acc_rms_rad_per_s2)
-        }),
-        ("roll rms rad/s2", |s| {
-            s.ride.as_ref().map(|r| r.roll_acc_rms_rad_per_s2)
-        }),
-        ("Wk rms m/s2", |s| {
-            s.ride.as_ref().map(|r| r.iso2631_wk_rms_m_per_s2)
-        }),
-        ("lift-off s", |s| {
-            s.ride.as_ref().map(|r| r.tyre_contact_loss_s)
-        }),
-        ("shortage kJ", |s| {
-            s.powertrain.as_ref().map(|p| p.shortage_energy_j * 1e-3)
-        }),
-        ("SOC start", |s| {
-            s.powertrain.as_ref().and_then(|p| p.soc_start)
-        }),
-        ("SOC end", |s| s.powertrain.as_ref().and_then(|p| p.soc_end)),
-    ];
-    let cols: Vec<&Column> = cols
-        .iter()
-        .filter(|(_, f)| done.iter().any(|(_, s)| f(s).is_some()))
-        .collect();
-    let label_w = done
-        .iter()
-        .map(|(j, _)| j.scenario.len() + j.variant.len() + 3)
-        .max()
-        .unwrap_or(10)
-        .max(18);
-    let width = cols.iter().map(|(n, _)| n.len()).max().unwrap_or(8).max(10);
-    let mut header = format!("{:<label_w$}", "scenario / variant");
-    for (name, _) in &cols {
-        header.push_str(&format!(" {name:>width$}"));
-    }
-    say!("{header}");
-    say!("{}", "-".repeat(header.len()));
-    for (job, s) in done {
-        let mut line = format!(
-            "{:<label_w$}",
-            format!("{} / {}", job.scenario, job.variant)
-        );
-        for (_, f) in &cols {
-            match f(s) {
-                Some(v) => line.push_str(&format!(" {v:>width$.4}")),
-                None => line.push_str(&format!(" {:>width$}", "-")),
-            }
-        }
-        say!("{line}");
     }
 }

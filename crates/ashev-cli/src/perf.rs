@@ -5,6 +5,7 @@
 //! no powertrain in any variant, or a car that cannot move off stops the command (exit 2) with nothing
 //! written. A variant without a powertrain beside others with one is skipped with a note.
 
+use crate::stdout::say;
 use crate::{load_all, EXIT_BAD_INPUT};
 use ashev_core::output::write_file_atomic;
 use ashev_core::performance::{self, Performance, PNGV};
@@ -96,7 +97,7 @@ pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
     }
     if !quiet {
         print_table(&done);
-        println!(
+        say!(
             "performance written to {}/<scenario>/<variant>/performance.json",
             out.display()
         );
@@ -122,8 +123,8 @@ fn print_table(done: &[(PathBuf, Performance)]) {
         header.push_str(&format!(" {name:>w$}"));
     }
     header.push_str(&format!(" {:>6}", "PNGV"));
-    println!("{header}");
-    println!("{}", "-".repeat(header.len()));
+    say!("{header}");
+    say!("{}", "-".repeat(header.len()));
     for (_, p) in done {
         let mut line = format!("{:<label_w$}", format!("{} / {}", p.scenario, p.variant));
         for (_, value, pass) in &COLUMNS {
@@ -134,9 +135,9 @@ fn print_table(done: &[(PathBuf, Performance)]) {
             line.push_str(&format!(" {cell:>w$}"));
         }
         line.push_str(&format!(" {:>6}", verdict(p.pngv.all)));
-        println!("{line}");
+        say!("{line}");
     }
-    println!(
+    say!(
         "PNGV targets: 0-60 mph <= {} s, 40-60 mph <= {} s, 0-85 mph <= {} s, max speed >= {} mph, \
          {} % at 55 mph (engine alone)",
         PNGV.accel_0_60mph_s,

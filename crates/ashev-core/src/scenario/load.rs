@@ -59,6 +59,16 @@ pub fn load_str_lenient(text: &str, path: &Path) -> Result<(Scenario, Vec<(Strin
     load_text(text, path, None)
 }
 
+/// As [`load_str_lenient`], with the step budget of every variant set to `max_steps` (see
+/// [`load_lenient_with`]).
+pub fn load_str_lenient_with(
+    text: &str,
+    path: &Path,
+    max_steps: Option<u64>,
+) -> Result<(Scenario, Vec<(String, Error)>)> {
+    load_text(text, path, max_steps)
+}
+
 fn load_text(
     text: &str,
     path: &Path,
@@ -77,13 +87,13 @@ fn load_text(
     // below is located from this one index.
     let positions = match Positions::of(text) {
         Ok(p) => p,
-        Err(NotIndexed::TooDeep(l, c)) => {
-            return Err(at(
-                (l, c),
-                String::new(),
-                format!("nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"),
-            ))
-        }
+        Err(NotIndexed::TooDeep(l, c)) => return Err(at(
+            (l, c),
+            String::new(),
+            format!(
+                "nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"
+            ),
+        )),
         // serde_yaml says what is wrong below.
         Err(NotIndexed::NotYaml) => Positions::default(),
     };

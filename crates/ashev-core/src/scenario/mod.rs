@@ -12,22 +12,31 @@
 //!
 //! `spec.rs` holds the types, `load.rs` reads a file and its variant list, `layer.rs` merges a variant
 //! over the base and resolves its vehicle, `source.rs` points an error at its line and column (with
-//! `locate.rs`), `path.rs` is the one dotted field path, `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`: the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
+//! `locate.rs`), `path.rs` is the one dotted field path, `builtin.rs` reads `builtin:NAME` (a shipped scenario), `modes.rs` labels a variant's ride modes, `shadow.rs` finds settings that take no effect, `schema.rs` is the JSON Schema of the files (schemars), `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`: the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
 //! through the same checks.
 
 mod axes;
 mod builder;
+mod builtin;
 mod layer;
 mod load;
-mod run_length;
 pub mod locate;
+pub mod modes;
 pub mod path;
+mod run_length;
+pub mod schema;
+pub mod shadow;
 mod source;
 mod spec;
 pub mod sweep;
 
 pub use builder::ScenarioBuilder;
-pub use load::{load, load_lenient, load_lenient_with, load_str, load_str_lenient};
+pub use builtin::{
+    builtin_text, load_any, load_any_lenient, load_any_lenient_with, read_text, BUILTIN_PREFIX,
+};
+pub use load::{
+    load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,
+};
 pub use spec::{
     Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
     DEFAULT_MAX_STEPS, SCENARIO_VERSION,

@@ -3,6 +3,7 @@
 //! and streams every `decimation`-th row to the sink.
 
 use super::finite;
+use super::observe::Observer;
 use super::prepare::{Prepared, RidePart};
 use crate::cycle::{Cursor, DriveCycle};
 use crate::error::{Error, Result};
@@ -12,7 +13,7 @@ use crate::record::{
     write_channels, BaseFrame, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS, RIDE_CHANNELS,
 };
 use crate::ride::{State, I_COPPER_J, N_MECH};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::atomic::AtomicU64;
 
 /// The ride's running state during a run: the frame of the last step and its recorder.
 struct RideRun {
@@ -119,6 +120,15 @@ impl Prepared {
         sink: &mut dyn Sink,
         progress: Option<&AtomicU64>,
     ) -> Result<Summary> {
+        let observer = Observer {
+            steps: progress,
+            cancel: None,
+        };
+        self.run_watched(sink, observer)
+    }
+
+    /// As [`Prepared::run`], watched by `progress` (a step count, a cancel flag: [`Observer`]).
+    pub fn run_watched(&self, sink: &mut dyn Sink, progress: Observer<'_>) -> Result<Summary> {
         match &self.soc_balance {
             Some(spec) => self.run_balanced(spec, sink, progress),
             None => self.run_from(self.powertrain.clone(), sink, progress),
@@ -131,7 +141,7 @@ impl Prepared {
         &self,
         mut pt: Option<Powertrain>,
         sink: &mut dyn Sink,
-        progress: Option<&AtomicU64>,
+        progress: Observer<'_>,
     ) -> Result<Summary> {
         let h = self.dt_s;
         let cycle = &self.cycle;
@@ -159,19 +169,17 @@ impl Prepared {
         let ride_start = BASE_CHANNELS.len();
         let mut pt_values: Vec<f64> = Vec::with_capacity(names.len() - pt_start);
         // The t = 0 row shows the powertrain's initial state, not zeros.
-        let mut last_step = pt.as_ref().map_or_else(PowertrainStep::default, initial_step);
+        let mut last_step = pt
+            .as_ref()
+            .map_or_else(PowertrainStep::default, initial_step);
         let mut pt_t0 = 0.0;
         let mut pt_cursor = Cursor::default();
         let mut row_cursor = Cursor::default();
         // Countdowns instead of `n % k` (a 64-bit division per test and step).
         let (mut to_pt, mut to_row) = (self.powertrain_every, 0u64);
         for n in 0..=self.steps {
-            if n & 4095 == 0 {
-                if let Some(p) = progress {
-                    p.store(n, Ordering::Relaxed);
-                }
-            }
             let t = n as f64 * h;
+            progress.at(n, t)?;
             if n > 0 {
                 if let Some((part, run)) = ride.as_mut() {
                     run.advance(part, cycle, t, h)?;
@@ -219,9 +227,7 @@ impl Prepared {
             }
             to_row -= 1;
         }
-        if let Some(p) = progress {
-            p.store(self.steps, Ordering::Relaxed);
-        }
+        progress.done(self.steps);
         let duration = self.steps as f64 * h;
         let (ride_m, as_m) = match &ride {
             Some((_, run)) => {

@@ -26,6 +26,7 @@ from ._ashev import (
     Result,
     Scenario,
     ScenarioError,
+    ShadowedSettingWarning,
     SimulationError,
     __version__,
     _raise_for_test,  # noqa: F401  (a test hook for tests/python, not public API)
@@ -35,6 +36,7 @@ from ._ashev import (
     performance,
     run,
     run_many,
+    scenarios,
     vehicles,
     version,
 )
@@ -88,6 +90,16 @@ class ActiveSuspensionMetrics(TypedDict):
     force_limited_s: float
 
 
+class Mode(TypedDict):
+    """One ride mode of a variant (`Scenario.modes`)."""
+
+    label: str
+    natural_hz: float
+    damped_hz: float
+    damping_ratio: float
+    shape: List[float]
+
+
 class _SummaryRequired(TypedDict):
     run: RunInfo
 
@@ -111,8 +123,10 @@ __all__ = [
     "Result",
     "RideMetrics",
     "RunInfo",
+    "Mode",
     "Scenario",
     "ScenarioError",
+    "ShadowedSettingWarning",
     "SimulationError",
     "Summary",
     "__version__",
@@ -123,6 +137,7 @@ __all__ = [
     "report",
     "run",
     "run_many",
+    "scenarios",
     "sweep",
     "vehicles",
     "version",
