@@ -40,11 +40,14 @@
 //! - `build`: [`RideModel::build`], the model from its spec (the LQR designed on the open loop).
 //! - `lqr`: the Riccati equation ([`lqr::solve_care`]), the LQR cost and gain, the closed-loop check.
 //! - `model`: [`RideModel`], its state layout and derivative, stepped by [`crate::numerics::rk4`].
+//! - `exact`: [`ExactStep`], the exact discretisation of the ride in contact (`simulation.integrator:
+//!   exact`), handing over to RK4 where a tyre lifts off or a limit bites.
 //! - `linear`: the linearised matrices, [`Mode`]s and the step limit ([`RideModel::max_step_s`]).
 
 mod actuator;
 mod build;
 mod control;
+mod exact;
 mod law;
 mod layout;
 mod linear;
@@ -59,6 +62,7 @@ pub use control::{
     ControlSpec, DesiredLaw, GroundhookSpec, HybridSpec, LqrSpec, LqrWeights, RawControlSpec,
     SemiActiveSpec, SkyhookSpec, CONTROL_KINDS,
 };
+pub use exact::{ExactStep, StepKind};
 pub use layout::{
     Corners, State, CORNERS, FL, FR, I_ACT_FORCE, I_ACT_NEG_J, I_ACT_NET_J, I_ACT_POS_J, I_BOUNCE,
     I_BOUNCE_VEL, I_COPPER_J, I_DAMPER_J, I_PITCH, I_PITCH_VEL, I_ROLL, I_ROLL_VEL, I_WHEEL,

@@ -344,7 +344,7 @@ impl RideModel {
     /// [`RideModel::derivative_and_corners`] of the first `N` entries of a state (the rates of those)
     /// under `law` (the model's own, or the same law as its own type).
     #[inline(always)]
-    fn prefix_derivative_and_corners<const N: usize, const IDEAL: bool, L: Ask>(
+    pub(super) fn prefix_derivative_and_corners<const N: usize, const IDEAL: bool, L: Ask>(
         &self,
         law: &L,
         x: &SVector<f64, N>,

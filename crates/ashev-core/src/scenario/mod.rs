@@ -28,7 +28,7 @@ pub mod sweep;
 pub use builder::ScenarioBuilder;
 pub use load::{load, load_lenient, load_str, load_str_lenient};
 pub use spec::{
-    Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
+    Integrator, Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
     SCENARIO_VERSION,
 };
 

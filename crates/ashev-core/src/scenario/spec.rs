@@ -43,6 +43,23 @@ pub struct SimulationSpec {
     /// With a parallel HEV: run the zero-ΔSOC iteration (DESIGN §9) and report the balanced run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soc_balance: Option<SocBalanceSpec>,
+    /// The ride integrator: `rk4` (default) or `exact` (the exact discretisation in contact, RK4 where a
+    /// tyre lifts off or a limit bites; `ride/exact.rs`).
+    #[serde(default)]
+    pub integrator: Integrator,
+}
+
+/// `simulation.integrator`: how the ride is stepped.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Classical RK4 on the full nonlinear model, every step.
+    #[default]
+    Rk4,
+    /// `x' = Φ x + Γ r` (exact for the linear model in contact, the road held as a quadratic over the
+    /// step), RK4 on the steps where a tyre lifts off or a force limit bites, and throughout for an
+    /// actuator with lag or copper loss or the semi-active damper.
+    Exact,
 }
 
 fn default_balance_tolerance() -> f64 {
@@ -100,6 +117,7 @@ impl Default for SimulationSpec {
             output_decimation: default_decimation(),
             powertrain_every_n_steps: default_pt_every(),
             soc_balance: None,
+            integrator: Integrator::default(),
         }
     }
 }

@@ -5,14 +5,17 @@ use crate::cycle::DriveCycle;
 use crate::error::{Error, Result};
 use crate::powertrain::Powertrain;
 use crate::record::metrics::RecorderActuator;
-use crate::ride::RideModel;
+use crate::ride::{ExactStep, RideModel};
 use crate::road::Road;
-use crate::scenario::{SocBalanceSpec, Variant};
+use crate::scenario::{Integrator, SocBalanceSpec, Variant};
 use std::path::Path;
 
 /// The ride half of a prepared run.
 pub(super) struct RidePart {
     pub(super) model: RideModel,
+    /// The exact discretisation at the run's step (`simulation.integrator: exact` and a variant it
+    /// covers), else `None`: RK4 throughout.
+    pub(super) exact: Option<ExactStep>,
     road: Road,
     wheelbase_m: f64,
     /// Supply and regeneration efficiency and force limit of the actuators, for the recorder.
@@ -78,6 +81,10 @@ impl Prepared {
                 let reach = cycle.distance_m(steps as f64 * dt) + wheelbase + 10.0;
                 Some(RidePart {
                     model: model.clone(),
+                    exact: match spec.simulation.integrator {
+                        Integrator::Exact => ExactStep::new(model, dt),
+                        Integrator::Rk4 => None,
+                    },
                     road: Road::build(road_spec, reach, base_dir)?,
                     wheelbase_m: wheelbase,
                     actuator: RecorderActuator {

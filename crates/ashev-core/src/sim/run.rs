@@ -1,4 +1,5 @@
-//! The run loop of a [`Prepared`] variant: each base step advances the ride by one RK4 step and hands
+//! The run loop of a [`Prepared`] variant: each base step advances the ride by one step (RK4, or the
+//! exact discretisation with `simulation.integrator: exact`) and hands
 //! it to the recorder, steps the powertrain every n ride steps with the supply energy of those steps,
 //! and streams every `decimation`-th row to the sink.
 
@@ -57,15 +58,29 @@ impl RideRun {
     fn advance(&mut self, part: &RidePart, cycle: &DriveCycle, t: f64, h: f64) -> Result<()> {
         let road_mid = part.road_at(cycle.distance_m_from((t - h) + 0.5 * h, &mut self.cursor));
         let f = &mut self.frame;
+        let road_start = f.road_m;
         f.road_m = part.road_at(cycle.distance_m_from(t, &mut self.cursor));
-        part.model.rk4_step(
-            &mut f.state,
-            &mut f.derivative,
-            &mut f.corners,
-            h,
-            &road_mid,
-            &f.road_m,
-        );
+        match &part.exact {
+            Some(exact) => {
+                part.model.exact_step(
+                    exact,
+                    &mut f.state,
+                    &mut f.derivative,
+                    &mut f.corners,
+                    &road_start,
+                    &road_mid,
+                    &f.road_m,
+                );
+            }
+            None => part.model.rk4_step(
+                &mut f.state,
+                &mut f.derivative,
+                &mut f.corners,
+                h,
+                &road_mid,
+                &f.road_m,
+            ),
+        }
         // A non-finite entry makes the sum non-finite (inf - inf is NaN): one test per step, the search
         // for the entry only when it fails.
         let (x, k) = (&f.state, &f.derivative);
