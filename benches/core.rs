@@ -15,8 +15,10 @@ use ashev_core::numerics::table::{Extrapolation, Table1, Table2};
 use ashev_core::output::{CsvSink, McapSink, TeeSink};
 use ashev_core::powertrain::{AsLoad, Powertrain};
 use ashev_core::record::{NullSink, Sink};
-use ashev_core::ride::{CornerOutputs, RideModel, State, SuspensionMode, SuspensionSpec};
-use ashev_core::scenario::{self, Scenario};
+use ashev_core::ride::{
+    CornerOutputs, ExactStep, RideModel, State, SuspensionMode, SuspensionSpec,
+};
+use ashev_core::scenario::{self, Integrator, Scenario};
 use ashev_core::sim::Prepared;
 use ashev_core::vehicle::Vehicle;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -34,6 +36,16 @@ fn load(name: &str) -> Scenario {
 }
 
 fn prepared(file: &str, variant: &str, every_n: Option<u32>) -> Prepared {
+    prepared_with(file, variant, every_n, Integrator::Rk4)
+}
+
+/// As [`prepared`] with the ride stepped by `integrator`.
+fn prepared_with(
+    file: &str,
+    variant: &str,
+    every_n: Option<u32>,
+    integrator: Integrator,
+) -> Prepared {
     let s = load(file);
     let mut v = s
         .variants
@@ -46,6 +58,7 @@ fn prepared(file: &str, variant: &str, every_n: Option<u32>) -> Prepared {
     }
     // One run each: the shipped HEV variants' zero-ΔSOC iteration (issue 13) would make it several.
     v.spec.simulation.soc_balance = None;
+    v.spec.simulation.integrator = integrator;
     Prepared::new(&s.name, &v, &s.base_dir).unwrap()
 }
 
@@ -107,6 +120,25 @@ fn ride_step(c: &mut Criterion) {
         let mut corners = [CornerOutputs::default(); 4];
         b.iter(|| {
             model.rk4_step(&mut x, &mut k, &mut corners, 1e-3, black_box(&road), &road);
+            black_box(&corners);
+        })
+    });
+    // The exact step in contact (ride/exact.rs: Φ x + P r, the middle state for Simpson's rule, the end
+    // derivative and corner outputs), on the same model and road.
+    let exact = ExactStep::new(&model, 1e-3).unwrap();
+    g.bench_function("ride_step_exact", |b| {
+        let mut k = model.derivative(&x, &road);
+        let mut corners = model.corner_outputs(&x, &road);
+        b.iter(|| {
+            model.exact_step(
+                &exact,
+                &mut x,
+                &mut k,
+                &mut corners,
+                &road,
+                black_box(&road),
+                &road,
+            );
             black_box(&corners);
         })
     });
@@ -230,15 +262,44 @@ fn scenarios(c: &mut Criterion) {
     g.bench_function("bumpy_ece_hev_active_195s_1ms_pt_every_10", |b| {
         b.iter(|| black_box(hev10.run(&mut NullSink).unwrap()))
     });
-    let ride_only = {
-        let s = load("bumpy_ece.yaml");
-        let mut v = s.variants[1].clone();
-        v.spec.powertrain = None;
-        Prepared::new(&s.name, &v, &s.base_dir).unwrap()
-    };
-    g.bench_function("bumpy_ece_ride_only_active_195s_1ms", |b| {
-        b.iter(|| black_box(ride_only.run(&mut NullSink).unwrap()))
-    });
+    // The same with the exact ride step (issue 18's targets 2 and 3).
+    for n in [1, 10] {
+        let p = prepared_with("bumpy_ece.yaml", "hev_active", Some(n), Integrator::Exact);
+        g.bench_function(
+            format!("bumpy_ece_hev_active_195s_1ms_pt_every_{n}_exact"),
+            |b| b.iter(|| black_box(p.run(&mut NullSink).unwrap())),
+        );
+        g.bench_function(
+            format!("bumpy_ece_hev_active_195s_1ms_pt_every_{n}_exact_csv_mcap_100hz"),
+            |b| {
+                b.iter(|| {
+                    let mut csv = CsvSink::create(out.join("channels.csv")).unwrap();
+                    let mut mcap = McapSink::create(out.join("channels.mcap")).unwrap();
+                    let sinks: Vec<&mut dyn Sink> = vec![&mut csv, &mut mcap];
+                    let s = p.run(&mut TeeSink(sinks)).unwrap();
+                    drop((csv, mcap));
+                    black_box(s)
+                })
+            },
+        );
+    }
+    for integrator in [Integrator::Rk4, Integrator::Exact] {
+        let ride_only = {
+            let s = load("bumpy_ece.yaml");
+            let mut v = s.variants[1].clone();
+            v.spec.powertrain = None;
+            v.spec.simulation.integrator = integrator;
+            Prepared::new(&s.name, &v, &s.base_dir).unwrap()
+        };
+        let suffix = match integrator {
+            Integrator::Rk4 => "",
+            Integrator::Exact => "_exact",
+        };
+        g.bench_function(
+            format!("bumpy_ece_ride_only_active_195s_1ms{suffix}"),
+            |b| b.iter(|| black_box(ride_only.run(&mut NullSink).unwrap())),
+        );
+    }
     g.sample_size(50);
     g.measurement_time(Duration::from_secs(3));
     for v in ["conventional", "hev"] {

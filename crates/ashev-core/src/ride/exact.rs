@@ -10,58 +10,43 @@
 //! `x(h) = Φ x(0) + Γ0 c0 + Γ1 c1 + Γ2 c2`, `Φ = e^{A h}`, `Γj = ∫_0^h e^{A (h - s)} E s^j / j! ds`,
 //!
 //! all four read off one matrix exponential of the augmented matrix
-//! `[[A, E, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]] h` (Van Loan), computed once per variant.
-//! The same at `h/2` gives the state at the middle of the step. The motion is then exact for that
-//! road; a first-order hold (the chord, `c2 = 0`) would be second order on a curved road, which the
-//! agreement with RK4 at a small step (1e-6 relative on the ride metrics) does not allow.
+//! `[[A, E, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]] h` (Van Loan), computed once per variant
+//! and folded into one 14 × 26 matrix over `[x; r_start; r_mid; r_end]`. The motion is then exact for
+//! that road; a first-order hold (the chord, `c2 = 0`) would be second order on a curved road.
 //!
-//! The energy integrals (damper, actuator work, electrical energy, copper loss) are Simpson's rule on the
-//! model's own rates at the start, middle and end states (fourth order, as the RK4 step carries them).
+//! The energy integrals (damper, net actuator work, positive and negative electrical energy) are the
+//! two-point Hermite rule `∫ f = h/2 (f0 + f1) + h²/12 (ḟ0 - ḟ1)` (fourth order, as the RK4 step carries
+//! them): `f` the model's own rates at the start and end states, `ḟ` their time derivatives from the
+//! states and their derivatives (`d/dt c v² = 2 c v a`, `d/dt F v = Ḟ v + F a`, `Ḟ` the linear law on
+//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`). In the steps this covers, the
+//! electrical power is the mechanical one (no copper loss, no semi-active damper).
 //!
-//! A step is taken exactly only if at its start, middle and end every tyre force is positive and,
-//! with a force limit, every asked force within it; otherwise the same step is taken by
+//! A step is taken exactly only if at its start and end every tyre force is positive and, with a
+//! force limit, every asked force within it; otherwise the same step is taken by
 //! [`RideModel::rk4_step`] from the same state (the hand-over needs nothing else: both steps start from
 //! the state and its derivative, and both end with the new state's derivative and corner outputs). A
 //! variant whose actuator has a lag or copper loss, or whose law is the semi-active damper, runs RK4
 //! throughout ([`ExactStep::new`] gives `None`).
 
 use super::law::{Ask, Law};
-use super::layout::{State, StateExtent, I_WHEEL_VEL, N_IDEAL, N_MECH, N_PASSIVE};
+use super::layout::{Corners, State, StateExtent, I_WHEEL_VEL, N_IDEAL, N_MECH, N_PASSIVE};
 use super::model::{CornerOutputs, RideModel};
 use nalgebra::{DMatrix, SMatrix, SVector};
-
-/// The three road samples of a step, stacked: start, middle, end (four corners each), m.
-const N_ROAD: usize = 12;
 
 /// The mechanical state.
 type Mech = SVector<f64, N_MECH>;
 
-/// One discretised interval: `x(t) = Φ x(0) + P [r_start; r_mid; r_end]`.
-#[derive(Debug, Clone)]
-struct Interval {
-    /// `e^{A t}`.
-    phi: SMatrix<f64, N_MECH, N_MECH>,
-    /// The road samples' input matrix (the hold's `Γj` folded with its coefficients), 1/m · m.
-    road: SMatrix<f64, N_MECH, N_ROAD>,
-}
-
-impl Interval {
-    /// `x(t)` from `x(0) = x` and the road samples `u`.
-    #[inline(always)]
-    fn apply(&self, x: &Mech, u: &SVector<f64, N_ROAD>) -> Mech {
-        self.phi * x + self.road * u
-    }
-}
+/// The three road samples of a step, stacked: start, middle, end (four corners each), m.
+const N_ROAD: usize = 12;
 
 /// The exact step of one variant at one step size (built once per variant).
 #[derive(Debug, Clone)]
 pub struct ExactStep {
     /// The step, s.
     h_s: f64,
-    /// Over the whole step.
-    end: Interval,
-    /// Over its first half (the state Simpson's rule reads).
-    mid: Interval,
+    /// `x(h) = M [x(0); r_start; r_mid; r_end]`: `Φ`, then the hold's `Γj` folded with its
+    /// coefficients (one column block per road sample).
+    m: SMatrix<f64, N_MECH, N_IN>,
 }
 
 /// Which integrator took a step.
@@ -88,52 +73,71 @@ impl ExactStep {
         for c in 0..4 {
             e[(I_WHEEL_VEL[c], c)] = model.k_t[c] / model.m_u[c];
         }
-        let (end, mid) = (
-            interval(&a, &e, h_s, h_s)?,
-            interval(&a, &e, 0.5 * h_s, h_s)?,
-        );
-        Some(Self { h_s, end, mid })
+        Some(Self {
+            h_s,
+            m: discretise(&a, &e, h_s)?,
+        })
     }
 
     /// The step this was built for, s.
     pub fn h_s(&self) -> f64 {
         self.h_s
     }
+
+    /// `x(h)` from `x(0) = x` and the road samples `u`: `M`'s columns (contiguous, column-major)
+    /// scaled and summed on plain arrays, which the compiler keeps in vector registers.
+    #[inline(always)]
+    fn apply(&self, x: &Mech, u: &[f64; N_ROAD]) -> Mech {
+        let m = self.m.as_slice();
+        let mut z = [0.0; N_IN];
+        z[..N_MECH].copy_from_slice(x.as_slice());
+        z[N_MECH..].copy_from_slice(u);
+        let mut acc = [0.0; N_MECH];
+        for (col, zj) in m.chunks_exact(N_MECH).zip(z) {
+            let col: &[f64; N_MECH] = col.try_into().unwrap_or(&[0.0; N_MECH]);
+            for r in 0..N_MECH {
+                acc[r] += col[r] * zj;
+            }
+        }
+        Mech::from(acc)
+    }
 }
 
-/// `x(t) = Φ(t) x(0) + P(t) [r_start; r_mid; r_end]` for the quadratic road hold over a step `h` through
-/// the three samples, at `t` (`h` or `h/2`); `None` if the exponential is not finite.
-fn interval(
+/// Columns of the step matrix: the mechanical state and the road samples.
+const N_IN: usize = N_MECH + N_ROAD;
+
+/// `x(h) = M [x(0); r_start; r_mid; r_end]` for the quadratic road hold through the three samples of a
+/// step `h`; `None` if the exponential is not finite.
+fn discretise(
     a: &SMatrix<f64, N_MECH, N_MECH>,
     e: &SMatrix<f64, N_MECH, 4>,
-    t: f64,
     h: f64,
-) -> Option<Interval> {
-    const N: usize = N_MECH + N_ROAD;
-    let mut m = DMatrix::<f64>::zeros(N, N);
-    m.view_mut((0, 0), (N_MECH, N_MECH)).copy_from(&(a * t));
-    m.view_mut((0, N_MECH), (N_MECH, 4)).copy_from(&(e * t));
+) -> Option<SMatrix<f64, N_MECH, N_IN>> {
+    let mut m = DMatrix::<f64>::zeros(N_IN, N_IN);
+    m.view_mut((0, 0), (N_MECH, N_MECH)).copy_from(&(a * h));
+    m.view_mut((0, N_MECH), (N_MECH, 4)).copy_from(&(e * h));
     for i in 0..8 {
-        m[(N_MECH + i, N_MECH + 4 + i)] = t;
+        m[(N_MECH + i, N_MECH + 4 + i)] = h;
     }
     let f = m.exp();
     if f.iter().any(|v| !v.is_finite()) {
         return None;
     }
-    let phi = SMatrix::<f64, N_MECH, N_MECH>::from_fn(|r, c| f[(r, c)]);
     let g = |j: usize| SMatrix::<f64, N_MECH, 4>::from_fn(|r, c| f[(r, N_MECH + 4 * j + c)]);
     let (g0, g1, g2) = (g(0), g(1), g(2));
     // The quadratic through (0, r0), (h/2, rm), (h, re): c0 = r0, c1 = (-3 r0 + 4 rm - re) / h,
     // c2 = 4 (r0 - 2 rm + re) / h² (r = c0 + c1 s + c2 s²/2).
     let (ih, ih2) = (1.0 / h, 1.0 / (h * h));
-    let p_start = g0 - g1 * (3.0 * ih) + g2 * (4.0 * ih2);
-    let p_mid = g1 * (4.0 * ih) - g2 * (8.0 * ih2);
-    let p_end = -g1 * ih + g2 * (4.0 * ih2);
-    let mut road = SMatrix::<f64, N_MECH, N_ROAD>::zeros();
-    road.fixed_columns_mut::<4>(0).copy_from(&p_start);
-    road.fixed_columns_mut::<4>(4).copy_from(&p_mid);
-    road.fixed_columns_mut::<4>(8).copy_from(&p_end);
-    Some(Interval { phi, road })
+    let mut out = SMatrix::<f64, N_MECH, N_IN>::zeros();
+    out.fixed_columns_mut::<N_MECH>(0)
+        .copy_from(&SMatrix::<f64, N_MECH, N_MECH>::from_fn(|r, c| f[(r, c)]));
+    out.fixed_columns_mut::<4>(N_MECH)
+        .copy_from(&(g0 - g1 * (3.0 * ih) + g2 * (4.0 * ih2)));
+    out.fixed_columns_mut::<4>(N_MECH + 4)
+        .copy_from(&(g1 * (4.0 * ih) - g2 * (8.0 * ih2)));
+    out.fixed_columns_mut::<4>(N_MECH + 8)
+        .copy_from(&(-g1 * ih + g2 * (4.0 * ih2)));
+    Some(out)
 }
 
 /// `true` if a state's corner outputs allow the linear model: every tyre on the ground and, with a
@@ -201,34 +205,69 @@ impl RideModel {
         if !linear_at(corners, limited, f_max) {
             return false;
         }
-        let u = SVector::<f64, N_ROAD>::from_fn(|i, _| [r0, rm, re][i / 4][i % 4]);
+        let u: [f64; N_ROAD] = std::array::from_fn(|i| [r0, rm, re][i / 4][i % 4]);
         let x0: Mech = x.fixed_rows::<N_MECH>(0).into_owned();
-        let xp: SVector<f64, N> = x.fixed_rows::<N>(0).into_owned();
-        // The middle and end states: the mechanical part exact, the energies (not read by any rate)
-        // as they were.
-        let with_mech = |m: Mech| {
-            let mut s = xp;
-            s.fixed_rows_mut::<N_MECH>(0).copy_from(&m);
-            s
-        };
-        let x_mid = with_mech(exact.mid.apply(&x0, &u));
-        let (d_mid, c_mid) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, &x_mid, rm);
-        if !linear_at(&c_mid, limited, f_max) {
-            return false;
-        }
-        let mut x_end = with_mech(exact.end.apply(&x0, &u));
+        // The end state: the mechanical part exact, the energies (read by no rate) as they were.
+        let mut x_end: SVector<f64, N> = x.fixed_rows::<N>(0).into_owned();
+        x_end
+            .fixed_rows_mut::<N_MECH>(0)
+            .copy_from(&exact.apply(&x0, &u));
         let (d_end, c_end) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, &x_end, re);
         if !linear_at(&c_end, limited, f_max) {
             return false;
         }
-        // Simpson's rule on the energy rates.
-        let sixth = exact.h_s / 6.0;
-        for i in N_MECH..N {
-            x_end[i] += (k[i] + 4.0 * d_mid[i] + d_end[i]) * sixth;
+        // The two-point Hermite rule on the energy rates.
+        let kp: SVector<f64, N> = k.fixed_rows::<N>(0).into_owned();
+        let (s0, s1) = (
+            self.rate_slopes::<N, L>(law, &x.fixed_rows::<N>(0).into_owned(), &kp),
+            self.rate_slopes::<N, L>(law, &x_end, &d_end),
+        );
+        let h = exact.h_s;
+        let (half, twelfth) = (0.5 * h, h * h / 12.0);
+        for (j, i) in (N_MECH..N).enumerate() {
+            x_end[i] += (k[i] + d_end[i]) * half + (s0[j] - s1[j]) * twelfth;
         }
         x.fixed_rows_mut::<N>(0).copy_from(&x_end);
         k.fixed_rows_mut::<N>(0).copy_from(&d_end);
         *corners = c_end;
         true
     }
+
+    /// Time derivatives of the energy rates `[Σ c v², Σ F v, Σ max(F v, 0), Σ max(-F v, 0)]` (the
+    /// first `N - 14` of them) of state `x` with derivative `d`, while the law is linear and in force
+    /// unlimited and the electrical power is the mechanical one, W/s.
+    #[inline(always)]
+    fn rate_slopes<const N: usize, L: Ask>(
+        &self,
+        law: &L,
+        x: &SVector<f64, N>,
+        d: &SVector<f64, N>,
+    ) -> [f64; 4] {
+        let (kx, kd) = (self.kinematics(x), self.kinematics(d));
+        // v and a: relative corner velocity and acceleration.
+        let (v, a) = (&kx.rel_velocity_m_per_s, &kd.rel_velocity_m_per_s);
+        let damper = 2.0 * sum4(&self.c_s.component_mul(v).component_mul(a));
+        if N == N_PASSIVE {
+            return [damper, 0.0, 0.0, 0.0];
+        }
+        // F of the state and Ḟ, the same linear law on the derivative.
+        let (f, _) = law.ask(x, &kx.body_velocity_m_per_s, v);
+        let (fd, _) = law.ask(d, &kd.body_velocity_m_per_s, a);
+        let (p, pd) = (f.component_mul(v), fd.component_mul(v) + f.component_mul(a));
+        let (mut pos, mut neg) = (0.0, 0.0);
+        for c in 0..4 {
+            if p[c] > 0.0 {
+                pos += pd[c];
+            } else if p[c] < 0.0 {
+                neg -= pd[c];
+            }
+        }
+        [damper, sum4(&pd), pos, neg]
+    }
+}
+
+/// Sum over the corners, `(fl + fr) + (rl + rr)`.
+#[inline(always)]
+fn sum4(v: &Corners) -> f64 {
+    (v[0] + v[1]) + (v[2] + v[3])
 }

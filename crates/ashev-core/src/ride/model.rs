@@ -58,16 +58,17 @@ pub struct RideModel {
     inv_m_u: Corners,
 }
 
-/// Corner positions and velocities of a state.
-struct Kinematics {
+/// Corner positions and velocities of a state (of a state's derivative: corner velocities and
+/// accelerations).
+pub(super) struct Kinematics {
     /// Body corner height `z - x_c θ + y_c φ`, m.
-    body_height_m: Corners,
+    pub(super) body_height_m: Corners,
     /// Body corner velocity, m/s.
-    body_velocity_m_per_s: Corners,
+    pub(super) body_velocity_m_per_s: Corners,
     /// Suspension deflection `z_b - z_w`, m.
-    travel_m: Corners,
+    pub(super) travel_m: Corners,
     /// `ż_b - ż_w`, m/s.
-    rel_velocity_m_per_s: Corners,
+    pub(super) rel_velocity_m_per_s: Corners,
 }
 
 /// Corner forces of a state.
@@ -236,7 +237,7 @@ impl RideModel {
 
     /// Body corner heights and velocities, suspension travel and relative velocity of a state.
     #[inline(always)]
-    fn kinematics<const N: usize>(&self, x: &SVector<f64, N>) -> Kinematics {
+    pub(super) fn kinematics<const N: usize>(&self, x: &SVector<f64, N>) -> Kinematics {
         let body = |q: usize| {
             Corners::repeat(x[I_BOUNCE + q]) - self.x_c * x[I_PITCH + q] + self.y_c * x[I_ROLL + q]
         };
