@@ -24,11 +24,11 @@ echo "== Python: a fresh venv, the wheel installed with the README's command, th
 # minutes, later ones reuse target/release). numpy is the module's one dependency; pytest runs the suite,
 # pandas and mypy let the to_pandas and typing tests run instead of being skipped; matplotlib draws
 # Result.plot (tests/python/test_report.py); dask and distributed run the sweep on a LocalCluster of two
-# worker processes (tests/python/test_sweep.py).
+# worker processes (tests/python/test_sweep.py); mcap and mcap-ros2-support read the MCAP files (CDR).
 py_env=target/py-test-venv
 rm -rf "$py_env"
 python3 -m venv "$py_env"
-"$py_env/bin/python" -m pip install --quiet --disable-pip-version-check numpy pytest mypy pandas mcap dask distributed matplotlib
+"$py_env/bin/python" -m pip install --quiet --disable-pip-version-check numpy pytest mypy pandas mcap mcap-ros2-support dask distributed matplotlib
 "$py_env/bin/python" -m pip install --disable-pip-version-check --no-cache-dir ./crates/ashev-py
 py_rc=0
 "$py_env/bin/python" -m pytest tests/python -q || py_rc=$?

@@ -75,7 +75,7 @@ enum Command {
 enum ChannelFormat {
     /// `channels.csv`, one column per channel, units in the header.
     Csv,
-    /// `channels.mcap`, JSON topics per subsystem (Foxglove, `mcap` tools).
+    /// `channels.mcap`, CDR topics per subsystem, zstd chunks (Foxglove, `mcap` tools).
     Mcap,
     /// No channel file.
     None,

@@ -1,33 +1,52 @@
-//! The channels as MCAP: one JSON-encoded topic per subsystem.
+//! The channels as MCAP: one topic per subsystem, each message the row's values as a ROS 2 message in
+//! CDR (a `ros2msg` schema of `float64` fields named with their units), in zstd-compressed chunks, with
+//! metadata records naming the writer and, when given, the scenario.
 
 use crate::error::{Error, Result};
 use crate::record::{channel_unit, Sink, TIME_COLUMN};
+use std::collections::BTreeMap;
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-/// A number as JSON: shortest round-trip digits; a non-finite value (never produced by a healthy run)
-/// as `null` so the message stays valid JSON.
-fn push_json_number(buf: &mut String, num: &mut ryu::Buffer, v: f64) {
-    if v.is_finite() {
-        buf.push_str(num.format_finite(v));
-    } else {
-        buf.push_str("null");
-    }
+/// The CDR encapsulation header: plain CDR, little-endian, no options.
+const CDR_LE: [u8; 4] = [0x00, 0x01, 0x00, 0x00];
+
+/// The ROS 2 message type of a topic: `/ride` is `ashev_msgs/msg/Ride`.
+fn message_type(topic: &str) -> String {
+    let name: String = topic
+        .trim_start_matches('/')
+        .split(['_', '/'])
+        .map(|w| {
+            let mut c = w.chars();
+            c.next().map_or(String::new(), |f| {
+                f.to_ascii_uppercase().to_string() + c.as_str()
+            })
+        })
+        .collect();
+    format!("ashev_msgs/msg/{name}")
 }
 
-/// Streams channel rows into an MCAP file: one JSON-encoded topic per subsystem (`/ride`, `/powertrain`),
-/// each with a JSON Schema naming its fields, log time = simulated time. Readable by Foxglove and the
-/// `mcap` tools and libraries.
+/// The ROS 2 message definition of the fields `names`: one `float64` line each, its unit as a comment.
+fn message_definition<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    names
+        .map(|n| format!("float64 {n} # {}\n", channel_unit(n)))
+        .collect()
+}
+
+/// Streams channel rows into an MCAP file: one CDR-encoded topic per subsystem (`/vehicle`, `/ride`,
+/// `/powertrain`), each message `[time_s, the subsystem's channels]` as `float64` fields in the order of
+/// its `ros2msg` schema, log time = simulated time; chunks compressed with zstd, a summary with indexes
+/// and statistics; metadata `ashev` (`version`) and, if [`McapSink::set_scenario`] was called,
+/// `scenario` (`name`, `text`). Readable by Foxglove and the `mcap` tools and libraries.
 pub struct McapSink {
     writer: mcap::Writer<BufWriter<File>>,
     path: PathBuf,
     groups: Vec<(String, std::ops::Range<usize>)>,
     channels: Vec<u16>,
-    names: Vec<String>,
     sequence: u32,
-    buf: String,
-    num: ryu::Buffer,
+    buf: Vec<u8>,
+    scenario: Option<(String, String)>,
 }
 
 fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> Error + '_ {
@@ -38,12 +57,12 @@ fn mcap_err(path: &Path) -> impl Fn(mcap::McapError) -> Error + '_ {
 }
 
 impl McapSink {
-    /// Create `path` (uncompressed, chunked, with summary and indexes).
+    /// Create `path` (zstd-compressed chunks, with summary and indexes).
     pub fn create(path: impl Into<PathBuf>) -> Result<Self> {
         let path = path.into();
         let file = File::create(&path).map_err(Error::io(&path))?;
         let writer = mcap::WriteOptions::new()
-            .compression(None)
+            .compression(Some(mcap::Compression::Zstd))
             .profile("")
             .library(concat!("ashev ", env!("CARGO_PKG_VERSION")))
             .create(BufWriter::with_capacity(1 << 16, file))
@@ -53,16 +72,39 @@ impl McapSink {
             path,
             groups: Vec::new(),
             channels: Vec::new(),
-            names: Vec::new(),
             sequence: 0,
-            buf: String::with_capacity(2048),
-            num: ryu::Buffer::new(),
+            buf: Vec::with_capacity(2048),
+            scenario: None,
         })
     }
 
-    /// Write the summary section and close.
+    /// Record the scenario the run came from (its name and the text of its file) as the `scenario`
+    /// metadata record.
+    pub fn set_scenario(&mut self, name: &str, text: &str) {
+        self.scenario = Some((name.to_string(), text.to_string()));
+    }
+
+    /// Write the metadata, the summary section and close.
     pub fn finish(mut self) -> Result<()> {
-        self.writer.finish().map_err(mcap_err(&self.path))?;
+        let err = mcap_err(&self.path);
+        let ashev =
+            BTreeMap::from([("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]);
+        self.writer
+            .write_metadata(&mcap::records::Metadata {
+                name: "ashev".into(),
+                metadata: ashev,
+            })
+            .map_err(&err)?;
+        if let Some((name, text)) = self.scenario.take() {
+            let scenario = BTreeMap::from([("name".to_string(), name), ("text".to_string(), text)]);
+            self.writer
+                .write_metadata(&mcap::records::Metadata {
+                    name: "scenario".into(),
+                    metadata: scenario,
+                })
+                .map_err(&err)?;
+        }
+        self.writer.finish().map_err(&err)?;
         Ok(())
     }
 }
@@ -77,32 +119,23 @@ impl Sink for McapSink {
     }
 
     fn begin(&mut self, channels: &[&str]) -> Result<()> {
-        self.names = channels.iter().map(|c| c.to_string()).collect();
         if self.groups.is_empty() {
             self.groups = vec![("/channels".to_string(), 1..channels.len())];
         }
         for (topic, range) in &self.groups {
-            let mut props = serde_json::Map::new();
-            for name in std::iter::once(channels[TIME_COLUMN])
-                .chain(channels[range.clone()].iter().copied())
-            {
-                props.insert(
-                    name.to_string(),
-                    serde_json::json!({"type": "number", "description": channel_unit(name)}),
-                );
-            }
-            let schema = serde_json::json!({"type": "object", "title": topic.trim_start_matches('/'), "properties": props});
+            let fields = std::iter::once(channels[TIME_COLUMN])
+                .chain(channels[range.clone()].iter().copied());
             let schema_id = self
                 .writer
                 .add_schema(
-                    &format!("ashev{}", topic.replace('/', ".")),
-                    "jsonschema",
-                    schema.to_string().as_bytes(),
+                    &message_type(topic),
+                    "ros2msg",
+                    message_definition(fields).as_bytes(),
                 )
                 .map_err(mcap_err(&self.path))?;
             let id = self
                 .writer
-                .add_channel(schema_id, topic, "json", &Default::default())
+                .add_channel(schema_id, topic, "cdr", &Default::default())
                 .map_err(mcap_err(&self.path))?;
             self.channels.push(id);
         }
@@ -112,18 +145,15 @@ impl Sink for McapSink {
     fn row(&mut self, values: &[f64]) -> Result<()> {
         let t_ns = (values[TIME_COLUMN] * 1e9).round().max(0.0) as u64;
         for (k, (_, range)) in self.groups.iter().enumerate() {
+            // CDR: the header, then each float64 at its 8-byte alignment (every field is one, so
+            // they follow each other without padding).
             self.buf.clear();
-            self.buf.push_str("{\"");
-            self.buf.push_str(&self.names[TIME_COLUMN]);
-            self.buf.push_str("\":");
-            push_json_number(&mut self.buf, &mut self.num, values[TIME_COLUMN]);
-            for i in range.clone() {
-                self.buf.push_str(",\"");
-                self.buf.push_str(&self.names[i]);
-                self.buf.push_str("\":");
-                push_json_number(&mut self.buf, &mut self.num, values[i]);
+            self.buf.extend_from_slice(&CDR_LE);
+            self.buf
+                .extend_from_slice(&values[TIME_COLUMN].to_le_bytes());
+            for v in &values[range.clone()] {
+                self.buf.extend_from_slice(&v.to_le_bytes());
             }
-            self.buf.push('}');
             self.writer
                 .write_to_known_channel(
                     &mcap::records::MessageHeader {
@@ -132,11 +162,39 @@ impl Sink for McapSink {
                         log_time: t_ns,
                         publish_time: t_ns,
                     },
-                    self.buf.as_bytes(),
+                    &self.buf,
                 )
                 .map_err(mcap_err(&self.path))?;
         }
         self.sequence = self.sequence.wrapping_add(1);
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::{BASE_CHANNELS, RIDE_CHANNELS};
+
+    /// Every field name is a valid ROS 2 field name (lower case, digits, single underscores, starting
+    /// with a letter, not ending with an underscore), or the `mcap` ROS 2 readers refuse the schema.
+    #[test]
+    fn channel_names_are_ros2_field_names() {
+        let valid = |n: &str| {
+            n.starts_with(|c: char| c.is_ascii_lowercase())
+                && n.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+                && !n.ends_with('_')
+                && !n.contains("__")
+        };
+        let base = BASE_CHANNELS.iter().map(|(n, _)| *n);
+        for name in base.chain(RIDE_CHANNELS.iter().map(|(n, _)| *n)) {
+            assert!(valid(name), "{name}");
+        }
+        assert_eq!(message_type("/powertrain"), "ashev_msgs/msg/Powertrain");
+        assert_eq!(
+            message_definition(["time_s", "soc"].into_iter()),
+            "float64 time_s # s\nfloat64 soc # 1\n"
+        );
     }
 }
