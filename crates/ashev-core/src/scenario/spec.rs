@@ -36,8 +36,10 @@ pub struct SimulationSpec {
     /// Write every n-th step, and the last, to the channel outputs (default 10: 100 Hz at 1 ms).
     #[serde(default = "default_decimation")]
     pub output_decimation: u32,
-    /// With a ride and a powertrain: the powertrain steps every n ride steps (default 1, the study's
-    /// "fined" powertrain; n > 1 is multi-rate, the AS energy of the n steps handed over as mean power).
+    /// With a ride and a powertrain: the powertrain steps every n ride steps (default 2, the largest n
+    /// whose shipped summaries stay within 0.1 % of n = 1, docs/PERFORMANCE.md; n = 1 is the study's
+    /// single-rate "fined" powertrain; n > 1 is multi-rate, the AS energy of the n steps handed over as
+    /// mean power).
     #[serde(default = "default_pt_every")]
     pub powertrain_every_n_steps: u32,
     /// With a parallel HEV: run the zero-ΔSOC iteration (DESIGN §9) and report the balanced run.
@@ -105,8 +107,12 @@ impl SocBalanceSpec {
     }
 }
 
+/// The default coupling rate, chosen from measurements (docs/PERFORMANCE.md, "Default coupling rate"):
+/// at n = 2 every shipped summary's fuel, emissions, AS energy, shortage and SOC stay within 0.1 % of
+/// n = 1 (worst 0.058 %, a shortage energy); at n = 3, 4 and 5 a shortage energy moves 7.4 %, 0.28 %
+/// and 0.45 %.
 fn default_pt_every() -> u32 {
-    1
+    2
 }
 
 impl Default for SimulationSpec {

@@ -114,7 +114,8 @@ impl Prepared {
             powertrain,
             dt_s: dt,
             steps,
-            powertrain_every: if spec.road.is_some() {
+            // Multi-rate only where there is a ride and a powertrain to couple.
+            powertrain_every: if spec.road.is_some() && spec.powertrain.is_some() {
                 spec.simulation.powertrain_every_n_steps.max(1) as u64
             } else {
                 1
