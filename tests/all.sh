@@ -26,11 +26,11 @@ echo "== Python: a fresh venv, the wheel installed with the README's command, th
 # Result.plot (tests/python/test_report.py); dask and distributed run the sweep on a LocalCluster of two
 # worker processes (tests/python/test_sweep.py); pymoo is examples/optimise.py's NSGA-II
 # (tests/python/test_optimise.py); jsonschema and pyyaml check the shipped scenarios against
-# `ashev schema` (tests/python/test_schema.py).
+# `ashev schema` (tests/python/test_schema.py); mcap and mcap-ros2-support read the MCAP files (CDR).
 py_env=target/py-test-venv
 rm -rf "$py_env"
 python3 -m venv "$py_env"
-"$py_env/bin/python" -m pip install --quiet --disable-pip-version-check numpy pytest mypy pandas mcap dask distributed matplotlib pymoo jsonschema pyyaml
+"$py_env/bin/python" -m pip install --quiet --disable-pip-version-check numpy pytest mypy pandas mcap mcap-ros2-support dask distributed matplotlib pymoo jsonschema pyyaml
 "$py_env/bin/python" -m pip install --disable-pip-version-check --no-cache-dir ./crates/ashev-py
 py_rc=0
 "$py_env/bin/python" -m pytest tests/python -q || py_rc=$?

@@ -87,13 +87,15 @@ fn load_text(
     // below is located from this one index.
     let positions = match Positions::of(text) {
         Ok(p) => p,
-        Err(NotIndexed::TooDeep(l, c)) => return Err(at(
-            (l, c),
-            String::new(),
-            format!(
+        Err(NotIndexed::TooDeep(l, c)) => {
+            return Err(at(
+                (l, c),
+                String::new(),
+                format!(
                 "nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"
             ),
-        )),
+            ))
+        }
         // serde_yaml says what is wrong below.
         Err(NotIndexed::NotYaml) => Positions::default(),
     };

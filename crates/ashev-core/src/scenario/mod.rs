@@ -38,7 +38,7 @@ pub use load::{
     load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,
 };
 pub use spec::{
-    Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
+    Integrator, Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
     DEFAULT_MAX_STEPS, SCENARIO_VERSION,
 };
 

@@ -36,8 +36,10 @@ pub struct SimulationSpec {
     /// Write every n-th step, and the last, to the channel outputs (default 10: 100 Hz at 1 ms).
     #[serde(default = "default_decimation")]
     pub output_decimation: u32,
-    /// With a ride and a powertrain: the powertrain steps every n ride steps (default 1, the study's
-    /// "fined" powertrain; n > 1 is multi-rate, the AS energy of the n steps handed over as mean power).
+    /// With a ride and a powertrain: the powertrain steps every n ride steps (default 2, the largest n
+    /// whose shipped summaries stay within 0.1 % of n = 1, docs/PERFORMANCE.md; n = 1 is the study's
+    /// single-rate "fined" powertrain; n > 1 is multi-rate, the AS energy of the n steps handed over as
+    /// mean power).
     #[serde(default = "default_pt_every")]
     pub powertrain_every_n_steps: u32,
     /// With a parallel HEV: run the zero-ΔSOC iteration (DESIGN §9) and report the balanced run.
@@ -47,6 +49,25 @@ pub struct SimulationSpec {
     /// [`DEFAULT_MAX_STEPS`]); a longer run is refused before it starts. `--max-steps` overrides it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_steps: Option<u64>,
+    /// The ride integrator: `rk4` (default) or `exact` (the exact discretisation in contact, RK4 where a
+    /// tyre lifts off or a limit bites; `ride/exact.rs`).
+    #[serde(default)]
+    pub integrator: Integrator,
+}
+
+/// `simulation.integrator`: how the ride is stepped.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Classical RK4 on the full nonlinear model, every step.
+    #[default]
+    Rk4,
+    /// `x' = Φ x + Γ r` (exact for the linear model in contact, the road held as a quadratic over the
+    /// step), RK4 on the steps where a tyre lifts off or a force limit bites, and throughout for an
+    /// actuator with lag or copper loss or the semi-active damper.
+    Exact,
 }
 
 /// The default step budget (`simulation.max_steps`): 2e8 steps, 55 h simulated at the default 1 ms step,
@@ -98,8 +119,12 @@ impl SocBalanceSpec {
     }
 }
 
+/// The default coupling rate, chosen from measurements (docs/PERFORMANCE.md, "Default coupling rate"):
+/// at n = 2 every shipped summary's fuel, emissions, AS energy, shortage and SOC stay within 0.1 % of
+/// n = 1 (worst 0.058 %, a shortage energy); at n = 3, 4 and 5 a shortage energy moves 7.4 %, 0.28 %
+/// and 0.45 %.
 fn default_pt_every() -> u32 {
-    1
+    2
 }
 
 impl Default for SimulationSpec {
@@ -111,6 +136,7 @@ impl Default for SimulationSpec {
             powertrain_every_n_steps: default_pt_every(),
             soc_balance: None,
             max_steps: None,
+            integrator: Integrator::default(),
         }
     }
 }

@@ -1,0 +1,273 @@
+//! The exact discretisation of the ride in contact (`simulation.integrator: exact`), beside RK4.
+//!
+//! While every tyre is on the ground, no force limit bites and the law is linear (passive, skyhook,
+//! groundhook, hybrid, LQR), the mechanical state `x = [q, q̇]` follows the linear time-invariant system
+//! `ẋ = A x + E r(t)`: `A` the closed loop ([`RideModel::state_matrix`]), `E` the tyre stiffness over the
+//! wheel mass at each wheel's acceleration, `r` the four road heights, m. Over one step `h` the road is
+//! held as the quadratic through the three heights the RK4 step also reads (start, middle, end:
+//! `r(s) = c0 + c1 s + c2 s²/2`, `s` in [0, h]), so
+//!
+//! `x(h) = Φ x(0) + Γ0 c0 + Γ1 c1 + Γ2 c2`, `Φ = e^{A h}`, `Γj = ∫_0^h e^{A (h - s)} E s^j / j! ds`,
+//!
+//! all four read off one matrix exponential of the augmented matrix
+//! `[[A, E, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]] h` (Van Loan), computed once per variant
+//! and folded into one 14 × 26 matrix over `[x; r_start; r_mid; r_end]`. The motion is then exact for
+//! that road; a first-order hold (the chord, `c2 = 0`) would be second order on a curved road.
+//!
+//! The energy integrals (damper, net actuator work, positive and negative electrical energy) are the
+//! two-point Hermite rule `∫ f = h/2 (f0 + f1) + h²/12 (ḟ0 - ḟ1)` (fourth order, as the RK4 step carries
+//! them): `f` the model's own rates at the start and end states, `ḟ` their time derivatives from the
+//! states and their derivatives (`d/dt c v² = 2 c v a`, `d/dt F v = Ḟ v + F a`, `Ḟ` the linear law on
+//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`). In the steps this covers, the
+//! electrical power is the mechanical one (no copper loss, no semi-active damper).
+//!
+//! A step is taken exactly only if at its start and end every tyre force is positive and, with a
+//! force limit, every asked force within it; otherwise the same step is taken by
+//! [`RideModel::rk4_step`] from the same state (the hand-over needs nothing else: both steps start from
+//! the state and its derivative, and both end with the new state's derivative and corner outputs). A
+//! variant whose actuator has a lag or copper loss, or whose law is the semi-active damper, runs RK4
+//! throughout ([`ExactStep::new`] gives `None`).
+
+use super::law::{Ask, Law};
+use super::layout::{Corners, State, StateExtent, I_WHEEL_VEL, N_IDEAL, N_MECH, N_PASSIVE};
+use super::model::{CornerOutputs, RideModel};
+use nalgebra::{DMatrix, SMatrix, SVector};
+
+/// The mechanical state.
+type Mech = SVector<f64, N_MECH>;
+
+/// The three road samples of a step, stacked: start, middle, end (four corners each), m.
+const N_ROAD: usize = 12;
+
+/// The exact step of one variant at one step size (built once per variant).
+#[derive(Debug, Clone)]
+pub struct ExactStep {
+    /// The step, s.
+    h_s: f64,
+    /// `x(h) = M [x(0); r_start; r_mid; r_end]`: `Φ`, then the hold's `Γj` folded with its
+    /// coefficients (one column block per road sample).
+    m: SMatrix<f64, N_MECH, N_IN>,
+}
+
+/// Which integrator took a step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepKind {
+    /// The exact discretisation.
+    Exact,
+    /// RK4 (a tyre off the ground, a limit biting, or a law the exact step does not cover).
+    Rk4,
+}
+
+impl ExactStep {
+    /// The exact step of `model` over `h_s` (s), or `None` if the variant's actuator is one the exact
+    /// step does not cover (a lag, copper loss, the semi-active damper) or the matrix exponential is not
+    /// finite.
+    pub fn new(model: &RideModel, h_s: f64) -> Option<Self> {
+        if matches!(model.act.law, Law::SemiActive(_))
+            || matches!(model.act.extent(), StateExtent::Full)
+        {
+            return None;
+        }
+        let a = model.state_matrix();
+        let mut e = SMatrix::<f64, N_MECH, 4>::zeros();
+        for c in 0..4 {
+            e[(I_WHEEL_VEL[c], c)] = model.k_t[c] / model.m_u[c];
+        }
+        Some(Self {
+            h_s,
+            m: discretise(&a, &e, h_s)?,
+        })
+    }
+
+    /// The step this was built for, s.
+    pub fn h_s(&self) -> f64 {
+        self.h_s
+    }
+
+    /// `x(h)` from `x(0) = x` and the road samples `u`: `M`'s columns (contiguous, column-major)
+    /// scaled and summed on plain arrays, which the compiler keeps in vector registers.
+    #[inline(always)]
+    fn apply(&self, x: &Mech, u: &[f64; N_ROAD]) -> Mech {
+        let m = self.m.as_slice();
+        let mut z = [0.0; N_IN];
+        z[..N_MECH].copy_from_slice(x.as_slice());
+        z[N_MECH..].copy_from_slice(u);
+        let mut acc = [0.0; N_MECH];
+        for (col, zj) in m.chunks_exact(N_MECH).zip(z) {
+            let col: &[f64; N_MECH] = col.try_into().unwrap_or(&[0.0; N_MECH]);
+            for r in 0..N_MECH {
+                acc[r] += col[r] * zj;
+            }
+        }
+        Mech::from(acc)
+    }
+}
+
+/// Columns of the step matrix: the mechanical state and the road samples.
+const N_IN: usize = N_MECH + N_ROAD;
+
+/// `x(h) = M [x(0); r_start; r_mid; r_end]` for the quadratic road hold through the three samples of a
+/// step `h`; `None` if the exponential is not finite.
+fn discretise(
+    a: &SMatrix<f64, N_MECH, N_MECH>,
+    e: &SMatrix<f64, N_MECH, 4>,
+    h: f64,
+) -> Option<SMatrix<f64, N_MECH, N_IN>> {
+    let mut m = DMatrix::<f64>::zeros(N_IN, N_IN);
+    m.view_mut((0, 0), (N_MECH, N_MECH)).copy_from(&(a * h));
+    m.view_mut((0, N_MECH), (N_MECH, 4)).copy_from(&(e * h));
+    for i in 0..8 {
+        m[(N_MECH + i, N_MECH + 4 + i)] = h;
+    }
+    let f = m.exp();
+    if f.iter().any(|v| !v.is_finite()) {
+        return None;
+    }
+    let g = |j: usize| SMatrix::<f64, N_MECH, 4>::from_fn(|r, c| f[(r, N_MECH + 4 * j + c)]);
+    let (g0, g1, g2) = (g(0), g(1), g(2));
+    // The quadratic through (0, r0), (h/2, rm), (h, re): c0 = r0, c1 = (-3 r0 + 4 rm - re) / h,
+    // c2 = 4 (r0 - 2 rm + re) / h² (r = c0 + c1 s + c2 s²/2).
+    let (ih, ih2) = (1.0 / h, 1.0 / (h * h));
+    let mut out = SMatrix::<f64, N_MECH, N_IN>::zeros();
+    out.fixed_columns_mut::<N_MECH>(0)
+        .copy_from(&SMatrix::<f64, N_MECH, N_MECH>::from_fn(|r, c| f[(r, c)]));
+    out.fixed_columns_mut::<4>(N_MECH)
+        .copy_from(&(g0 - g1 * (3.0 * ih) + g2 * (4.0 * ih2)));
+    out.fixed_columns_mut::<4>(N_MECH + 4)
+        .copy_from(&(g1 * (4.0 * ih) - g2 * (8.0 * ih2)));
+    out.fixed_columns_mut::<4>(N_MECH + 8)
+        .copy_from(&(-g1 * ih + g2 * (4.0 * ih2)));
+    Some(out)
+}
+
+/// `true` if a state's corner outputs allow the linear model: every tyre on the ground and, with a
+/// limit `f_max`, every asked force within it.
+#[inline(always)]
+fn linear_at(corners: &[CornerOutputs; 4], limited: bool, f_max: f64) -> bool {
+    corners
+        .iter()
+        .all(|c| c.tyre_force_n > 0.0 && (!limited || c.actuator_force_asked_n.abs() <= f_max))
+}
+
+impl RideModel {
+    /// One ride step over `exact.h_s()` as [`RideModel::rk4_step`] does it (same arguments, and the
+    /// road at the start of the step `z_road_start_m`), taken by the exact discretisation where it holds
+    /// and by RK4 where it does not; returns which one took it.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn exact_step(
+        &self,
+        exact: &ExactStep,
+        x: &mut State,
+        k: &mut State,
+        corners: &mut [CornerOutputs; 4],
+        z_road_start_m: &[f64; 4],
+        z_road_mid_m: &[f64; 4],
+        z_road_end_m: &[f64; 4],
+    ) -> StepKind {
+        let roads = (z_road_start_m, z_road_mid_m, z_road_end_m);
+        let taken = match (self.act.extent(), &self.act.law) {
+            (StateExtent::Passive, law) => {
+                self.exact_of::<N_PASSIVE, false, _>(law, exact, x, k, corners, roads)
+            }
+            (StateExtent::Ideal, Law::Velocity(law)) => {
+                self.exact_of::<N_IDEAL, true, _>(law, exact, x, k, corners, roads)
+            }
+            (StateExtent::Ideal, Law::Lqr(law)) => {
+                self.exact_of::<N_IDEAL, true, _>(&**law, exact, x, k, corners, roads)
+            }
+            (StateExtent::Unlagged, law) => {
+                self.exact_of::<N_IDEAL, false, _>(law, exact, x, k, corners, roads)
+            }
+            _ => false,
+        };
+        if taken {
+            StepKind::Exact
+        } else {
+            self.rk4_step(x, k, corners, exact.h_s, z_road_mid_m, z_road_end_m);
+            StepKind::Rk4
+        }
+    }
+
+    /// The exact step on the first `N` entries under `law` (`IDEAL` as [`super::law::Actuation::forces`]);
+    /// `false`, with nothing changed, if the step leaves the linear model.
+    #[inline(always)]
+    fn exact_of<const N: usize, const IDEAL: bool, L: Ask>(
+        &self,
+        law: &L,
+        exact: &ExactStep,
+        x: &mut State,
+        k: &mut State,
+        corners: &mut [CornerOutputs; 4],
+        (r0, rm, re): (&[f64; 4], &[f64; 4], &[f64; 4]),
+    ) -> bool {
+        let (limited, f_max) = (self.act.limited, self.act.force_max_n);
+        if !linear_at(corners, limited, f_max) {
+            return false;
+        }
+        let u: [f64; N_ROAD] = std::array::from_fn(|i| [r0, rm, re][i / 4][i % 4]);
+        let x0: Mech = x.fixed_rows::<N_MECH>(0).into_owned();
+        // The end state: the mechanical part exact, the energies (read by no rate) as they were.
+        let mut x_end: SVector<f64, N> = x.fixed_rows::<N>(0).into_owned();
+        x_end
+            .fixed_rows_mut::<N_MECH>(0)
+            .copy_from(&exact.apply(&x0, &u));
+        let (d_end, c_end) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, &x_end, re);
+        if !linear_at(&c_end, limited, f_max) {
+            return false;
+        }
+        // The two-point Hermite rule on the energy rates.
+        let kp: SVector<f64, N> = k.fixed_rows::<N>(0).into_owned();
+        let (s0, s1) = (
+            self.rate_slopes::<N, L>(law, &x.fixed_rows::<N>(0).into_owned(), &kp),
+            self.rate_slopes::<N, L>(law, &x_end, &d_end),
+        );
+        let h = exact.h_s;
+        let (half, twelfth) = (0.5 * h, h * h / 12.0);
+        for (j, i) in (N_MECH..N).enumerate() {
+            x_end[i] += (k[i] + d_end[i]) * half + (s0[j] - s1[j]) * twelfth;
+        }
+        x.fixed_rows_mut::<N>(0).copy_from(&x_end);
+        k.fixed_rows_mut::<N>(0).copy_from(&d_end);
+        *corners = c_end;
+        true
+    }
+
+    /// Time derivatives of the energy rates `[Σ c v², Σ F v, Σ max(F v, 0), Σ max(-F v, 0)]` (the
+    /// first `N - 14` of them) of state `x` with derivative `d`, while the law is linear and in force
+    /// unlimited and the electrical power is the mechanical one, W/s.
+    #[inline(always)]
+    fn rate_slopes<const N: usize, L: Ask>(
+        &self,
+        law: &L,
+        x: &SVector<f64, N>,
+        d: &SVector<f64, N>,
+    ) -> [f64; 4] {
+        let (kx, kd) = (self.kinematics(x), self.kinematics(d));
+        // v and a: relative corner velocity and acceleration.
+        let (v, a) = (&kx.rel_velocity_m_per_s, &kd.rel_velocity_m_per_s);
+        let damper = 2.0 * sum4(&self.c_s.component_mul(v).component_mul(a));
+        if N == N_PASSIVE {
+            return [damper, 0.0, 0.0, 0.0];
+        }
+        // F of the state and Ḟ, the same linear law on the derivative.
+        let (f, _) = law.ask(x, &kx.body_velocity_m_per_s, v);
+        let (fd, _) = law.ask(d, &kd.body_velocity_m_per_s, a);
+        let (p, pd) = (f.component_mul(v), fd.component_mul(v) + f.component_mul(a));
+        let (mut pos, mut neg) = (0.0, 0.0);
+        for c in 0..4 {
+            if p[c] > 0.0 {
+                pos += pd[c];
+            } else if p[c] < 0.0 {
+                neg -= pd[c];
+            }
+        }
+        [damper, sum4(&pd), pos, neg]
+    }
+}
+
+/// Sum over the corners, `(fl + fr) + (rl + rr)`.
+#[inline(always)]
+fn sum4(v: &Corners) -> f64 {
+    (v[0] + v[1]) + (v[2] + v[3])
+}
