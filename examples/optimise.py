@@ -22,12 +22,16 @@ to PNG:
 
     python examples/optimise.py                      # default budget, a few minutes on 2 cores
     python examples/optimise.py --small --out /tmp/o # the CI budget, well under a minute
+
+Needs pymoo and pandas (`pip install pymoo pandas`), matplotlib for the plot, dask and distributed for
+`--executor dask`.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import importlib.util
 import sys
 from concurrent.futures import Executor, ProcessPoolExecutor
 from pathlib import Path
@@ -314,6 +318,12 @@ def main(argv: list[str] | None = None) -> int:
         args.population, args.generations = 6, 2
     if args.population < 2 or args.generations < 1:
         print("error: --population must be at least 2 and --generations at least 1", file=sys.stderr)
+        return 2
+    missing = [m for m in ("pymoo", "pandas") if importlib.util.find_spec(m) is None]
+    if not args.no_plot and importlib.util.find_spec("matplotlib") is None:
+        missing.append("matplotlib (or --no-plot)")
+    if missing:
+        print(f"error: this example needs {', '.join(missing)}: pip install them", file=sys.stderr)
         return 2
     try:
         return optimise(args)
