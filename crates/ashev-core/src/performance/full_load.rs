@@ -25,9 +25,9 @@
 use crate::powertrain::electric::Electric;
 use crate::powertrain::Powertrain;
 
-/// The battery's power limits are those over a step of this length, s (the forward run's step; the
-/// charge left in the pack never binds over it at mid-band SOC).
-pub const BATTERY_STEP_S: f64 = 0.01;
+/// Step of the forward acceleration run ([`super::runs`]), s; the battery's power limits are those over
+/// a step of this length (the charge left in the pack never binds over it at mid-band SOC).
+pub const STEP_S: f64 = 0.01;
 
 /// The force and mass of one gear at one speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -101,7 +101,7 @@ impl FullLoad {
         if e.coupler_ratio() * w_in > e.motor().speed_max_rad_per_s() {
             return 0.0;
         }
-        e.motor_limits_at_shaft(w_in, e.accessory_elec_power_w(), BATTERY_STEP_S)
+        e.motor_limits_at_shaft(w_in, e.accessory_elec_power_w(), STEP_S)
             .0
     }
 

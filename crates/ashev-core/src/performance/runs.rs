@@ -28,10 +28,8 @@ use nalgebra::SVector;
 use crate::numerics::rk4;
 use crate::powertrain::driveline::ShiftSchedule;
 
-use super::full_load::FullLoad;
+use super::full_load::{FullLoad, STEP_S};
 
-/// Step of the forward acceleration run, s.
-pub const STEP_S: f64 = 0.01;
 /// The longest acceleration run, s.
 pub const RUN_LIMIT_S: f64 = 300.0;
 /// Speed resolution of the maximum-speed search, m/s.
@@ -135,7 +133,9 @@ fn top_of_gear(car: &FullLoad, g: usize, excess: impl Fn(f64) -> f64) -> f64 {
 }
 
 /// The steepest grade the engine alone holds at speed `v`, and the gear (0 = first) that holds it
-/// (see the module docs); None if no gear holds `v` on the level.
+/// (see the module docs); None if no gear holds `v` on the level. A force above `R` would hold any
+/// slope; the formula ends at `A = R`, which is what is then reported (no car of the allowed inputs
+/// comes near: it takes more tractive force than the car's weight).
 pub fn grade_at(car: &FullLoad, speed_m_per_s: f64) -> Option<(f64, usize)> {
     let l = car.powertrain().road_load();
     let weight = l.mass_kg * l.gravity_m_per_s2;
