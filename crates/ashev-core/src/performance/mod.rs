@@ -50,7 +50,7 @@ pub const PNGV: PngvTargets = PngvTargets {
 };
 
 /// Pass (true) or fail of each PNGV target; a time not reached fails.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct PngvPass {
     /// 0-60 mph.
     pub accel_0_60mph: bool,
@@ -197,14 +197,7 @@ pub fn evaluate(scenario: &Scenario, index: usize) -> Result<Performance> {
         max_speed_kmh: v_max * KMH_PER_M_PER_S,
         grade_at_55mph_pct: grade.map(|g| g.0),
         grade_at_55mph_gear: grade.map(|g| g.1 as u32 + 1),
-        pngv: PngvPass {
-            accel_0_60mph: false,
-            accel_40_60mph: false,
-            accel_0_85mph: false,
-            max_speed: false,
-            grade_at_55mph: false,
-            all: false,
-        },
+        pngv: PngvPass::default(),
     };
     p.pngv = p.judge();
     Ok(p)
