@@ -128,12 +128,16 @@ fn a_road_csv_step_of_1000_m_is_out_of_range() {
 fn a_cycle_csv_faster_than_300_kmh_is_out_of_range() {
     let d = dir("cycle");
     std::fs::write(d.join("c.csv"), "time_s,speed_kmh\n0,0\n10,301\n").unwrap();
-    let yaml = format!("{HEAD}cycle: {{csv: {{path: c.csv}}}}\npowertrain: {{conventional: {{}}}}\n");
+    let yaml =
+        format!("{HEAD}cycle: {{csv: {{path: c.csv}}}}\npowertrain: {{conventional: {{}}}}\n");
     let e = scenario::load_str(&yaml, &d.join("s.yaml"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("cycle.csv.path: "), "{e}");
-    assert!(e.contains("line 3, column speed_kmh: must be at most 300 km/h"), "{e}");
+    assert!(
+        e.contains("line 3, column speed_kmh: must be at most 300 km/h"),
+        "{e}"
+    );
     std::fs::remove_dir_all(&d).unwrap();
 }
 
@@ -315,7 +319,10 @@ fn mutate(text: &str, kind: u8, at: f64, extreme: &str) -> String {
         // Truncate the text.
         1 => {
             let cut = (text.len() as f64 * at) as usize;
-            let cut = (0..=cut).rev().find(|c| text.is_char_boundary(*c)).unwrap_or(0);
+            let cut = (0..=cut)
+                .rev()
+                .find(|c| text.is_char_boundary(*c))
+                .unwrap_or(0);
             return text[..cut].to_string();
         }
         // Replace the line's first number by an extreme one.
@@ -337,15 +344,31 @@ fn mutate(text: &str, kind: u8, at: f64, extreme: &str) -> String {
         // Nest deeply.
         _ => {
             let depth = 50 + (at * 200.0) as usize;
-            out.insert(i, format!("deep: {}{}", "[".repeat(depth), "]".repeat(depth)));
+            out.insert(
+                i,
+                format!("deep: {}{}", "[".repeat(depth), "]".repeat(depth)),
+            );
         }
     }
     out.join("\n") + "\n"
 }
 
 const EXTREMES: &[&str] = &[
-    "1e308", "-1e308", "1e400", "0", "-1", ".nan", ".inf", "99999999999999999999999", "[1, 2]",
-    "{a: 1}", "''", "~", "yes", "-0.0", "1e-300",
+    "1e308",
+    "-1e308",
+    "1e400",
+    "0",
+    "-1",
+    ".nan",
+    ".inf",
+    "99999999999999999999999",
+    "[1, 2]",
+    "{a: 1}",
+    "''",
+    "~",
+    "yes",
+    "-0.0",
+    "1e-300",
 ];
 
 proptest! {
@@ -410,4 +433,23 @@ proptest! {
             Err(e) => prop_assert!(matches!(e, Error::Diverged { .. }), "{e}"),
         }
     }
+}
+
+#[test]
+fn a_csv_that_is_another_file_is_not_echoed() {
+    let d = dir("link");
+    std::fs::write(
+        d.join("secret.txt"),
+        "root:x:0:0:root:/root:/bin/bash\nmore\n",
+    )
+    .unwrap();
+    let _ = std::fs::remove_file(d.join("road.csv"));
+    std::os::unix::fs::symlink(d.join("secret.txt"), d.join("road.csv")).unwrap();
+    let yaml = format!("{HEAD}road: {{csv: {{path: road.csv}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\n");
+    let e = scenario::load_str(&yaml, &d.join("s.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains("root:x"), "{e}");
+    assert!(e.contains("road.csv.path: "), "{e}");
+    std::fs::remove_dir_all(&d).unwrap();
 }

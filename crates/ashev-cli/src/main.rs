@@ -4,7 +4,6 @@ mod interrupt;
 mod stdout;
 
 use ashev_core::batch;
-use stdout::say;
 use ashev_core::output::{self, write_result_with, Format};
 use ashev_core::record::{NullSink, Summary};
 use ashev_core::scenario::{self, Scenario, Variant};
@@ -15,6 +14,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
+use stdout::say;
 
 #[derive(Parser)]
 #[command(

@@ -99,9 +99,17 @@ impl CsvTable {
         self.header.iter().position(|h| h == name)
     }
 
-    /// The column names joined for a message.
+    /// The column names joined for a message; a first line that is not a list of column names (a
+    /// file of another kind, perhaps reached through a link) is not echoed.
     pub(crate) fn columns_listed(&self) -> String {
-        self.header.iter().collect::<Vec<_>>().join(", ")
+        if self.header.len() <= 16 && self.header.iter().all(name_like) {
+            self.header.iter().collect::<Vec<_>>().join(", ")
+        } else {
+            format!(
+                "a first line of {} field(s) that are not column names (letters, digits, '_'; not shown)",
+                self.header.len()
+            )
+        }
     }
 
     /// The number of data rows.
@@ -136,6 +144,19 @@ impl CsvTable {
             Ok(v) if v.is_finite() => Ok(v),
             _ => Err(self.cell_error(row, name, format!("must be a finite number, got '{text}'"))),
         }
+    }
+}
+
+/// Whether a header field reads as a column name (echoed in messages; anything else is not).
+fn name_like(h: &str) -> bool {
+    !h.is_empty() && h.len() <= 40 && h.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// A header field for a message: quoted if it is a column name, else described, not echoed.
+pub(crate) fn shown(h: &str) -> String {
+    match name_like(h) {
+        true => format!("'{h}'"),
+        false => "(a field that is not a column name; not shown)".to_string(),
     }
 }
 

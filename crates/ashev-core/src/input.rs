@@ -57,7 +57,10 @@ fn refused(path: &Path, message: String) -> Error {
 /// `kind.cap_bytes()` bytes; anything else is an [`Error::Io`] naming the file and why.
 pub fn read_text(path: &Path, kind: FileKind) -> Result<String> {
     if path.as_os_str().is_empty() {
-        return Err(refused(path, format!("the path is empty; name {}", kind.label())));
+        return Err(refused(
+            path,
+            format!("the path is empty; name {}", kind.label()),
+        ));
     }
     let meta = std::fs::metadata(path).map_err(Error::io(path))?;
     check_meta(path, &meta, kind)?;
@@ -127,7 +130,9 @@ mod tests {
         let _ = std::fs::remove_file(&fifo);
         let made = std::process::Command::new("mkfifo").arg(&fifo).status();
         if made.is_ok_and(|s| s.success()) {
-            let e = read_text(&fifo, FileKind::Scenario).unwrap_err().to_string();
+            let e = read_text(&fifo, FileKind::Scenario)
+                .unwrap_err()
+                .to_string();
             assert!(e.contains("not a regular file"), "{e}");
         }
         let e = read_text(Path::new("/dev/zero"), FileKind::Csv)
@@ -149,7 +154,9 @@ mod tests {
         f.set_len(FileKind::Scenario.cap_bytes() + 1).unwrap();
         let e = read_text(&big, FileKind::Scenario).unwrap_err().to_string();
         assert!(
-            e.contains("file too large: 4194305 bytes, the limit for a scenario or vehicle file is 4 MiB"),
+            e.contains(
+                "file too large: 4194305 bytes, the limit for a scenario or vehicle file is 4 MiB"
+            ),
             "{e}"
         );
         let ok = dir.join("ok.yaml");

@@ -3,9 +3,9 @@
 //! Required: `time_s` (s, starting at 0, strictly increasing) and exactly one speed column of
 //! [`SPEED_COLUMNS`] (finite, ≥ 0). Other columns are ignored.
 
+use super::spec::MAX_CONSTANT_SPEED_KMH;
 use crate::csv_table::CsvTable;
 use crate::error::Result;
-use super::spec::MAX_CONSTANT_SPEED_KMH;
 use crate::units::{KMH_PER_MPH, KMH_PER_M_PER_S};
 
 /// Latest sample time of a cycle CSV, s: the bound of `simulation.duration_s`.

@@ -126,7 +126,10 @@ fn recover_stale(parent: &Path, name: &str, final_path: &Path) -> Result<()> {
     };
     for entry in entries.flatten() {
         let file_name = entry.file_name();
-        let Some(rest) = file_name.to_str().and_then(|f| f.strip_prefix(&format!(".{name}."))) else {
+        let Some(rest) = file_name
+            .to_str()
+            .and_then(|f| f.strip_prefix(&format!(".{name}.")))
+        else {
             continue;
         };
         let (is_old, pid) = match (rest.strip_prefix("partial-"), rest.strip_prefix("old-")) {
@@ -134,7 +137,9 @@ fn recover_stale(parent: &Path, name: &str, final_path: &Path) -> Result<()> {
             (_, Some(pid)) => (true, pid),
             _ => continue,
         };
-        let Ok(pid) = pid.parse::<u32>() else { continue };
+        let Ok(pid) = pid.parse::<u32>() else {
+            continue;
+        };
         if pid == std::process::id() || !process_gone(pid) {
             continue;
         }

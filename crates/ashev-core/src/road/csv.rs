@@ -2,7 +2,7 @@
 //! ([`crate::csv_table::CsvTable`]): columns `distance_m` and `height_m`, or `left_m` and `right_m`.
 
 use super::shape::Side;
-use crate::csv_table::CsvTable;
+use crate::csv_table::{shown, CsvTable};
 use crate::error::{Invalid, Result};
 use crate::numerics::table::{Extrapolation, Table1};
 use std::path::Path;
@@ -63,7 +63,7 @@ pub(crate) fn read_profile(path: &Path) -> Result<Table> {
     {
         return Err(csv.error(
             "header",
-            format!("unknown column '{u}'; allowed: {ROAD_COLUMNS}"),
+            format!("unknown column {}; allowed: {ROAD_COLUMNS}", shown(u)),
         ));
     }
     let col = |name: &str| csv.column(name);

@@ -159,10 +159,9 @@ fn with_alternatives(doc: &Value, at: &FieldPath, msg: String) -> String {
             let (_, again) = serde_failure(e);
             // `unknown variant `\u{1}`, expected `a` or `b`` (or `expected one of `a`, `b`, `c``).
             match again.split_once("`, expected ") {
-                Some((head, list)) if head.starts_with("unknown variant") => format!(
-                    "{}{list}",
-                    msg.trim_end_matches("one of the allowed names")
-                ),
+                Some((head, list)) if head.starts_with("unknown variant") => {
+                    format!("{}{list}", msg.trim_end_matches("one of the allowed names"))
+                }
                 _ => msg,
             }
         }

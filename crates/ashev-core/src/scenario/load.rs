@@ -81,7 +81,9 @@ fn load_text(
             return Err(at(
                 (l, c),
                 String::new(),
-                format!("nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"),
+                format!(
+                "nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"
+            ),
             ))
         }
         // serde_yaml says what is wrong below.

@@ -139,7 +139,10 @@ impl Positions {
                     kind,
                     first_key_locates,
                 }) => match kind {
-                    Kind::Map { key: k @ None, seen } => {
+                    Kind::Map {
+                        key: k @ None,
+                        seen,
+                    } => {
                         // A key. Only scalar keys are indexed.
                         let name = match &event {
                             Event::Scalar(v, ..) => Some(v.clone()),
@@ -202,7 +205,13 @@ impl Positions {
                     out.aliases.insert(encode(p), encode(target));
                 }
             }
-            let in_seq = matches!(stack.last(), Some(Frame { kind: Kind::Seq(_), .. }));
+            let in_seq = matches!(
+                stack.last(),
+                Some(Frame {
+                    kind: Kind::Seq(_),
+                    ..
+                })
+            );
             match opens {
                 Some(is_map) => {
                     let first_key_locates = match (is_map && in_seq, &path) {

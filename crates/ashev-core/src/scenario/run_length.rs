@@ -5,8 +5,8 @@
 
 use super::path::FieldPath;
 use super::spec::{ScenarioSpec, DEFAULT_MAX_STEPS};
-use crate::cycle::{CycleKind, DriveCycle};
 use crate::check::num;
+use crate::cycle::{CycleKind, DriveCycle};
 use crate::error::Error;
 use std::path::Path;
 
@@ -21,8 +21,8 @@ fn cycle_field(spec: &ScenarioSpec) -> FieldPath {
 
 /// The run's number of base steps, or the field to blame and why not.
 pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, (FieldPath, String)> {
-    let cycle = DriveCycle::build(&spec.cycle, base_dir)
-        .map_err(|e| (cycle_field(spec), readable(e)))?;
+    let cycle =
+        DriveCycle::build(&spec.cycle, base_dir).map_err(|e| (cycle_field(spec), readable(e)))?;
     let sim = &spec.simulation;
     let dt = sim.dt_s;
     let duration = sim.duration_s.unwrap_or_else(|| cycle.duration_s());

@@ -97,9 +97,15 @@ mod tests {
             rms_m: f64,
             peak_m: f64,
         }
-        let ok = M { rms_m: 1.0, peak_m: 2.0 };
+        let ok = M {
+            rms_m: 1.0,
+            peak_m: 2.0,
+        };
         assert!(check_section("ride", &ok, 1.0).is_ok());
-        let bad = M { rms_m: 1.0, peak_m: f64::INFINITY };
+        let bad = M {
+            rms_m: 1.0,
+            peak_m: f64::INFINITY,
+        };
         let e = check_section("ride", &bad, 1.0).unwrap_err().to_string();
         assert!(e.contains("ride.peak_m is not finite"), "{e}");
     }

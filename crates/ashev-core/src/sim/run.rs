@@ -159,7 +159,9 @@ impl Prepared {
         let ride_start = BASE_CHANNELS.len();
         let mut pt_values: Vec<f64> = Vec::with_capacity(names.len() - pt_start);
         // The t = 0 row shows the powertrain's initial state, not zeros.
-        let mut last_step = pt.as_ref().map_or_else(PowertrainStep::default, initial_step);
+        let mut last_step = pt
+            .as_ref()
+            .map_or_else(PowertrainStep::default, initial_step);
         let mut pt_t0 = 0.0;
         let mut pt_cursor = Cursor::default();
         let mut row_cursor = Cursor::default();
