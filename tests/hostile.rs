@@ -116,7 +116,6 @@ fn a_road_csv_step_of_1000_m_is_out_of_range() {
     let e = scenario::load_str(&yaml, &d.join("s.yaml"))
         .unwrap_err()
         .to_string();
-    assert!(e.contains(":3:14: road.csv.path: "), "{e}");
     assert!(
         e.ends_with("step.csv: line 4, column height_m: must be in [-0.5, 0.5] m (as a bump's height or a sine's amplitude), got 1000"),
         "{e}"
@@ -133,7 +132,6 @@ fn a_cycle_csv_faster_than_300_kmh_is_out_of_range() {
     let e = scenario::load_str(&yaml, &d.join("s.yaml"))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("cycle.csv.path: "), "{e}");
     assert!(
         e.contains("line 3, column speed_kmh: must be at most 300 km/h"),
         "{e}"
@@ -450,6 +448,11 @@ fn a_csv_that_is_another_file_is_not_echoed() {
         .unwrap_err()
         .to_string();
     assert!(!e.contains("root:x"), "{e}");
-    assert!(e.contains("road.csv.path: "), "{e}");
+    assert!(
+        e.contains(
+            "road.csv: header: unknown column (a field that is not a column name; not shown)"
+        ),
+        "{e}"
+    );
     std::fs::remove_dir_all(&d).unwrap();
 }

@@ -105,7 +105,8 @@ pub(super) fn load_variant(
 pub(super) enum Refused {
     /// A field of the document (path) and the message.
     At(FieldPath, String),
-    /// The vehicle (its file, or the scenario's overrides of it), already located.
+    /// An error already located: the vehicle's (its file, or the scenario's overrides of it), or a
+    /// data file's (road or cycle CSV: file, line, column).
     Vehicle(Error),
 }
 
@@ -125,15 +126,12 @@ pub(super) fn build_variant(
     let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi).map_err(Refused::Vehicle)?;
     let ride_model =
         check_spec(&spec, &vehicle).map_err(|inv| Refused::At(invalid_path(&inv), inv.message))?;
-    super::run_length::check(&spec, base_dir).map_err(|(f, m)| Refused::At(f, m))?;
+    super::run_length::check(&spec, base_dir)?;
     if let Some(crate::road::RoadSpec::Csv(c)) = &spec.road {
-        // Read when the variant is loaded, so a bad profile is this variant's error, at its line.
-        crate::road::check_csv(&base_dir.join(&c.path)).map_err(|e| {
-            Refused::At(
-                FieldPath::root().key("road").key("csv").key("path"),
-                e.to_string(),
-            )
-        })?;
+        // Read when the variant is loaded, so a bad profile is this variant's error.
+        let field = FieldPath::root().key("road").key("csv").key("path");
+        crate::road::check_csv(&base_dir.join(&c.path))
+            .map_err(|e| super::run_length::data_file(field, e))?;
     }
     Ok(Variant {
         name: name.to_string(),

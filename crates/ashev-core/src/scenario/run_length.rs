@@ -3,6 +3,7 @@
 //! duration must hold at least one step and not outlast the cycle, and the number of steps must stay
 //! within the step budget (`simulation.max_steps`, or the command line's).
 
+use super::layer::Refused;
 use super::path::FieldPath;
 use super::spec::{ScenarioSpec, DEFAULT_MAX_STEPS};
 use crate::check::num;
@@ -19,16 +20,17 @@ fn cycle_field(spec: &ScenarioSpec) -> FieldPath {
     }
 }
 
-/// The run's number of base steps, or the field to blame and why not.
-pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, (FieldPath, String)> {
+/// The run's number of base steps, or why not: a field to blame and the message, or the error of the
+/// cycle's data file (which names its file, line and column).
+pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, Refused> {
     let cycle =
-        DriveCycle::build(&spec.cycle, base_dir).map_err(|e| (cycle_field(spec), readable(e)))?;
+        DriveCycle::build(&spec.cycle, base_dir).map_err(|e| data_file(cycle_field(spec), e))?;
     let sim = &spec.simulation;
     let dt = sim.dt_s;
     let duration = sim.duration_s.unwrap_or_else(|| cycle.duration_s());
     let at = |k: &str| FieldPath::root().key("simulation").key(k);
     if sim.duration_s.is_some() && duration > cycle.duration_s() + 1e-9 {
-        return Err((
+        return Err(Refused::At(
             at("duration_s"),
             format!(
                 "must be in (0, {}] s, the drive cycle's duration (repeat the cycle for longer runs), got {duration}",
@@ -37,7 +39,7 @@ pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, (FieldP
         ));
     }
     if duration < dt {
-        return Err((
+        return Err(Refused::At(
             at("duration_s"),
             format!(
                 "must be at least one step (simulation.dt_s = {} s), got {} s",
@@ -55,7 +57,7 @@ pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, (FieldP
             Some(_) if sim.dt_s >= 1e-4 => at("duration_s"),
             _ => at("dt_s"),
         };
-        return Err((
+        return Err(Refused::At(
             field,
             format!(
                 "the run would take {:.3e} steps ({} s / {} s), more than the step budget of {budget} \
@@ -71,9 +73,13 @@ pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, (FieldP
     Ok(steps.max(1.0) as u64)
 }
 
-/// A data file's error as a message to put after the scenario's field (it names the file itself).
-fn readable(e: Error) -> String {
-    e.to_string()
+/// A data file named at `field` that failed: one that cannot be read (missing, empty path, not a
+/// regular file, too large) is the field's error, at its line; bad content is the file's own error.
+pub(super) fn data_file(field: FieldPath, e: Error) -> Refused {
+    match e {
+        Error::Io { .. } => Refused::At(field, e.to_string()),
+        other => Refused::Vehicle(other),
+    }
 }
 
 fn human_hours(h: f64) -> String {
