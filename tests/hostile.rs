@@ -456,3 +456,26 @@ fn a_csv_that_is_another_file_is_not_echoed() {
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn deep_nesting_in_a_vehicle_or_map_file_is_refused_too() {
+    let d = dir("deepfile");
+    let deep = format!("a: {}{}\n", "[".repeat(100_000), "]".repeat(100_000));
+    std::fs::write(d.join("car.yaml"), &deep).unwrap();
+    let e = scenario::load_str(
+        "version: 1\nvehicle: {base: car.yaml}\nroad: {flat: {}}\ncycle: {constant: {speed_kmh: 40, duration_s: 1}}\n",
+        &d.join("s.yaml"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("car.yaml:1:68: nested deeper than 64"), "{e}");
+    let e = match ashev_core::map_file::parse::<ashev_core::fuzzy::FuzzySystem>(&deep, "rb.yaml") {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("a deep rule base must be refused"),
+    };
+    assert!(
+        e.starts_with("rb.yaml: line 1, column 68: nested deeper than 64"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -16,7 +16,7 @@ pub fn line(args: std::fmt::Arguments<'_>) {
     }
 }
 
-/// `println!` that ends the program quietly on a closed pipe ([`line`]).
+/// `println!` that ends the program quietly on a closed pipe ([`line()`]).
 macro_rules! say {
     ($($t:tt)*) => {
         $crate::stdout::line(format_args!($($t)*))

@@ -379,6 +379,16 @@ fn parse_builtin<T: ComponentMap>(r: &'static resources::Resource) -> Result<T> 
 
 /// Parse and check a map of type `T` from YAML text; `file` names it in errors.
 pub fn parse<T: ComponentMap>(text: &str, file: &str) -> Result<T> {
+    if let Some((line, column)) = crate::input::flow_depth_exceeded(text) {
+        return Err(Error::Data {
+            file: file.to_string(),
+            field: format!("line {line}, column {column}"),
+            message: format!(
+                "nested deeper than {} mappings and lists (the limit for a map file)",
+                crate::input::MAX_DEPTH
+            ),
+        });
+    }
     let raw: T::Raw = serde_yaml::from_str(text).map_err(|e| {
         let mut err = yaml_error(file, &e);
         point_at_top_level_key(text, &mut err);

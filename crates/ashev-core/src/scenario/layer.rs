@@ -297,6 +297,17 @@ fn resolve_vehicle(
             message,
         }
     };
+    if let Some((l, c)) = crate::input::flow_depth_exceeded(&text) {
+        return Err(file_err(
+            Some(l),
+            Some(c),
+            String::new(),
+            format!(
+                "nested deeper than {} mappings and lists (the limit for a vehicle file)",
+                crate::input::MAX_DEPTH
+            ),
+        ));
+    }
     let mut doc: Value = serde_yaml::from_str(&text).map_err(|e| {
         file_err(
             e.location().map(|l| l.line()),

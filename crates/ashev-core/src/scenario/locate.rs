@@ -14,9 +14,8 @@ use super::path::{FieldPath, Segment};
 use std::collections::HashMap;
 use yaml_rust2::parser::{Event, Parser};
 
-/// The deepest nesting of mappings and sequences a scenario, vehicle, map or rule-base file may have
-/// (the shipped files need 8).
-pub const MAX_DEPTH: usize = 64;
+use crate::input::flow_depth_exceeded;
+pub use crate::input::MAX_DEPTH;
 
 /// 1-based (line, column) of `field_path` in `yaml_text`, or of its deepest existing parent; None if
 /// nothing on the path exists or the text is not YAML.
@@ -100,7 +99,7 @@ impl Positions {
     pub fn of(text: &str) -> Result<Positions, NotIndexed> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         // The parser's cost grows with the flow depth at every token: bound that first, in one scan.
-        if let Some(pos) = flow_too_deep(text) {
+        if let Some(pos) = flow_depth_exceeded(text) {
             return Err(NotIndexed::TooDeep(pos.0, pos.1));
         }
         let mut out = Positions::default();
@@ -296,40 +295,4 @@ fn check_depth(depth: usize, pos: (usize, usize)) -> Result<(), NotIndexed> {
         true => Err(NotIndexed::TooDeep(pos.0, pos.1)),
         false => Ok(()),
     }
-}
-
-/// The (line, column) of the first `[` or `{` that opens a flow collection deeper than [`MAX_DEPTH`],
-/// found in one linear scan that skips quoted scalars and comments (brackets inside a block scalar are
-/// counted too: only a text with more than 64 of them unclosed is refused for that).
-fn flow_too_deep(text: &str) -> Option<(usize, usize)> {
-    let (mut depth, mut line, mut col) = (0usize, 1usize, 0usize);
-    let mut quote: Option<char> = None;
-    let mut comment = false;
-    let mut prev = '\n';
-    for c in text.chars() {
-        col += 1;
-        if c == '\n' {
-            (line, col, comment, prev) = (line + 1, 0, false, c);
-            continue;
-        }
-        match quote {
-            Some(q) if c == q => quote = None,
-            Some(_) => {}
-            None if comment => {}
-            None => match c {
-                '#' if prev.is_whitespace() => comment = true,
-                '"' | '\'' if !prev.is_alphanumeric() => quote = Some(c),
-                '[' | '{' => {
-                    depth += 1;
-                    if depth > MAX_DEPTH {
-                        return Some((line, col));
-                    }
-                }
-                ']' | '}' => depth = depth.saturating_sub(1),
-                _ => {}
-            },
-        }
-        prev = c;
-    }
-    None
 }
