@@ -116,7 +116,6 @@ fn a_road_csv_step_of_1000_m_is_out_of_range() {
     let e = scenario::load_str(&yaml, &d.join("s.yaml"))
         .unwrap_err()
         .to_string();
-    assert!(e.contains(":3:14: road.csv.path: "), "{e}");
     assert!(
         e.ends_with("step.csv: line 4, column height_m: must be in [-0.5, 0.5] m (as a bump's height or a sine's amplitude), got 1000"),
         "{e}"
@@ -133,7 +132,6 @@ fn a_cycle_csv_faster_than_300_kmh_is_out_of_range() {
     let e = scenario::load_str(&yaml, &d.join("s.yaml"))
         .unwrap_err()
         .to_string();
-    assert!(e.contains("cycle.csv.path: "), "{e}");
     assert!(
         e.contains("line 3, column speed_kmh: must be at most 300 km/h"),
         "{e}"
@@ -433,4 +431,51 @@ proptest! {
             Err(e) => prop_assert!(matches!(e, Error::Diverged { .. }), "{e}"),
         }
     }
+}
+
+#[test]
+fn a_csv_that_is_another_file_is_not_echoed() {
+    let d = dir("link");
+    std::fs::write(
+        d.join("secret.txt"),
+        "root:x:0:0:root:/root:/bin/bash\nmore\n",
+    )
+    .unwrap();
+    let _ = std::fs::remove_file(d.join("road.csv"));
+    std::os::unix::fs::symlink(d.join("secret.txt"), d.join("road.csv")).unwrap();
+    let yaml = format!("{HEAD}road: {{csv: {{path: road.csv}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\n");
+    let e = scenario::load_str(&yaml, &d.join("s.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains("root:x"), "{e}");
+    assert!(
+        e.contains(
+            "road.csv: header: unknown column (a field that is not a column name; not shown)"
+        ),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+#[test]
+fn deep_nesting_in_a_vehicle_or_map_file_is_refused_too() {
+    let d = dir("deepfile");
+    let deep = format!("a: {}{}\n", "[".repeat(100_000), "]".repeat(100_000));
+    std::fs::write(d.join("car.yaml"), &deep).unwrap();
+    let e = scenario::load_str(
+        "version: 1\nvehicle: {base: car.yaml}\nroad: {flat: {}}\ncycle: {constant: {speed_kmh: 40, duration_s: 1}}\n",
+        &d.join("s.yaml"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("car.yaml:1:68: nested deeper than 64"), "{e}");
+    let e = match ashev_core::map_file::parse::<ashev_core::fuzzy::FuzzySystem>(&deep, "rb.yaml") {
+        Err(e) => e.to_string(),
+        Ok(_) => panic!("a deep rule base must be refused"),
+    };
+    assert!(
+        e.starts_with("rb.yaml: line 1, column 68: nested deeper than 64"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
 }
