@@ -31,6 +31,30 @@ rm -rf "$py_env"
 python3 -m venv "$py_env"
 "$py_env/bin/python" -m pip install --quiet --disable-pip-version-check numpy pytest mypy pandas mcap dask distributed matplotlib jsonschema pyyaml
 "$py_env/bin/python" -m pip install --disable-pip-version-check --no-cache-dir ./crates/ashev-py
+echo "== Python: the abi3 wheel built by maturin, installed into a fresh venv with no cargo on PATH"
+# What a user without Rust does (README, Python): install the built wheel. The install runs with every
+# PATH entry that holds `cargo` removed, so a wheel that needed a build would fail here instead of
+# silently downloading a toolchain; then the module runs a shipped scenario from outside the repository.
+"$py_env/bin/python" -m pip install --quiet --disable-pip-version-check "maturin>=1,<2"
+rm -rf target/wheels-ci
+"$py_env/bin/maturin" build --release -m crates/ashev-py/Cargo.toml --out target/wheels-ci
+wheel=$(ls target/wheels-ci/ashev-*-abi3-*.whl)
+no_cargo_path=""
+IFS=: read -ra path_dirs <<< "$PATH"
+for d in "${path_dirs[@]}"; do
+    [ -n "$d" ] && [ ! -x "$d/cargo" ] && no_cargo_path="${no_cargo_path:+$no_cargo_path:}$d"
+done
+wheel_env=target/py-wheel-venv
+rm -rf "$wheel_env"
+python3 -m venv "$wheel_env"
+if env PATH="$wheel_env/bin:$no_cargo_path" sh -c 'command -v cargo' >/dev/null; then
+    echo "error: cargo is still on the stripped PATH" >&2
+    exit 1
+fi
+env -u CARGO -u RUSTUP_HOME PATH="$wheel_env/bin:$no_cargo_path" \
+    "$wheel_env/bin/python" -m pip install --quiet --disable-pip-version-check --only-binary :all: "$wheel"
+(cd "$(mktemp -d)" && env PATH="$wheel_env/bin:$no_cargo_path" "$wheel_env/bin/python" -c \
+    'import ashev; r = ashev.run("builtin:ride_bump", "active", record=False); print("wheel ok:", ashev.__version__, r.summary["ride"]["bounce_acc_rms_m_per_s2"])')
 py_rc=0
 "$py_env/bin/python" -m pytest tests/python -q || py_rc=$?
 if [ "$py_rc" -eq 5 ]; then

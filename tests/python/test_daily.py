@@ -12,6 +12,7 @@ import sys
 import warnings
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import ashev
@@ -197,3 +198,28 @@ def test_modes_of_the_passive_car_match_the_cli_and_a_hand_estimate() -> None:
 def test_modes_of_a_powertrain_only_scenario_is_a_scenario_error() -> None:
     with pytest.raises(ashev.ScenarioError, match="no road"):
         ashev.load_scenario("builtin:pt_udds_hot").modes("hev")
+
+
+# ---------------------------------------------------------------------------------------------------
+# load_result
+
+
+def test_a_written_result_loads_back_equal(tmp_path: Path) -> None:
+    r = ashev.run(RIDE_BUMP, "active")
+    folder = r.write(tmp_path)
+    back = ashev.load_result(folder)
+    assert (back.scenario, back.variant) == ("ride_bump", "active")
+    assert back.summary == r.summary
+    assert list(back.channels) == list(r.channels)
+    for name, a in r.channels.items():
+        np.testing.assert_array_equal(back.channels[name], a, err_msg=name)
+    again = back.write(tmp_path / "again")
+    assert (again / "summary.json").read_text() == (folder / "summary.json").read_text()
+    assert (again / "channels.csv").read_text() == (folder / "channels.csv").read_text()
+    with pytest.raises(ValueError, match="MCAP topics"):
+        back.write(tmp_path / "mcap", formats=["summary", "mcap"])
+
+
+def test_loading_a_folder_without_a_result_names_the_file(tmp_path: Path) -> None:
+    with pytest.raises(ashev.ScenarioError, match="summary.json"):
+        ashev.load_result(tmp_path)

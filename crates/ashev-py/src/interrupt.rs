@@ -106,7 +106,7 @@ pub fn interruptible<T: Send>(
             py.detach(|| {
                 let until = Instant::now() + POLL;
                 while !handle.is_finished() && Instant::now() < until {
-                    std::thread::sleep(Duration::from_millis(2));
+                    std::thread::sleep(Duration::from_millis(10));
                 }
             });
             let status = py

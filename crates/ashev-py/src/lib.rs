@@ -185,6 +185,7 @@ fn ashev_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_many, m)?)?;
     m.add_function(wrap_pyfunction!(result::_result_from_state, m)?)?;
+    m.add_function(wrap_pyfunction!(result::load_result, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_sweep_plan, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_run_sweep_task, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_run_sweep_tasks, m)?)?;

@@ -93,6 +93,56 @@ pub fn _result_from_state(state: ResultState) -> PyRunResult {
     }
 }
 
+/// Load a result that was written (by `Result.write` or the command line's `ashev run`): its
+/// `summary.json` and `channels.csv`.
+///
+/// Args:
+///     path: The variant's folder, `OUT/<scenario>/<variant>/`.
+///
+/// Returns:
+///     Result: the summary exactly as written and the channels of `channels.csv` (writing it again gives
+///     `summary.json` and `channels.csv`; the MCAP topics are not known from the CSV, so `"mcap"` is
+///     refused for a loaded result).
+///
+/// Raises:
+///     ScenarioError: the folder has no summary.json or channels.csv, or one is not what ashev writes
+///         (the message names the file).
+#[pyfunction]
+pub fn load_result(py: Python<'_>, path: PathBuf) -> PyResult<PyRunResult> {
+    py.detach(|| {
+        crate::errors::guarded(None, || {
+            let v = ashev_core::report::read_variant(&path)?;
+            let summary_path = path.join("summary.json");
+            let text = std::fs::read_to_string(&summary_path)
+                .map_err(ashev_core::Error::io(&summary_path))?;
+            let field = |k: &str| {
+                v.summary["run"][k]
+                    .as_str()
+                    .map(str::to_string)
+                    .unwrap_or_default()
+            };
+            let names = v.channels.names().to_vec();
+            let columns = names
+                .iter()
+                .map(|n| v.channels.get(n).unwrap_or(&[]).to_vec())
+                .collect();
+            let rows = v.channels.len();
+            Ok(PyRunResult {
+                scenario: field("scenario"),
+                variant: field("variant"),
+                headline: format!("loaded from {}, {rows} rows", path.display()),
+                summary_json: text,
+                channels: MemorySink {
+                    names,
+                    columns,
+                    groups: Vec::new(),
+                },
+            })
+        })
+    })
+    .map_err(|f| f.into_py(py))
+}
+
 #[pymethods]
 impl PyRunResult {
     /// Name of the scenario that was run.
@@ -228,6 +278,12 @@ impl PyRunResult {
                     )))
                 }
             });
+        }
+        if fmts.contains(&Format::Mcap) && self.channels.groups.is_empty() {
+            return Err(PyValueError::new_err(
+                "this Result was loaded from channels.csv, which does not say the MCAP topics: \
+                 write summary and csv",
+            ));
         }
         if fmts.is_empty() {
             return Err(PyValueError::new_err(

@@ -31,6 +31,7 @@ from ._ashev import (
     __version__,
     _raise_for_test,  # noqa: F401  (a test hook for tests/python, not public API)
     cycles,
+    load_result,
     load_scenario,
     maps,
     run,
@@ -130,6 +131,7 @@ __all__ = [
     "Summary",
     "__version__",
     "cycles",
+    "load_result",
     "load_scenario",
     "maps",
     "report",

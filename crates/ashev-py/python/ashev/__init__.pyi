@@ -23,6 +23,7 @@ __all__ = [
     "Summary",
     "__version__",
     "cycles",
+    "load_result",
     "load_scenario",
     "maps",
     "report",
@@ -214,6 +215,9 @@ class Result:
         """Draw channels against time on a matplotlib Axes (new when None) and return it."""
 
     def __len__(self) -> int: ...
+
+def load_result(path: _StrPath) -> Result:
+    """Load a written result folder (`OUT/<scenario>/<variant>/`: summary.json and channels.csv)."""
 
 def load_scenario(path: _StrPath) -> Scenario:
     """Load and check a scenario file, or a shipped one as `"builtin:NAME"`."""
