@@ -250,8 +250,10 @@ fn run_writes_summary_and_channels_with_units() {
     ]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // The Table-3 block: the scenario, then its variants as columns (issue 17).
+    let header = stdout.lines().next().unwrap_or_default();
     assert!(
-        stdout.contains("ride_bump / passive") && stdout.contains("ride_bump / active"),
+        header.starts_with("ride_bump") && header.contains("passive") && header.contains("active"),
         "{stdout}"
     );
     for variant in ["passive", "active"] {

@@ -223,3 +223,22 @@ def test_a_written_result_loads_back_equal(tmp_path: Path) -> None:
 def test_loading_a_folder_without_a_result_names_the_file(tmp_path: Path) -> None:
     with pytest.raises(ashev.ScenarioError, match="summary.json"):
         ashev.load_result(tmp_path)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Built-in data as arrays
+
+
+def test_a_builtin_cycle_as_arrays_matches_its_csv_and_its_distance() -> None:
+    c = ashev.cycle("ece15")
+    lines = [ln for ln in (REPO / "maps" / "cycles" / "ece15.csv").read_text().splitlines() if ln and not ln.startswith("#")]
+    header, rows = lines[0].split(","), np.array([[float(x) for x in ln.split(",")] for ln in lines[1:]])
+    assert header == ["time_s", "speed_kmh"]
+    np.testing.assert_array_equal(c["time_s"], rows[:, 0])
+    np.testing.assert_allclose(c["speed_kmh"], rows[:, 1], rtol=1e-12)
+    # Distance of a piecewise-linear speed is the trapezoid rule, exactly (DESIGN: x(t) = ∫ v dt).
+    trapz = np.concatenate([[0.0], np.cumsum(np.diff(c["time_s"]) * (c["speed_m_per_s"][1:] + c["speed_m_per_s"][:-1]) / 2)])
+    np.testing.assert_allclose(c["distance_m"], trapz, rtol=1e-12, atol=1e-9)
+    assert c["distance_m"][-1] == pytest.approx(1018, abs=1)  # "1.018 km" (the registry's line)
+    with pytest.raises(KeyError, match="no built-in cycle `nope`.*udds"):
+        ashev.cycle("nope")

@@ -99,3 +99,16 @@ def test_record_false_keeps_the_summary_and_no_channels() -> None:
     bare = ashev.run("builtin:ride_bump", "active", record=False)
     assert bare.summary == full.summary
     assert bare.channels == {} and len(bare) == 0
+
+
+def test_progress_true_is_a_tqdm_bar_or_says_tqdm_is_missing() -> None:
+    import importlib.util
+
+    import ashev
+
+    if importlib.util.find_spec("tqdm") is None:
+        with pytest.raises(ImportError, match="pip install tqdm"):
+            ashev.run("builtin:ride_bump", "active", record=False, progress=True)
+    else:
+        r = ashev.run("builtin:ride_bump", "active", record=False, progress=True)
+        assert r.summary["run"]["steps"] > 0

@@ -53,6 +53,50 @@ fn scenarios(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     Ok(d)
 }
 
+/// A built-in drive cycle as numpy arrays.
+///
+/// Args:
+///     name: A cycle name (see `cycles()`), e.g. `udds`.
+///
+/// Returns:
+///     dict[str, numpy.ndarray]: `time_s` (s), `speed_m_per_s` and `speed_kmh` at the cycle's own samples
+///     (the breakpoints ashev interpolates linearly between), and `distance_m` travelled at each.
+///
+/// Raises:
+///     KeyError: no built-in cycle of that name (the message lists them).
+#[pyfunction]
+fn cycle<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDict>> {
+    use ashev_core::cycle::{CycleSpec, DriveCycle};
+    if ashev_core::resources::find(ResourceKind::Cycle, name).is_none() {
+        return Err(pyo3::exceptions::PyKeyError::new_err(format!(
+            "no built-in cycle `{name}` (cycles: {})",
+            ashev_core::resources::names(ResourceKind::Cycle)
+        )));
+    }
+    let mut m = serde_yaml::Mapping::new();
+    m.insert("builtin".into(), name.into());
+    let built = errors::guarded(None, || {
+        let spec: CycleSpec = serde_yaml::from_value(serde_yaml::Value::Mapping(m))
+            .map_err(|e| ashev_core::Error::argument("cycle", name, e.to_string()))?;
+        DriveCycle::build(&spec, std::path::Path::new(""))
+    })
+    .map_err(|f| f.into_py(py))?;
+    let d = PyDict::new(py);
+    let v = built.speed_samples_m_per_s();
+    let kmh: Vec<f64> = v
+        .iter()
+        .map(|x| x * ashev_core::units::KMH_PER_M_PER_S)
+        .collect();
+    d.set_item("time_s", numpy::PyArray1::from_slice(py, built.time_s()))?;
+    d.set_item("speed_m_per_s", numpy::PyArray1::from_slice(py, v))?;
+    d.set_item("speed_kmh", numpy::PyArray1::from_vec(py, kmh))?;
+    d.set_item(
+        "distance_m",
+        numpy::PyArray1::from_slice(py, built.distance_samples_m()),
+    )?;
+    Ok(d)
+}
+
 /// The built-in vehicles (usable as `vehicle: {base: NAME}`).
 ///
 /// Returns:
@@ -194,6 +238,7 @@ fn ashev_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(cycles, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
+    m.add_function(wrap_pyfunction!(cycle, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_test, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

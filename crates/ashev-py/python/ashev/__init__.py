@@ -30,6 +30,7 @@ from ._ashev import (
     SimulationError,
     __version__,
     _raise_for_test,  # noqa: F401  (a test hook for tests/python, not public API)
+    cycle,
     cycles,
     load_result,
     load_scenario,
@@ -130,6 +131,7 @@ __all__ = [
     "SimulationError",
     "Summary",
     "__version__",
+    "cycle",
     "cycles",
     "load_result",
     "load_scenario",

@@ -22,6 +22,7 @@ __all__ = [
     "SimulationError",
     "Summary",
     "__version__",
+    "cycle",
     "cycles",
     "load_result",
     "load_scenario",
@@ -252,6 +253,9 @@ def run_many(
 
 def maps() -> dict[str, dict[str, str]]:
     """The built-in component maps: kind to {name: description}."""
+
+def cycle(name: str) -> dict[str, _FloatArray]:
+    """A built-in drive cycle as arrays: `time_s`, `speed_m_per_s`, `speed_kmh`, `distance_m`."""
 
 def cycles() -> dict[str, str]:
     """The built-in drive cycles: name to description."""
