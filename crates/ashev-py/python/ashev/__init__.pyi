@@ -22,7 +22,9 @@ __all__ = [
     "SimulationError",
     "Summary",
     "__version__",
+    "cycle",
     "cycles",
+    "load_result",
     "load_scenario",
     "maps",
     "performance",
@@ -216,6 +218,9 @@ class Result:
 
     def __len__(self) -> int: ...
 
+def load_result(path: _StrPath) -> Result:
+    """Load a written result folder (`OUT/<scenario>/<variant>/`: summary.json and channels.csv)."""
+
 def load_scenario(path: _StrPath) -> Scenario:
     """Load and check a scenario file, or a shipped one as `"builtin:NAME"`."""
 
@@ -249,6 +254,9 @@ def run_many(
 
 def maps() -> dict[str, dict[str, str]]:
     """The built-in component maps: kind to {name: description}."""
+
+def cycle(name: str) -> dict[str, _FloatArray]:
+    """A built-in drive cycle as arrays: `time_s`, `speed_m_per_s`, `speed_kmh`, `distance_m`."""
 
 def cycles() -> dict[str, str]:
     """The built-in drive cycles: name to description."""
