@@ -6,7 +6,7 @@ FASTSim 3.1 (`pip install fastsim==3.1.0`) drives UDDS with its 2012 Ford Fusion
 (`scenarios/pt_udds_hot.yaml`, variants `conventional` and `hev`). Each run's wall time is the median
 of `--runs` runs (default 30), each timed from the loaded vehicle and cycle (FASTSim) or the loaded
 scenario (ashev) to the finished run:
-- FASTSim: `SimDrive(vehicle, cycle)` built and walked, with `save_interval = None` (no time series);
+- FASTSim: `SimDrive(vehicle, cycle)` built and run, with `save_interval = None` (no time series);
 - ashev: `ashev.run(scenario, variant, decimate=N)` with N beyond the run's steps, so only the first and
   last rows are kept (the Python module has no summary-only run yet: that is issue 17, item 3).
 Both run in this one process, alternating A and B round by round, so machine load hits both alike.
@@ -46,7 +46,7 @@ def fastsim_run(vehicle_file: str) -> Callable[[], float]:
 
     def run() -> float:
         sd = fsim.SimDrive(veh, cyc)
-        sd.walk()
+        sd.run()
         return 0.0
 
     return run

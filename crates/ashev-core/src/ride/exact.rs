@@ -12,7 +12,8 @@
 //! all four read off one matrix exponential of the augmented matrix
 //! `[[A, E, 0, 0], [0, 0, I, 0], [0, 0, 0, I], [0, 0, 0, 0]] h` (Van Loan), computed once per variant
 //! and folded into one 14 × 26 matrix over `[x; r_start; r_mid; r_end]`. The motion is then exact for
-//! that road; a first-order hold (the chord, `c2 = 0`) would be second order on a curved road.
+//! that road; a first-order hold (the chord, `c2 = 0`) would misplace a curved road by O(h²) within a
+//! step, the quadratic by O(h³).
 //!
 //! The energy integrals (damper, net actuator work, positive and negative electrical energy) are the
 //! two-point Hermite rule `∫ f = h/2 (f0 + f1) + h²/12 (ḟ0 - ḟ1)` (fourth order, as the RK4 step carries
