@@ -375,3 +375,50 @@ fn exact_is_not_built_for_lag_copper_loss_or_the_semi_active_damper() {
         );
     }
 }
+
+/// `simulation.integrator` from a scenario file: `exact` reaches the run loop (the summary agrees with
+/// the RK4 run's within 1e-6 relative on the ride figures, but is not the same to the last bit, so the
+/// exact step did run), and an unknown value is refused naming the field, its line and column and the
+/// allowed values.
+#[test]
+fn the_integrator_is_read_from_the_scenario_and_checked() {
+    use ashev_core::record::NullSink;
+    use ashev_core::sim::Prepared;
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/ride_bump.yaml"),
+    )
+    .unwrap();
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let run = |integrator: &str| {
+        let t = text.replace(
+            "  output_decimation: 10\n",
+            &format!("  output_decimation: 10\n  integrator: {integrator}\n"),
+        );
+        let s = scenario::load_str(&t, &base.join("ride_bump.yaml")).unwrap();
+        let v = &s.variants[1];
+        let p = Prepared::new(&s.name, v, &s.base_dir).unwrap();
+        p.run(&mut NullSink).unwrap().ride.unwrap()
+    };
+    let (rk4, exact) = (run("rk4"), run("exact"));
+    let pairs = [
+        (rk4.bounce_acc_rms_m_per_s2, exact.bounce_acc_rms_m_per_s2),
+        (rk4.pitch_acc_rms_rad_per_s2, exact.pitch_acc_rms_rad_per_s2),
+        (rk4.iso2631_wk_rms_m_per_s2, exact.iso2631_wk_rms_m_per_s2),
+    ];
+    for (a, b) in pairs {
+        assert!((a - b).abs() <= 1e-6 * a.abs(), "{a} vs {b}");
+    }
+    assert_ne!(rk4.bounce_acc_rms_m_per_s2, exact.bounce_acc_rms_m_per_s2);
+
+    let bad = text.replace(
+        "  output_decimation: 10\n",
+        "  output_decimation: 10\n  integrator: magic\n",
+    );
+    let e = scenario::load_str(&bad, Path::new("bad.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bad.yaml:22:") && e.contains("simulation.integrator") && e.contains("`rk4`"),
+        "{e}"
+    );
+}
