@@ -197,4 +197,70 @@ mod tests {
             "float64 time_s # s\nfloat64 soc # 1\n"
         );
     }
+
+    /// A round trip through the `mcap` crate's reader: the chunks are zstd, every message is the CDR
+    /// header and the row's values as little-endian f64 in schema order, the metadata records are there.
+    #[test]
+    fn rows_round_trip_as_cdr_in_zstd_chunks_with_metadata() {
+        let dir = std::env::temp_dir().join(format!("ashev-mcap-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("channels.mcap");
+        let mut sink = McapSink::create(&path).unwrap();
+        sink.set_scenario("demo", "version: 1\n");
+        sink.groups(&[("/a", 1..3), ("/b", 3..4)]).unwrap();
+        sink.begin(&["time_s", "x_m", "y_w", "soc"]).unwrap();
+        let rows = [
+            [0.0, 1.5, -2.0, 0.6],
+            [0.01, f64::MIN_POSITIVE, 1e300, 0.55],
+        ];
+        for r in &rows {
+            sink.row(r).unwrap();
+        }
+        sink.finish().unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        let mut got: Vec<(String, Vec<f64>)> = Vec::new();
+        for m in mcap::MessageStream::new(&bytes).unwrap() {
+            let m = m.unwrap();
+            let schema = m.channel.schema.as_ref().unwrap();
+            assert_eq!(
+                (
+                    schema.encoding.as_str(),
+                    m.channel.message_encoding.as_str()
+                ),
+                ("ros2msg", "cdr")
+            );
+            assert_eq!(&m.data[..4], &CDR_LE);
+            let values = m.data[4..]
+                .chunks_exact(8)
+                .map(|b| f64::from_le_bytes(b.try_into().unwrap()))
+                .collect();
+            got.push((m.channel.topic.clone(), values));
+        }
+        let want: Vec<(String, Vec<f64>)> = rows
+            .iter()
+            .flat_map(|r| {
+                [
+                    ("/a".to_string(), r[..3].to_vec()),
+                    ("/b".to_string(), vec![r[0], r[3]]),
+                ]
+            })
+            .collect();
+        assert_eq!(got, want);
+        let (mut compressions, mut metadata) = (Vec::new(), BTreeMap::new());
+        for rec in mcap::read::LinearReader::new(&bytes).unwrap() {
+            match rec.unwrap() {
+                mcap::records::Record::Chunk { header, .. } => {
+                    compressions.push(header.compression)
+                }
+                mcap::records::Record::Metadata(m) => {
+                    metadata.insert(m.name, m.metadata);
+                }
+                _ => {}
+            }
+        }
+        assert!(!compressions.is_empty() && compressions.iter().all(|c| c == "zstd"));
+        assert_eq!(metadata["ashev"]["version"], env!("CARGO_PKG_VERSION"));
+        assert_eq!(metadata["scenario"]["text"], "version: 1\n");
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
