@@ -146,9 +146,15 @@ fn main() -> ExitCode {
                 return ExitCode::from(EXIT_BAD_INPUT);
             }
             interrupt::clean_up_on_signal(&out);
-            let code = run(
-                &files, &out, decimate, &formats, threads, quiet, max_steps, table,
-            );
+            let options = RunOptions {
+                decimate,
+                formats: &formats,
+                threads,
+                quiet,
+                max_steps,
+                table,
+            };
+            let code = run(&files, &out, &options);
             if report && code == ExitCode::SUCCESS {
                 write_report(&out, None, quiet)
             } else {
@@ -272,16 +278,25 @@ struct Job {
     progress: AtomicU64,
 }
 
-fn run(
-    files: &[PathBuf],
-    out: &std::path::Path,
+/// How `ashev run` runs and reports (its command-line options).
+struct RunOptions<'a> {
     decimate: Option<u64>,
-    formats: &[ChannelFormat],
+    formats: &'a [ChannelFormat],
     threads: Option<u64>,
     quiet: bool,
     max_steps: Option<u64>,
     table: table::TableForm,
-) -> ExitCode {
+}
+
+fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> ExitCode {
+    let &RunOptions {
+        decimate,
+        formats,
+        threads,
+        quiet,
+        max_steps,
+        table,
+    } = options;
     // A file that cannot be read or whose base is wrong stops everything before anything is written; a
     // variant whose own overrides are wrong is reported and the others still run.
     let mut scenarios = Vec::new();
