@@ -479,3 +479,17 @@ fn deep_nesting_in_a_vehicle_or_map_file_is_refused_too() {
     );
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn a_step_limit_caused_by_a_variants_override_is_reported_at_the_override() {
+    let yaml = format!(
+        "{HEAD}road: {{bumps: {{}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\nvariants:\n  - name: passive\n  - name: lqr\n    suspension: {{control: {{lqr: {{weights: {{force: 1e-12}}}}}}}}\n"
+    );
+    let (_, failed) = scenario::load_str_lenient(&yaml, Path::new("s.yaml")).unwrap();
+    assert_eq!(failed.len(), 1);
+    let e = failed[0].1.to_string();
+    assert!(
+        e.starts_with("s.yaml:8:5: variants[1].suspension: with this variant's `suspension`, simulation.dt_s must be in (0, "),
+        "{e}"
+    );
+}

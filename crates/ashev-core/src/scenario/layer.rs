@@ -96,9 +96,30 @@ pub(super) fn load_variant(
     let mut doc = Value::Mapping(base.clone());
     deep_merge(&mut doc, overlay, "");
     build_variant(src, vi, doc, name, base_dir).map_err(|f| match f {
-        Refused::At(segs, msg) => src.error(vi, &segs, msg),
+        Refused::At(segs, msg) => match step_limit_from_override(&segs, &msg, overlay) {
+            // The base's dt_s is fine for the base; the variant's override is what needs a smaller step.
+            Some(cause) => src.error(
+                vi,
+                &cause,
+                format!("with this variant's `{cause}`, simulation.dt_s {msg}"),
+            ),
+            None => src.error(vi, &segs, msg),
+        },
         Refused::Vehicle(e) => e,
     })
+}
+
+/// The section of a variant's overrides (`suspension`, else `vehicle`) that set the mode the step limit
+/// is about, when `simulation.dt_s` is too large for the model and the variant does not set dt_s itself.
+fn step_limit_from_override(field: &FieldPath, msg: &str, overlay: &Value) -> Option<FieldPath> {
+    let dt = FieldPath::root().key("simulation").key("dt_s");
+    if *field != dt || !msg.contains(" to resolve ") || dt.get(overlay).is_some() {
+        return None;
+    }
+    ["suspension", "vehicle"]
+        .into_iter()
+        .map(|k| FieldPath::root().key(k))
+        .find(|p| p.get(overlay).is_some())
 }
 
 /// Why a layered document is not a variant.
