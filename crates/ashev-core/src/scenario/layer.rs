@@ -109,17 +109,15 @@ pub(super) fn load_variant(
     })
 }
 
-/// The section of a variant's overrides (`suspension`, else `vehicle`) that set the mode the step limit
-/// is about, when `simulation.dt_s` is too large for the model and the variant does not set dt_s itself.
+/// The variant's `suspension` override, when it set the control-law mode that makes
+/// `simulation.dt_s` too large (a mode faster than the car's wheel hop) and the variant does not set
+/// dt_s itself: that override, not the base's dt_s, is what needs the smaller step.
 fn step_limit_from_override(field: &FieldPath, msg: &str, overlay: &Value) -> Option<FieldPath> {
     let dt = FieldPath::root().key("simulation").key("dt_s");
-    if *field != dt || !msg.contains(" to resolve ") || dt.get(overlay).is_some() {
-        return None;
-    }
-    ["suspension", "vehicle"]
-        .into_iter()
-        .map(|k| FieldPath::root().key(k))
-        .find(|p| p.get(overlay).is_some())
+    let suspension = FieldPath::root().key("suspension");
+    let from_control = msg.contains("a mode of the suspension's control law");
+    (*field == dt && from_control && dt.get(overlay).is_none() && suspension.get(overlay).is_some())
+        .then_some(suspension)
 }
 
 /// Why a layered document is not a variant.
