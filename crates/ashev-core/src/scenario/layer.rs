@@ -96,9 +96,28 @@ pub(super) fn load_variant(
     let mut doc = Value::Mapping(base.clone());
     deep_merge(&mut doc, overlay, "");
     build_variant(src, vi, doc, name, base_dir).map_err(|f| match f {
-        Refused::At(segs, msg) => src.error(vi, &segs, msg),
+        Refused::At(segs, msg) => match step_limit_from_override(&segs, &msg, overlay) {
+            // The base's dt_s is fine for the base; the variant's override is what needs a smaller step.
+            Some(cause) => src.error(
+                vi,
+                &cause,
+                format!("with this variant's `{cause}`, simulation.dt_s {msg}"),
+            ),
+            None => src.error(vi, &segs, msg),
+        },
         Refused::Vehicle(e) => e,
     })
+}
+
+/// The variant's `suspension` override, when it set the control-law mode that makes
+/// `simulation.dt_s` too large (a mode faster than the car's wheel hop) and the variant does not set
+/// dt_s itself: that override, not the base's dt_s, is what needs the smaller step.
+fn step_limit_from_override(field: &FieldPath, msg: &str, overlay: &Value) -> Option<FieldPath> {
+    let dt = FieldPath::root().key("simulation").key("dt_s");
+    let suspension = FieldPath::root().key("suspension");
+    let from_control = msg.contains("a mode of the suspension's control law");
+    (*field == dt && from_control && dt.get(overlay).is_none() && suspension.get(overlay).is_some())
+        .then_some(suspension)
 }
 
 /// Why a layered document is not a variant.
