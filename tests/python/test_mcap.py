@@ -50,6 +50,12 @@ def test_bumpy_ece_writes_three_files_and_the_mcap_holds_the_channels(cli_out: P
         assert all(counts[c.id] == n_rows for c in topics.values())
         metadata = {m.name: m.metadata for m in reader.iter_metadata()}
         assert metadata["ashev"]["version"]
+        # The run's scenario: its name, and the variant's layered spec as YAML (the HEV variants' own
+        # powertrain).
+        assert metadata["scenario"]["name"] == "bumpy_ece"
+        spec_text = metadata["scenario"]["text"]
+        assert ("parallel_hev" in spec_text) == variant.startswith("hev")
+        assert ("conventional" in spec_text) == variant.startswith("conventional")
         fields: set[str] = set()
         last_t = -1
         for i, (_, channel, message, decoded) in enumerate(

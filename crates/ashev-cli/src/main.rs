@@ -4,7 +4,7 @@ mod interrupt;
 mod stdout;
 
 use ashev_core::batch;
-use ashev_core::output::{self, write_result_with, Format};
+use ashev_core::output::{self, write_result_described, Format};
 use ashev_core::record::{NullSink, Summary};
 use ashev_core::scenario::{self, Scenario, Variant};
 use ashev_core::sim::Prepared;
@@ -272,6 +272,8 @@ struct Job {
     /// Whether the variant writes its folder (a sweep's runs with `--formats none` do not).
     writes_folder: bool,
     variant: String,
+    /// The variant's layered spec as YAML, for the MCAP's `scenario` metadata record.
+    spec_yaml: String,
     prepared: Prepared,
     dir: PathBuf,
     /// Steps finished so far (read by the progress display).
@@ -351,6 +353,7 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
                     file: *file,
                     writes_folder: !(s.sweep.is_some() && no_channels),
                     variant: v.name.clone(),
+                    spec_yaml: output::variant_yaml(v),
                     prepared: p,
                     dir: out.join(&s.name).join(&v.name),
                     progress: AtomicU64::new(0),
@@ -470,7 +473,8 @@ fn run_job(job: &Job, formats: &[ChannelFormat]) -> ashev_core::Result<Summary> 
             .prepared
             .run_observed(&mut NullSink, Some(&job.progress));
     }
-    let (summary, _) = write_result_with(&job.dir, &files, |sink| {
+    let scenario = (job.scenario.as_str(), job.spec_yaml.as_str());
+    let (summary, _) = write_result_described(&job.dir, &files, scenario, |sink| {
         job.prepared.run_observed(sink, Some(&job.progress))
     })?;
     Ok(summary)

@@ -78,7 +78,8 @@ impl McapSink {
         })
     }
 
-    /// Record the scenario the run came from (its name and the text of its file) as the `scenario`
+    /// Record the scenario the run came from (its name and a text: the CLI gives the variant's layered
+    /// spec as YAML, [`super::variant_yaml`]) as the `scenario`
     /// metadata record.
     pub fn set_scenario(&mut self, name: &str, text: &str) {
         self.scenario = Some((name.to_string(), text.to_string()));

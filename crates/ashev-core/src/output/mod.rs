@@ -251,13 +251,31 @@ pub fn write_result_with(
     formats: &[Format],
     fill: impl FnOnce(&mut dyn Sink) -> Result<Summary>,
 ) -> Result<(Summary, PathBuf)> {
-    write_staged(dir, formats, fill, summary_json)
+    write_staged(dir, formats, None, fill, summary_json)
+}
+
+/// [`write_result_with`], the channels.mcap also carrying a `scenario` metadata record: the scenario's
+/// `name` and `text`, the variant as it ran (e.g. its layered spec as YAML, [`variant_yaml`]).
+pub fn write_result_described(
+    dir: &Path,
+    formats: &[Format],
+    scenario: (&str, &str),
+    fill: impl FnOnce(&mut dyn Sink) -> Result<Summary>,
+) -> Result<(Summary, PathBuf)> {
+    write_staged(dir, formats, Some(scenario), fill, summary_json)
+}
+
+/// The layered, checked spec of `variant` as YAML (every default filled in): what the run was given,
+/// whichever file, variant and sweep point it came from.
+pub fn variant_yaml(variant: &crate::scenario::Variant) -> String {
+    serde_yaml::to_string(&variant.spec).unwrap_or_default()
 }
 
 /// [`write_result_with`] for any result `T` of `fill` whose `summary.json` text is `json(&T)`.
 fn write_staged<T>(
     dir: &Path,
     formats: &[Format],
+    scenario: Option<(&str, &str)>,
     fill: impl FnOnce(&mut dyn Sink) -> Result<T>,
     json: impl FnOnce(&T) -> String,
 ) -> Result<(T, PathBuf)> {
@@ -270,6 +288,9 @@ fn write_staged<T>(
         true => Some(McapSink::create(staged.path().join("channels.mcap"))?),
         false => None,
     };
+    if let (Some(m), Some((name, text))) = (mcap.as_mut(), scenario) {
+        m.set_scenario(name, text);
+    }
     let mut sinks: Vec<&mut dyn Sink> = Vec::new();
     if let Some(c) = csv.as_mut() {
         sinks.push(c);
@@ -318,7 +339,7 @@ pub fn write_result_text(
         }
         Ok(())
     };
-    let (_, path) = write_staged(dir, &formats, fill, |_| summary_json.to_string())?;
+    let (_, path) = write_staged(dir, &formats, None, fill, |_| summary_json.to_string())?;
     Ok(path)
 }
 
