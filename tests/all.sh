@@ -44,7 +44,7 @@ IFS=: read -ra path_dirs <<< "$PATH"
 for d in "${path_dirs[@]}"; do
     [ -n "$d" ] && [ ! -x "$d/cargo" ] && no_cargo_path="${no_cargo_path:+$no_cargo_path:}$d"
 done
-wheel_env=target/py-wheel-venv
+wheel_env="$PWD/target/py-wheel-venv"
 rm -rf "$wheel_env"
 python3 -m venv "$wheel_env"
 if env PATH="$wheel_env/bin:$no_cargo_path" sh -c 'command -v cargo' >/dev/null; then
