@@ -19,17 +19,16 @@ pub fn render(s: &Scenario) -> String {
                 out.push_str("  the eigenvalue iteration did not converge: no modes\n")
             }
             Some(m) => {
+                let labels: Vec<String> = m.iter().map(modes::label).collect();
+                let w = labels.iter().map(String::len).max().unwrap_or(4).max(6);
                 out.push_str(&format!(
-                    "  {:<26} {:>10} {:>9} {:>13}\n",
+                    "  {:<w$} {:>10} {:>9} {:>13}\n",
                     "mode", "natural Hz", "damped Hz", "damping ratio"
                 ));
-                for mode in &m {
+                for (mode, label) in m.iter().zip(&labels) {
                     out.push_str(&format!(
-                        "  {:<26} {:>10.3} {:>9.3} {:>13.3}\n",
-                        modes::label(mode),
-                        mode.natural_hz,
-                        mode.damped_hz,
-                        mode.damping_ratio
+                        "  {label:<w$} {:>10.3} {:>9.3} {:>13.3}\n",
+                        mode.natural_hz, mode.damped_hz, mode.damping_ratio
                     ));
                 }
                 for kind in modes::not_oscillating(&m) {
