@@ -24,12 +24,13 @@ echo "== Python: a fresh venv, the wheel installed with the README's command, th
 # minutes, later ones reuse target/release). numpy is the module's one dependency; pytest runs the suite,
 # pandas and mypy let the to_pandas and typing tests run instead of being skipped; matplotlib draws
 # Result.plot (tests/python/test_report.py); dask and distributed run the sweep on a LocalCluster of two
-# worker processes (tests/python/test_sweep.py); jsonschema and pyyaml check the shipped scenarios against
-# `ashev schema` (tests/python/test_schema.py).
+# worker processes (tests/python/test_sweep.py); pymoo is examples/optimise.py's NSGA-II
+# (tests/python/test_optimise.py); jsonschema and pyyaml check the shipped scenarios against
+# `ashev schema` (tests/python/test_schema.py); mcap and mcap-ros2-support read the MCAP files (CDR).
 py_env=target/py-test-venv
 rm -rf "$py_env"
 python3 -m venv "$py_env"
-"$py_env/bin/python" -m pip install --quiet --disable-pip-version-check numpy pytest mypy pandas mcap dask distributed matplotlib jsonschema pyyaml
+"$py_env/bin/python" -m pip install --quiet --disable-pip-version-check numpy pytest mypy pandas mcap mcap-ros2-support dask distributed matplotlib pymoo jsonschema pyyaml
 "$py_env/bin/python" -m pip install --disable-pip-version-check --no-cache-dir ./crates/ashev-py
 echo "== Python: the abi3 wheel built by maturin, installed into a fresh venv with no cargo on PATH"
 # What a user without Rust does (README, Python): install the built wheel. The install runs with every

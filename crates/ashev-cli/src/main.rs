@@ -1,5 +1,8 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
+mod interrupt;
+mod stdout;
+
 use ashev_core::batch;
 use ashev_core::output::{self, write_result_with, Format};
 use ashev_core::record::{NullSink, Summary};
@@ -11,8 +14,10 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicU64, Ordering};
+use stdout::say;
 
 mod modes;
+mod perf;
 mod schema;
 mod table;
 mod validate;
@@ -55,6 +60,9 @@ enum Command {
         /// needs the CSV channels.
         #[arg(long)]
         report: bool,
+        /// The step budget of every run (overrides `simulation.max_steps`; default 2e8).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        max_steps: Option<u64>,
         /// Form of the comparison table on standard output (csv and json: full precision; the
         /// "results written" line then goes to standard error).
         #[arg(long, value_enum, default_value = "text")]
@@ -69,11 +77,27 @@ enum Command {
         #[arg(long, short)]
         output: Option<PathBuf>,
     },
+    /// Vehicle performance (PNGV): full-load 0-60, 40-60, 0-85 mph, maximum speed and the grade held
+    /// at 55 mph of every variant with a powertrain; a table and `OUT/<scenario>/<variant>/performance.json`.
+    Perf {
+        /// Scenario files (YAML).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "results")]
+        out: PathBuf,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
     /// Check scenario files without running them.
     Validate {
         /// Scenario files (YAML), or `builtin:NAME`.
         #[arg(required = true)]
         files: Vec<PathBuf>,
+        /// The step budget of every run (overrides `simulation.max_steps`; default 2e8).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        max_steps: Option<u64>,
     },
     /// List the built-in drive cycles and vehicles.
     List,
@@ -92,7 +116,7 @@ enum Command {
 enum ChannelFormat {
     /// `channels.csv`, one column per channel, units in the header.
     Csv,
-    /// `channels.mcap`, JSON topics per subsystem (Foxglove, `mcap` tools).
+    /// `channels.mcap`, CDR topics per subsystem, zstd chunks (Foxglove, `mcap` tools).
     Mcap,
     /// No channel file.
     None,
@@ -114,13 +138,17 @@ fn main() -> ExitCode {
             threads,
             quiet,
             report,
+            max_steps,
             table,
         } => {
             if report && !formats.contains(&ChannelFormat::Csv) {
                 eprintln!("error: --report needs the CSV channels: add csv to --formats");
                 return ExitCode::from(EXIT_BAD_INPUT);
             }
-            let code = run(&files, &out, decimate, &formats, threads, quiet, table);
+            interrupt::clean_up_on_signal(&out);
+            let code = run(
+                &files, &out, decimate, &formats, threads, quiet, max_steps, table,
+            );
             if report && code == ExitCode::SUCCESS {
                 write_report(&out, None, quiet)
             } else {
@@ -128,19 +156,20 @@ fn main() -> ExitCode {
             }
         }
         Command::Report { results, output } => write_report(&results, output.as_deref(), false),
-        Command::Validate { files } => validate::validate(&files),
+        Command::Perf { files, out, quiet } => perf::perf(&files, &out, quiet),
+        Command::Validate { files, max_steps } => validate::validate(&files, max_steps),
         Command::List => {
             list();
             ExitCode::SUCCESS
         }
         Command::Schema => {
-            print!("{}", schema::render());
+            say!("{}", (schema::render()).trim_end_matches('\n'));
             ExitCode::SUCCESS
         }
-        Command::Modes { files } => match load_all(&files) {
+        Command::Modes { files } => match load_all(&files, None) {
             Ok(scenarios) => {
                 for s in &scenarios {
-                    print!("{}", modes::render(s));
+                    say!("{}", (modes::render(s)).trim_end_matches('\n'));
                 }
                 ExitCode::SUCCESS
             }
@@ -157,7 +186,7 @@ fn write_report(
     match ashev_core::report::write(results, html) {
         Ok(w) => {
             if !quiet {
-                println!(
+                say!(
                     "report written to {} ({} figure(s))",
                     w.html.display(),
                     w.figures.len()
@@ -172,12 +201,18 @@ fn write_report(
     }
 }
 
-fn load_all(files: &[PathBuf]) -> Result<Vec<Scenario>, ExitCode> {
+fn load_all(files: &[PathBuf], max_steps: Option<u64>) -> Result<Vec<Scenario>, ExitCode> {
     let mut out = Vec::new();
     let mut ok = true;
     for f in files {
-        match scenario::load_any(f) {
-            Ok(s) => out.push(s),
+        match scenario::load_any_lenient_with(f, max_steps) {
+            Ok((s, failed)) => {
+                for (name, e) in &failed {
+                    eprintln!("error: variant `{name}` of {}: {e}", f.display());
+                }
+                ok &= failed.is_empty();
+                out.push(s);
+            }
             Err(e) => {
                 eprintln!("error: {e}");
                 ok = false;
@@ -211,17 +246,17 @@ fn list() {
     ];
     let maps = [K::Engine, K::Catalyst, K::Motor, K::Battery, K::Gearbox];
     for (kind, title) in sections {
-        println!("{title}");
+        say!("{title}");
         let kinds: &[K] = if kind == K::Engine { &maps } else { &[kind] };
         for r in kinds.iter().flat_map(|k| of_kind(*k)) {
             if kinds.len() > 1 {
-                println!("  {:<9} {:<16} {}", r.kind.name(), r.name, r.description());
+                say!("  {:<9} {:<16} {}", r.kind.name(), r.name, r.description());
             } else {
-                println!("  {:<16} {}", r.name, r.description());
+                say!("  {:<16} {}", r.name, r.description());
             }
         }
     }
-    println!("Roads (road: {{KIND: {{...}}}}): flat, bumps, sine, iso8608 (classes A-H), csv");
+    say!("Roads (road: {{KIND: {{...}}}}): flat, bumps, sine, iso8608 (classes A-H), csv");
 }
 
 struct Job {
@@ -244,6 +279,7 @@ fn run(
     formats: &[ChannelFormat],
     threads: Option<u64>,
     quiet: bool,
+    max_steps: Option<u64>,
     table: table::TableForm,
 ) -> ExitCode {
     // A file that cannot be read or whose base is wrong stops everything before anything is written; a
@@ -252,7 +288,7 @@ fn run(
     let mut bad_variants = 0;
     let mut bad_file = false;
     for f in files {
-        match scenario::load_any_lenient(f) {
+        match scenario::load_any_lenient_with(f, max_steps) {
             Ok((s, failed)) => {
                 for (name, e) in failed {
                     eprintln!("error: variant `{name}` of {}: {e}", f.display());
@@ -371,7 +407,7 @@ fn run(
             .map(|(_, o)| o.as_ref().map_err(String::clone))
             .collect();
         match output::write_sweep_csv(&out.join(&s.name), sweep, &rows) {
-            Ok(p) if !quiet => println!(
+            Ok(p) if !quiet => say!(
                 "sweep of {} points x {} variant(s) written to {}",
                 sweep.points.len(),
                 sweep.runs.len() / sweep.points.len().max(1),
@@ -389,9 +425,9 @@ fn run(
             .iter()
             .map(|(j, s)| (j.scenario.as_str(), j.variant.as_str(), s.clone()))
             .collect();
-        print!("{}", table::render(&rows, table));
+        say!("{}", (table::render(&rows, table)).trim_end_matches('\n'));
         if matches!(table, table::TableForm::Text | table::TableForm::Markdown) {
-            println!("results written to {}", out.display());
+            say!("results written to {}", out.display());
         } else {
             eprintln!("results written to {}", out.display());
         }

@@ -1,23 +1,26 @@
 //! `ashev validate FILE...`: each file loaded, checked and every variant built (maps, rule bases, road
 //! and cycle files) without running; one line per file, `ok` or its errors, and under a good file the
 //! settings that take no effect (`ashev_core::scenario::shadow`).
+use crate::stdout::say;
 use ashev_core::scenario::{self, shadow, Scenario};
 use ashev_core::sim::Prepared;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-/// Check one file: the scenario, or every error (printed by the caller).
-fn check(f: &Path) -> Result<Scenario, Vec<String>> {
-    let s = scenario::load_any(f).map_err(|e| vec![e.to_string()])?;
-    let errors: Vec<String> = s
-        .variants
+/// Check one file with the step budget `max_steps` (None: the file's): the scenario, or every error
+/// (printed by the caller): variants refused at load and variants that cannot be built.
+fn check(f: &Path, max_steps: Option<u64>) -> Result<Scenario, Vec<String>> {
+    let (s, failed) =
+        scenario::load_any_lenient_with(f, max_steps).map_err(|e| vec![e.to_string()])?;
+    let mut errors: Vec<String> = failed
         .iter()
-        .filter_map(|v| {
-            Prepared::new(&s.name, v, &s.base_dir)
-                .err()
-                .map(|e| format!("variant `{}` of {}: {e}", v.name, s.path.display()))
-        })
+        .map(|(name, e)| format!("variant `{name}` of {}: {e}", f.display()))
         .collect();
+    errors.extend(s.variants.iter().filter_map(|v| {
+        Prepared::new(&s.name, v, &s.base_dir)
+            .err()
+            .map(|e| format!("variant `{}` of {}: {e}", v.name, s.path.display()))
+    }));
     if errors.is_empty() {
         Ok(s)
     } else {
@@ -26,13 +29,13 @@ fn check(f: &Path) -> Result<Scenario, Vec<String>> {
 }
 
 /// Validate every file; exit code 2 if any is bad (the good ones are still reported `ok`).
-pub fn validate(files: &[PathBuf]) -> ExitCode {
+pub fn validate(files: &[PathBuf], max_steps: Option<u64>) -> ExitCode {
     let mut ok = true;
     for f in files {
-        match check(f) {
+        match check(f, max_steps) {
             Ok(s) => {
                 let names: Vec<_> = s.variants.iter().map(|v| v.name.as_str()).collect();
-                println!(
+                say!(
                     "{}: ok ({} variant(s): {})",
                     s.path.display(),
                     names.len(),
@@ -41,7 +44,7 @@ pub fn validate(files: &[PathBuf]) -> ExitCode {
                 match shadow::shadowed_in_file(&s) {
                     Ok(found) => {
                         for sh in found {
-                            println!("  warning: `{}` takes no effect: {}", sh.path, sh.reason);
+                            say!("  warning: `{}` takes no effect: {}", sh.path, sh.reason);
                         }
                     }
                     Err(e) => eprintln!("warning: {e}"),

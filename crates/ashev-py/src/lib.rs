@@ -12,6 +12,7 @@ use std::path::PathBuf;
 
 mod errors;
 mod interrupt;
+mod perf;
 mod result;
 mod run;
 mod scenario;
@@ -234,6 +235,7 @@ fn ashev_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sweep::_run_sweep_task, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::_run_sweep_tasks, m)?)?;
     m.add_function(wrap_pyfunction!(_report, m)?)?;
+    m.add_function(wrap_pyfunction!(perf::performance, m)?)?;
     m.add_function(wrap_pyfunction!(maps, m)?)?;
     m.add_function(wrap_pyfunction!(cycles, m)?)?;
     m.add_function(wrap_pyfunction!(vehicles, m)?)?;

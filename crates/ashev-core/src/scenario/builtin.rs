@@ -4,7 +4,9 @@
 //! The scenario keeps `builtin:NAME` as its path: messages name it, and a relative path inside it (the
 //! shipped ones have none) would resolve against the working folder.
 
-use super::load::{load, load_lenient, load_str, load_str_lenient};
+use super::load::{
+    load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,
+};
 use super::spec::Scenario;
 use crate::error::{Error, Result};
 use crate::resources::{self, ResourceKind};
@@ -37,7 +39,7 @@ pub fn builtin_text(path: &Path) -> Option<Result<&'static str>> {
 pub fn read_text(path: &Path) -> Result<String> {
     match builtin_text(path) {
         Some(text) => text.map(str::to_string),
-        None => std::fs::read_to_string(path).map_err(Error::io(path)),
+        None => crate::input::read_text(path, crate::input::FileKind::Scenario),
     }
 }
 
@@ -47,6 +49,18 @@ pub fn load_any(path: impl AsRef<Path>) -> Result<Scenario> {
     match builtin_text(path) {
         Some(text) => load_str(text?, path),
         None => load(path),
+    }
+}
+
+/// [`load_lenient_with`] (the step budget set to `max_steps`), taking `builtin:NAME` too.
+pub fn load_any_lenient_with(
+    path: impl AsRef<Path>,
+    max_steps: Option<u64>,
+) -> Result<(Scenario, Vec<(String, Error)>)> {
+    let path = path.as_ref();
+    match builtin_text(path) {
+        Some(text) => load_str_lenient_with(text?, path, max_steps),
+        None => load_lenient_with(path, max_steps),
     }
 }
 

@@ -23,6 +23,7 @@ mod load;
 pub mod locate;
 pub mod modes;
 pub mod path;
+mod run_length;
 pub mod schema;
 pub mod shadow;
 mod source;
@@ -30,11 +31,15 @@ mod spec;
 pub mod sweep;
 
 pub use builder::ScenarioBuilder;
-pub use builtin::{builtin_text, load_any, load_any_lenient, read_text, BUILTIN_PREFIX};
-pub use load::{load, load_lenient, load_str, load_str_lenient};
+pub use builtin::{
+    builtin_text, load_any, load_any_lenient, load_any_lenient_with, read_text, BUILTIN_PREFIX,
+};
+pub use load::{
+    load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,
+};
 pub use spec::{
-    Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
-    SCENARIO_VERSION,
+    Integrator, Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
+    DEFAULT_MAX_STEPS, SCENARIO_VERSION,
 };
 
 #[cfg(test)]

@@ -36,14 +36,45 @@ pub struct SimulationSpec {
     /// Write every n-th step, and the last, to the channel outputs (default 10: 100 Hz at 1 ms).
     #[serde(default = "default_decimation")]
     pub output_decimation: u32,
-    /// With a ride and a powertrain: the powertrain steps every n ride steps (default 1, the study's
-    /// "fined" powertrain; n > 1 is multi-rate, the AS energy of the n steps handed over as mean power).
+    /// With a ride and a powertrain: the powertrain steps every n ride steps (default 2, the largest n
+    /// whose shipped summaries stay within 0.1 % of n = 1, docs/PERFORMANCE.md; n = 1 is the study's
+    /// single-rate "fined" powertrain; n > 1 is multi-rate, the AS energy of the n steps handed over as
+    /// mean power).
     #[serde(default = "default_pt_every")]
     pub powertrain_every_n_steps: u32,
     /// With a parallel HEV: run the zero-ΔSOC iteration (DESIGN §9) and report the balanced run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soc_balance: Option<SocBalanceSpec>,
+    /// The step budget: most base steps (duration_s / dt_s) a run may take, in [1, 1e12] (default
+    /// [`DEFAULT_MAX_STEPS`]); a longer run is refused before it starts. `--max-steps` overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<u64>,
+    /// The ride integrator: `rk4` (default) or `exact` (the exact discretisation in contact, RK4 where a
+    /// tyre lifts off or a limit bites; `ride/exact.rs`).
+    #[serde(default)]
+    pub integrator: Integrator,
 }
+
+/// `simulation.integrator`: how the ride is stepped.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Classical RK4 on the full nonlinear model, every step.
+    #[default]
+    Rk4,
+    /// `x' = Φ x + Γ r` (exact for the linear model in contact, the road held as a quadratic over the
+    /// step), RK4 on the steps where a tyre lifts off or a force limit bites, and throughout for an
+    /// actuator with lag or copper loss or the semi-active damper.
+    Exact,
+}
+
+/// The default step budget (`simulation.max_steps`): 2e8 steps, 55 h simulated at the default 1 ms step,
+/// some 90 s of computing at the coupled run's ~0.45 µs a step (docs/PERFORMANCE.md).
+pub const DEFAULT_MAX_STEPS: u64 = 200_000_000;
+/// The largest step budget that may be asked for.
+pub const MAX_MAX_STEPS: u64 = 1_000_000_000_000;
 
 fn default_balance_tolerance() -> f64 {
     0.001
@@ -88,8 +119,12 @@ impl SocBalanceSpec {
     }
 }
 
+/// The default coupling rate, chosen from measurements (docs/PERFORMANCE.md, "Default coupling rate"):
+/// at n = 2 every shipped summary's fuel, emissions, AS energy, shortage and SOC stay within 0.1 % of
+/// n = 1 (worst 0.058 %, a shortage energy); at n = 3, 4 and 5 a shortage energy moves 7.4 %, 0.28 %
+/// and 0.45 %.
 fn default_pt_every() -> u32 {
-    1
+    2
 }
 
 impl Default for SimulationSpec {
@@ -100,6 +135,8 @@ impl Default for SimulationSpec {
             output_decimation: default_decimation(),
             powertrain_every_n_steps: default_pt_every(),
             soc_balance: None,
+            max_steps: None,
+            integrator: Integrator::default(),
         }
     }
 }
@@ -119,6 +156,14 @@ impl SimulationSpec {
         }
         if let Some(b) = &self.soc_balance {
             b.validate().map_err(|e| e.within("soc_balance"))?;
+        }
+        if let Some(m) = self.max_steps {
+            if !(1..=MAX_MAX_STEPS).contains(&m) {
+                return Err(Invalid::new(
+                    "max_steps",
+                    format!("must be an integer in [1, {MAX_MAX_STEPS}], got {m}"),
+                ));
+            }
         }
         if !(1..=100_000).contains(&self.powertrain_every_n_steps) {
             return Err(Invalid::new(

@@ -9,6 +9,7 @@
 //! SOCs until the SOC ends where it started. `observe` is how another thread follows a run and cancels it.
 
 mod balance;
+mod finite;
 mod observe;
 mod prepare;
 mod run;

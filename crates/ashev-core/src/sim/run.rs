@@ -1,7 +1,9 @@
-//! The run loop of a [`Prepared`] variant: each base step advances the ride by one RK4 step and hands
+//! The run loop of a [`Prepared`] variant: each base step advances the ride by one step (RK4, or the
+//! exact discretisation with `simulation.integrator: exact`) and hands
 //! it to the recorder, steps the powertrain every n ride steps with the supply energy of those steps,
 //! and streams every `decimation`-th row to the sink.
 
+use super::finite;
 use super::observe::Observer;
 use super::prepare::{Prepared, RidePart};
 use crate::cycle::{Cursor, DriveCycle};
@@ -58,15 +60,29 @@ impl RideRun {
     fn advance(&mut self, part: &RidePart, cycle: &DriveCycle, t: f64, h: f64) -> Result<()> {
         let road_mid = part.road_at(cycle.distance_m_from((t - h) + 0.5 * h, &mut self.cursor));
         let f = &mut self.frame;
+        let road_start = f.road_m;
         f.road_m = part.road_at(cycle.distance_m_from(t, &mut self.cursor));
-        part.model.rk4_step(
-            &mut f.state,
-            &mut f.derivative,
-            &mut f.corners,
-            h,
-            &road_mid,
-            &f.road_m,
-        );
+        match &part.exact {
+            Some(exact) => {
+                part.model.exact_step(
+                    exact,
+                    &mut f.state,
+                    &mut f.derivative,
+                    &mut f.corners,
+                    &road_start,
+                    &road_mid,
+                    &f.road_m,
+                );
+            }
+            None => part.model.rk4_step(
+                &mut f.state,
+                &mut f.derivative,
+                &mut f.corners,
+                h,
+                &road_mid,
+                &f.road_m,
+            ),
+        }
         // A non-finite entry makes the sum non-finite (inf - inf is NaN): one test per step, the search
         // for the entry only when it fails.
         let (x, k) = (&f.state, &f.derivative);
@@ -167,7 +183,10 @@ impl Prepared {
         let mut row = vec![0.0; names.len()];
         let ride_start = BASE_CHANNELS.len();
         let mut pt_values: Vec<f64> = Vec::with_capacity(names.len() - pt_start);
-        let mut last_step = PowertrainStep::default();
+        // The t = 0 row shows the powertrain's initial state, not zeros.
+        let mut last_step = pt
+            .as_ref()
+            .map_or_else(PowertrainStep::default, initial_step);
         let mut pt_t0 = 0.0;
         let mut pt_cursor = Cursor::default();
         let mut row_cursor = Cursor::default();
@@ -187,6 +206,7 @@ impl Prepared {
                         let as_load = ride
                             .as_mut()
                             .map_or(AsLoad::default(), |(_, run)| run.hand_over());
+                        finite::check_as_load(&as_load, t)?;
                         p.step_into(
                             t - pt_t0,
                             cycle.speed_m_per_s_from(pt_t0, &mut pt_cursor),
@@ -217,6 +237,7 @@ impl Prepared {
                     p.channel_values(&last_step, &mut pt_values);
                     row[pt_start..].copy_from_slice(&pt_values);
                 }
+                finite::check_row(&names, &row, t)?;
                 sink.row(&row)?;
             }
             to_row -= 1;
@@ -226,6 +247,8 @@ impl Prepared {
         let (ride_m, as_m) = match &ride {
             Some((_, run)) => {
                 let (r, a) = run.recorder.metrics(&run.frame, duration);
+                finite::check_section("ride", &r, duration)?;
+                finite::check_section("active_suspension", &a, duration)?;
                 (Some(r), Some(a))
             }
             None => (None, None),
@@ -249,4 +272,18 @@ impl Prepared {
             powertrain: pt.map(|p| p.summary()),
         })
     }
+}
+
+/// The channels of the powertrain at rest before its first step: the initial SOC and the battery's
+/// open-circuit voltage (HEV), the engine's and catalyst's initial temperatures; flows are zero.
+fn initial_step(p: &Powertrain) -> PowertrainStep {
+    let mut s = PowertrainStep::default();
+    let thermal = p.engine().thermal();
+    s.engine.thermal.engine_temp_c = thermal.engine_temp_c();
+    s.engine.thermal.catalyst_temp_c = thermal.catalyst_temp_c();
+    if let Some(e) = p.electric() {
+        s.soc = e.soc();
+        s.battery.voltage_v = e.voc_v(e.soc());
+    }
+    s
 }
