@@ -272,6 +272,8 @@ struct Job {
     progress: AtomicU64,
 }
 
+// One parameter per option of `ashev run` (the clap variant's fields, passed on as they are).
+#[allow(clippy::too_many_arguments)]
 fn run(
     files: &[PathBuf],
     out: &std::path::Path,
