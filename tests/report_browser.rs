@@ -41,7 +41,13 @@ fn the_report_opens_in_a_real_browser_with_its_table_and_every_figure() {
     let scenario = dir.join("bumpy_ece.yaml");
     std::fs::write(
         &scenario,
-        text.replace("  dt_s: 0.001\n", "  dt_s: 0.001\n  duration_s: 20.0\n"),
+        // Cut to 20 s, without the HEV's zero-ΔSOC iteration: the first 20 s of ECE-15 have no start SOC
+        // that ends where it began to the study's 1e-6, and the report does not need one.
+        text.replace("  dt_s: 0.001\n", "  dt_s: 0.001\n  duration_s: 20.0\n")
+            .replace(
+                "    simulation:\n      soc_balance: {tolerance: 1.0e-6, max_runs: 12}\n",
+                "",
+            ),
     )
     .unwrap();
     let out = dir.join("results");

@@ -11,6 +11,7 @@ import csv
 import inspect
 import json
 import os
+import pickle
 import sys
 from pathlib import Path
 
@@ -325,6 +326,8 @@ def test_write_mcap_gives_the_cli_file(tmp_path: Path, cli_out: Path) -> None:
     data = (d / "channels.mcap").read_bytes()
     assert data.startswith(b"\x89MCAP0\r\n")
     assert data == (cli_out / "ride_bump" / "passive" / "channels.mcap").read_bytes()
+    # The scenario record's text is the variant as it ran, also on the Result.
+    assert "mode: passive" in r.spec_yaml and pickle.loads(pickle.dumps(r)).spec_yaml == r.spec_yaml
 
 
 def test_write_rejects_unknown_or_no_formats(tmp_path: Path) -> None:

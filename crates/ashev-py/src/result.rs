@@ -22,10 +22,12 @@ pub struct PyRunResult {
     headline: String,
     summary_json: String,
     channels: MemorySink,
+    /// The variant's layered spec as YAML (empty for a loaded result).
+    spec_yaml: String,
 }
 
 impl PyRunResult {
-    pub fn new(summary: Summary, channels: MemorySink) -> Self {
+    pub fn new(summary: Summary, channels: MemorySink, spec_yaml: String) -> Self {
         let run = &summary.run;
         let mut headline = format!(
             "{} s, {} rows",
@@ -47,6 +49,7 @@ impl PyRunResult {
             headline,
             summary_json: output::summary_json(&summary),
             channels,
+            spec_yaml,
         }
     }
 }
@@ -65,7 +68,7 @@ fn array<'py>(slf: &Bound<'py, PyRunResult>, i: usize) -> PyResult<Bound<'py, Py
 }
 
 /// What a pickled `Result` carries: scenario, variant, headline, summary.json text, channel names,
-/// channel columns, channel groups (name, first, end).
+/// channel columns, channel groups (name, first, end), the variant's spec as YAML.
 pub type ResultState = (
     String,
     String,
@@ -74,12 +77,13 @@ pub type ResultState = (
     Vec<String>,
     Vec<Vec<f64>>,
     Vec<(String, usize, usize)>,
+    String,
 );
 
 /// Rebuild a `Result` from its pickled state (see `Result.__reduce__`; not public API).
 #[pyfunction]
 pub fn _result_from_state(state: ResultState) -> PyRunResult {
-    let (scenario, variant, headline, summary_json, names, columns, groups) = state;
+    let (scenario, variant, headline, summary_json, names, columns, groups, spec_yaml) = state;
     PyRunResult {
         scenario,
         variant,
@@ -90,6 +94,7 @@ pub fn _result_from_state(state: ResultState) -> PyRunResult {
             columns,
             groups: groups.into_iter().map(|(t, a, b)| (t, a..b)).collect(),
         },
+        spec_yaml,
     }
 }
 
@@ -137,6 +142,7 @@ pub fn load_result(py: Python<'_>, path: PathBuf) -> PyResult<PyRunResult> {
                     columns,
                     groups: Vec::new(),
                 },
+                spec_yaml: String::new(),
             })
         })
     })
@@ -145,6 +151,14 @@ pub fn load_result(py: Python<'_>, path: PathBuf) -> PyResult<PyRunResult> {
 
 #[pymethods]
 impl PyRunResult {
+    /// The variant as it ran: its layered spec (the file, the variant's overrides and any sweep point,
+    /// every default filled in) as YAML, as in the `scenario` record of the CLI's channels.mcap; empty
+    /// for a result loaded from a folder.
+    #[getter]
+    fn spec_yaml(&self) -> String {
+        self.spec_yaml.clone()
+    }
+
     /// Name of the scenario that was run.
     #[getter]
     fn scenario(&self) -> String {
@@ -294,7 +308,15 @@ impl PyRunResult {
         let written = py
             .detach(|| {
                 crate::errors::guarded(None, || {
-                    output::write_result_text(&dir, &self.summary_json, Some(&self.channels), &fmts)
+                    let scenario = (!self.spec_yaml.is_empty())
+                        .then_some((self.scenario.as_str(), self.spec_yaml.as_str()));
+                    output::write_result_text(
+                        &dir,
+                        &self.summary_json,
+                        Some(&self.channels),
+                        &fmts,
+                        scenario,
+                    )
                 })
             })
             .map_err(|f| f.into_py(py))?;
@@ -360,6 +382,7 @@ impl PyRunResult {
                 ch.names.clone(),
                 ch.columns.clone(),
                 groups,
+                self.spec_yaml.clone(),
             ),),
         ))
     }

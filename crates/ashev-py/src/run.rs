@@ -33,9 +33,11 @@ struct Request {
 struct Job {
     id: RunId,
     prepared: Prepared,
+    /// The variant's layered spec as YAML (`Result.spec_yaml`, the MCAP's `scenario` record).
+    spec_yaml: String,
 }
 
-type Output = Result<(Summary, MemorySink), Failure>;
+type Output = Result<(Summary, MemorySink, String), Failure>;
 
 fn source_of(obj: &Bound<'_, PyAny>) -> PyResult<Source> {
     if let Ok(s) = obj.cast::<PyScenario>() {
@@ -90,7 +92,12 @@ fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
         if let Some(n) = decimate {
             prepared.set_decimation(n);
         }
-        jobs.push(Job { id, prepared });
+        let spec_yaml = ashev_core::output::variant_yaml(v);
+        jobs.push(Job {
+            id,
+            prepared,
+            spec_yaml,
+        });
     }
     Ok(jobs)
 }
@@ -105,7 +112,7 @@ fn execute(job: &Job, record: bool, obs: Observer<'_>) -> Output {
         } else {
             job.prepared.run_watched(&mut NullSink, obs)?
         };
-        Ok((summary, sink))
+        Ok((summary, sink, job.spec_yaml.clone()))
     })
 }
 
@@ -165,8 +172,8 @@ fn positive(name: &str, v: Option<i64>) -> PyResult<Option<u64>> {
 fn into_results(py: Python<'_>, outputs: Vec<Output>) -> PyResult<Vec<Py<PyRunResult>>> {
     let mut results = Vec::with_capacity(outputs.len());
     for o in outputs {
-        let (summary, sink) = o.map_err(|f| f.into_py(py))?;
-        results.push(Py::new(py, PyRunResult::new(summary, sink))?);
+        let (summary, sink, spec_yaml) = o.map_err(|f| f.into_py(py))?;
+        results.push(Py::new(py, PyRunResult::new(summary, sink, spec_yaml))?);
     }
     Ok(results)
 }

@@ -325,12 +325,13 @@ fn writable(formats: &[Format], channels: Option<&MemorySink>) -> Vec<Format> {
 }
 
 /// As [`write_result`], for a summary kept as its `summary.json` text (a result that came back from
-/// another process, where only the text travelled).
+/// another process, where only the text travelled); `scenario` as in [`write_result_described`].
 pub fn write_result_text(
     dir: &Path,
     summary_json: &str,
     channels: Option<&MemorySink>,
     formats: &[Format],
+    scenario: Option<(&str, &str)>,
 ) -> Result<PathBuf> {
     let formats = writable(formats, channels);
     let fill = |sink: &mut dyn Sink| {
@@ -339,7 +340,7 @@ pub fn write_result_text(
         }
         Ok(())
     };
-    let (_, path) = write_staged(dir, &formats, None, fill, |_| summary_json.to_string())?;
+    let (_, path) = write_staged(dir, &formats, scenario, fill, |_| summary_json.to_string())?;
     Ok(path)
 }
 

@@ -16,6 +16,8 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 /// The study's bumpy road on both cars, passive and active, cut to 20 s: written as `ashev run` writes.
+/// Without the HEV's zero-ΔSOC iteration: the first 20 s of ECE-15 (idling, then one acceleration) have
+/// no start SOC that ends where it began to the study's 1e-6, and the figures do not need one.
 fn study_results(name: &str) -> PathBuf {
     let out = scratch(name);
     let mut text = fs::read_to_string(
@@ -23,6 +25,12 @@ fn study_results(name: &str) -> PathBuf {
     )
     .unwrap();
     text = text.replace("  dt_s: 0.001\n", "  dt_s: 0.001\n  duration_s: 20.0\n");
+    let balance = "    simulation:\n      soc_balance: {tolerance: 1.0e-6, max_runs: 12}\n";
+    assert!(
+        text.contains(balance),
+        "bumpy_ece balances its HEV variants"
+    );
+    text = text.replace(balance, "");
     let file = out.join("bumpy_ece.yaml");
     fs::write(&file, text).unwrap();
     let s = scenario::load(&file).unwrap();

@@ -183,6 +183,10 @@ class Result:
     """The result of running one variant of a scenario."""
 
     @property
+    def spec_yaml(self) -> str:
+        """The variant as it ran: its layered spec as YAML (empty for a loaded result)."""
+
+    @property
     def scenario(self) -> str:
         """Name of the scenario that was run."""
 
