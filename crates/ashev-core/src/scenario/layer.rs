@@ -3,6 +3,7 @@
 
 use super::locate::locate_path;
 use super::path::FieldPath;
+use super::refused::Refused;
 use super::source::{invalid_path, serde_failure, short, strip_location, valid_name, Source};
 use super::spec::{ScenarioSpec, Variant, VehicleSelection};
 use crate::cycle::CYCLE_KINDS;
@@ -118,15 +119,6 @@ fn step_limit_from_override(field: &FieldPath, msg: &str, overlay: &Value) -> Op
     let from_control = msg.contains("a mode of the suspension's control law");
     (*field == dt && from_control && dt.get(overlay).is_none() && suspension.get(overlay).is_some())
         .then_some(suspension)
-}
-
-/// Why a layered document is not a variant.
-pub(super) enum Refused {
-    /// A field of the document (path) and the message.
-    At(FieldPath, String),
-    /// An error already located: the vehicle's (its file, or the scenario's overrides of it), or a
-    /// data file's (road or cycle CSV: file, line, column).
-    Vehicle(Error),
 }
 
 /// Deserialise and check one layered document as the variant `name`.

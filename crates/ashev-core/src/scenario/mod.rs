@@ -23,6 +23,7 @@ mod load;
 pub mod locate;
 pub mod modes;
 pub mod path;
+mod refused;
 mod run_length;
 pub mod schema;
 pub mod shadow;

@@ -3,8 +3,8 @@
 //! duration must hold at least one step and not outlast the cycle, and the number of steps must stay
 //! within the step budget (`simulation.max_steps`, or the command line's).
 
-use super::layer::Refused;
 use super::path::FieldPath;
+use super::refused::Refused;
 use super::spec::{ScenarioSpec, DEFAULT_MAX_STEPS};
 use crate::check::num;
 use crate::cycle::{CycleKind, DriveCycle};

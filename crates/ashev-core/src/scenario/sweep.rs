@@ -31,8 +31,9 @@
 use super::axes::{
     at, grid, latin_hypercube, point_name, read_axis, read_combine, short_names, zip, RawCombine,
 };
-use super::layer::{build_variant, deep_merge, Refused};
+use super::layer::{build_variant, deep_merge};
 use super::path::{FieldPath, Segment};
+use super::refused::Refused;
 use super::source::{serde_failure, short, Source};
 use super::spec::Variant;
 use crate::error::Result;
