@@ -68,8 +68,19 @@ impl StagedDir {
         &self.tmp_path
     }
 
-    /// Move the finished folder into place, replacing a previous result whole.
+    /// Move the finished folder into place, replacing a previous result whole. On Linux the two are
+    /// swapped in one step (`renameat2(RENAME_EXCHANGE)`), so a crash at any moment leaves either the
+    /// old result or the new one at the path, and the old one then goes with the staging folder; where
+    /// the file system cannot swap, the old result is moved aside first and put back by the next run if
+    /// the process dies before the new one is in ([`recover_stale`]).
     pub fn commit(mut self) -> Result<PathBuf> {
+        if self.final_path.is_dir() && exchange(&self.tmp_path, &self.final_path) {
+            self.committed = true;
+            // The staging path now holds the previous result. The new one is in: a failure to remove
+            // the old one does not fail the run (the next run into this folder clears it).
+            let _ = fs::remove_dir_all(&self.tmp_path);
+            return Ok(self.final_path.clone());
+        }
         let old = self.tmp_path.with_file_name(format!(
             ".{}.old-{}",
             self.final_path
@@ -98,6 +109,37 @@ impl StagedDir {
         }
         Ok(self.final_path.clone())
     }
+}
+
+/// Swap the folders `a` and `b` atomically; `false` where that cannot be done (not Linux, or a file
+/// system without `RENAME_EXCHANGE`), nothing then having moved.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> bool {
+    use std::ffi::CString;
+    use std::os::unix::ffi::OsStrExt;
+    let (Ok(ca), Ok(cb)) = (
+        CString::new(a.as_os_str().as_bytes()),
+        CString::new(b.as_os_str().as_bytes()),
+    ) else {
+        return false;
+    };
+    // SAFETY: both pointers are NUL-terminated strings that live across the call; renameat2 only
+    // reads them.
+    let rc = unsafe {
+        libc::renameat2(
+            libc::AT_FDCWD,
+            ca.as_ptr(),
+            libc::AT_FDCWD,
+            cb.as_ptr(),
+            libc::RENAME_EXCHANGE,
+        )
+    };
+    rc == 0
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_a: &Path, _b: &Path) -> bool {
+    false
 }
 
 /// Whether the process `pid` is gone (Linux: no `/proc/PID`, or a zombie waiting to be reaped;
