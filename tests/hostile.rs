@@ -276,6 +276,56 @@ fn a_step_limit_set_by_the_control_law_is_not_called_wheel_hop() {
 
 // ---- generated documents (proptest) ---------------------------------------------------------------
 
+/// An unknown map or rule base is refused when the file is loaded, at its line and column and naming
+/// the field and the built-ins (it was found only when the variant was built, with no location).
+#[test]
+fn an_unknown_map_or_rule_base_is_refused_at_its_line() {
+    let d = dir("names");
+    let cases = [
+        (
+            "powertrain:\n  conventional:\n    engine: fc_nope\n",
+            (6, "powertrain.conventional.engine", "fc_si41_emis"),
+        ),
+        (
+            "powertrain:\n  parallel_hev:\n    motor: mc_nope\n",
+            (6, "powertrain.parallel_hev.motor", "mc_ac75"),
+        ),
+        (
+            "powertrain:\n  parallel_hev:\n    strategy: {fuzzy: {rule_base: nope}}\n",
+            (
+                6,
+                "powertrain.parallel_hev.strategy.fuzzy.rule_base",
+                "fuzzy_efficiency",
+            ),
+        ),
+        (
+            "powertrain:\n  conventional:\n    gearbox: ./missing.yaml\n",
+            (6, "powertrain.conventional.gearbox", "no gearbox file"),
+        ),
+    ];
+    for (tail, (line, field, hint)) in cases {
+        let yaml = format!("{HEAD}cycle: {{builtin: ece15}}\n{tail}");
+        match scenario::load_str(&yaml, &d.join("s.yaml")) {
+            Err(Error::Scenario {
+                line: l,
+                field: f,
+                message,
+                ..
+            }) => {
+                assert_eq!((l, f.as_str()), (Some(line), field), "{message}");
+                assert!(message.contains(hint), "{message}");
+            }
+            other => panic!("{tail}: {other:?}"),
+        }
+    }
+    // A map file beside the scenario is found (and its contents are the builder's to check).
+    std::fs::write(d.join("my_engine.yaml"), "not read at load\n").unwrap();
+    let yaml = format!(
+        "{HEAD}cycle: {{builtin: ece15}}\npowertrain: {{conventional: {{engine: my_engine.yaml}}}}\n"
+    );
+    assert!(scenario::load_str(&yaml, &d.join("s.yaml")).is_ok());
+}
+
 use proptest::prelude::*;
 
 /// Every refusal names where: a file with a line, or a field.

@@ -345,6 +345,29 @@ fn looks_like_path(s: &str) -> bool {
     s.contains('/') || s.contains('\\') || s.ends_with(".yaml") || s.ends_with(".yml")
 }
 
+/// Whether [`load`] would find `name_or_path` for a map of `kind` (a built-in, or an existing file relative
+/// to `base_dir`), checked without reading it: the message [`load`] would give otherwise. The scenario
+/// loader asks this so that an unknown map is refused at its line, not when the variant is built.
+pub fn check_named(
+    kind: ResourceKind,
+    name_or_path: &str,
+    base_dir: &Path,
+) -> std::result::Result<(), String> {
+    let path = base_dir.join(name_or_path);
+    if path.is_file()
+        || (!looks_like_path(name_or_path) && resources::find(kind, name_or_path).is_some())
+    {
+        return Ok(());
+    }
+    if looks_like_path(name_or_path) {
+        return Err(format!("there is no {kind} file {}", path.display()));
+    }
+    match unknown_builtin(kind, name_or_path, Some(&path)) {
+        Error::Data { message, .. } => Err(message),
+        other => Err(other.to_string()),
+    }
+}
+
 /// Load a map of type `T` from a built-in name or a file.
 ///
 /// `name_or_path` is looked up among the built-ins of `T`'s kind unless it looks like a path (contains

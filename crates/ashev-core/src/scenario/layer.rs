@@ -138,6 +138,7 @@ pub(super) fn build_variant(
     let ride_model =
         check_spec(&spec, &vehicle).map_err(|inv| Refused::At(invalid_path(&inv), inv.message))?;
     super::run_length::check(&spec, base_dir)?;
+    super::named_files::check(&spec, base_dir)?;
     if let Some(crate::road::RoadSpec::Csv(c)) = &spec.road {
         // Read when the variant is loaded, so a bad profile is this variant's error.
         let field = FieldPath::root().key("road").key("csv").key("path");

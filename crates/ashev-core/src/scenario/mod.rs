@@ -22,6 +22,7 @@ mod layer;
 mod load;
 pub mod locate;
 pub mod modes;
+mod named_files;
 pub mod path;
 mod refused;
 mod run_length;
