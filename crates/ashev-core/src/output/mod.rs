@@ -72,7 +72,7 @@ impl StagedDir {
     /// swapped in one step (`renameat2(RENAME_EXCHANGE)`), so a crash at any moment leaves either the
     /// old result or the new one at the path, and the old one then goes with the staging folder; where
     /// the file system cannot swap, the old result is moved aside first and put back by the next run if
-    /// the process dies before the new one is in ([`recover_stale`]).
+    /// the process dies before the new one is in (see `recover_stale`).
     pub fn commit(mut self) -> Result<PathBuf> {
         if self.final_path.is_dir() && exchange(&self.tmp_path, &self.final_path) {
             self.committed = true;
