@@ -417,8 +417,14 @@ fn the_integrator_is_read_from_the_scenario_and_checked() {
     let e = scenario::load_str(&bad, Path::new("bad.yaml"))
         .unwrap_err()
         .to_string();
+    let line = 1 + bad
+        .lines()
+        .position(|l| l.contains("integrator: magic"))
+        .unwrap();
     assert!(
-        e.contains("bad.yaml:22:") && e.contains("simulation.integrator") && e.contains("`rk4`"),
+        e.contains(&format!("bad.yaml:{line}:"))
+            && e.contains("simulation.integrator")
+            && e.contains("`rk4`"),
         "{e}"
     );
 }

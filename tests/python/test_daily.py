@@ -242,3 +242,21 @@ def test_a_builtin_cycle_as_arrays_matches_its_csv_and_its_distance() -> None:
     assert c["distance_m"][-1] == pytest.approx(1018, abs=1)  # "1.018 km" (the registry's line)
     with pytest.raises(KeyError, match="no built-in cycle `nope`.*udds"):
         ashev.cycle("nope")
+
+
+def test_a_builtin_map_comes_as_arrays_equal_to_its_file() -> None:
+    """`ashev.map` (issue 17, item 5): every numeric list of the shipped map file as a numpy array, a
+    table as a 2-D array, checked against the same file read with PyYAML (an independent reader)."""
+    yaml = pytest.importorskip("yaml", reason="PyYAML is installed by tests/all.sh")
+    m = ashev.map("fc_si41_emis")
+    raw = yaml.safe_load((REPO / "maps" / "engines" / "fc_si41_emis.yaml").read_text())
+    assert m["name"] == raw["name"] == "fc_si41_emis"
+    speed, torque, fuel = m["speed_rad_per_s"], m["torque_n_m"], m["fuel_g_per_s"]
+    assert isinstance(speed, np.ndarray) and speed.dtype == np.float64
+    assert fuel.shape == (len(speed), len(torque)) == (len(raw["fuel_g_per_s"]), len(raw["fuel_g_per_s"][0]))
+    assert fuel.tolist() == [[float(x) for x in row] for row in raw["fuel_g_per_s"]]
+    assert m["torque_max_n_m"].tolist() == [float(x) for x in raw["torque_max_n_m"]]
+    # A rule base too; an unknown name lists the built-ins.
+    assert ashev.map("fuzzy_efficiency")
+    with pytest.raises(KeyError, match="no built-in map `nope`.*fc_si41_emis"):
+        ashev.map("nope")

@@ -12,6 +12,7 @@ use std::path::PathBuf;
 
 mod errors;
 mod interrupt;
+mod map_arrays;
 mod perf;
 mod result;
 mod run;
@@ -241,6 +242,7 @@ fn ashev_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vehicles, m)?)?;
     m.add_function(wrap_pyfunction!(scenarios, m)?)?;
     m.add_function(wrap_pyfunction!(cycle, m)?)?;
+    m.add_function(wrap_pyfunction!(map_arrays::map, m)?)?;
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_test, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

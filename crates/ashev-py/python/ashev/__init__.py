@@ -34,6 +34,7 @@ from ._ashev import (
     cycles,
     load_result,
     load_scenario,
+    map,  # noqa: A004  (ashev.map; kept out of __all__ so `import *` does not hide the builtin)
     maps,
     performance,
     run,

@@ -262,6 +262,9 @@ def maps() -> dict[str, dict[str, str]]:
 def cycle(name: str) -> dict[str, _FloatArray]:
     """A built-in drive cycle as arrays: `time_s`, `speed_m_per_s`, `speed_kmh`, `distance_m`."""
 
+def map(name: str) -> dict[str, Any]:  # noqa: A001  (not in __all__: `import *` keeps the builtin)
+    """A built-in component map or rule base as the file holds it, numeric lists as numpy arrays."""
+
 def cycles() -> dict[str, str]:
     """The built-in drive cycles: name to description."""
 
