@@ -102,7 +102,7 @@ fn run(
     let n = (duration_s / dt).round() as u64;
     let h = dt / f64::from(sub);
     let statics = model.static_tyre_force_n();
-    let (mut acc2, mut travel, mut tyre2) = ([0.0; 3], 0.0f64, 0.0);
+    let mut sampled = Sampled::default();
     let mut counts = [0u64; 2];
     for i in 0..n {
         let t0 = i as f64 * dt;
@@ -137,22 +137,47 @@ fn run(
                 counts[1] += u64::from(sub);
             }
         }
-        for (a, idx) in acc2.iter_mut().zip([I_BOUNCE_VEL, I_PITCH_VEL, I_ROLL_VEL]) {
+        sampled.add(&k, &corners, &statics);
+    }
+    (sampled.figures(&x), counts)
+}
+
+/// The figures' running sums over the sampled steps.
+#[derive(Default)]
+struct Sampled {
+    acc2: [f64; 3],
+    travel: f64,
+    tyre2: f64,
+    n: u64,
+}
+
+impl Sampled {
+    /// One sample: the derivative `k` (its velocity rows are the accelerations) and the corners.
+    fn add(&mut self, k: &State, corners: &[CornerOutputs; 4], statics: &[f64; 4]) {
+        for (a, idx) in self
+            .acc2
+            .iter_mut()
+            .zip([I_BOUNCE_VEL, I_PITCH_VEL, I_ROLL_VEL])
+        {
             *a += k[idx] * k[idx];
         }
         for (c, s) in corners.iter().zip(statics) {
-            travel = travel.max(c.travel_m.abs());
-            tyre2 += (c.tyre_force_n - s).powi(2);
+            self.travel = self.travel.max(c.travel_m.abs());
+            self.tyre2 += (c.tyre_force_n - s).powi(2);
+        }
+        self.n += 1;
+    }
+
+    /// The figures, with the energies of the final state `x`.
+    fn figures(&self, x: &State) -> Figures {
+        let nf = self.n as f64;
+        Figures {
+            acc_rms: self.acc2.map(|a| (a / nf).sqrt()),
+            travel_max_m: self.travel,
+            tyre_dyn_rms_n: (self.tyre2 / (4.0 * nf)).sqrt(),
+            energy_j: [I_DAMPER_J, I_ACT_NET_J, I_ACT_POS_J, I_ACT_NEG_J].map(|i| x[i]),
         }
     }
-    let nf = n as f64;
-    let figures = Figures {
-        acc_rms: acc2.map(|a| (a / nf).sqrt()),
-        travel_max_m: travel,
-        tyre_dyn_rms_n: (tyre2 / (4.0 * nf)).sqrt(),
-        energy_j: [I_DAMPER_J, I_ACT_NET_J, I_ACT_POS_J, I_ACT_NEG_J].map(|i| x[i]),
-    };
-    (figures, counts)
 }
 
 /// Largest relative difference of the motion figures (relative to at least 1e-6 in their unit: the roll
@@ -281,7 +306,7 @@ fn run_sampled(
     let (mut k, mut corners): (State, [CornerOutputs; 4]) = model.derivative_and_corners(&x, &road);
     let statics = model.static_tyre_force_n();
     let n = (duration_s / dt).round() as u64;
-    let (mut acc2, mut travel, mut tyre2) = ([0.0; 3], 0.0f64, 0.0);
+    let mut sampled = Sampled::default();
     let mut counts = [0u64; 2];
     for i in 0..n * per {
         let t0 = i as f64 * h;
@@ -298,23 +323,10 @@ fn run_sampled(
         );
         counts[usize::from(kind == StepKind::Rk4)] += 1;
         if (i + 1) % per == 0 {
-            for (a, idx) in acc2.iter_mut().zip([I_BOUNCE_VEL, I_PITCH_VEL, I_ROLL_VEL]) {
-                *a += k[idx] * k[idx];
-            }
-            for (c, s) in corners.iter().zip(statics) {
-                travel = travel.max(c.travel_m.abs());
-                tyre2 += (c.tyre_force_n - s).powi(2);
-            }
+            sampled.add(&k, &corners, &statics);
         }
     }
-    let nf = n as f64;
-    let figures = Figures {
-        acc_rms: acc2.map(|a| (a / nf).sqrt()),
-        travel_max_m: travel,
-        tyre_dyn_rms_n: (tyre2 / (4.0 * nf)).sqrt(),
-        energy_j: [I_DAMPER_J, I_ACT_NET_J, I_ACT_POS_J, I_ACT_NEG_J].map(|i| x[i]),
-    };
-    (figures, counts)
+    (sampled.figures(&x), counts)
 }
 
 /// A scenario text of ride_bump with `extra` added to the active variant's suspension and `road` for

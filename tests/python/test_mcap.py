@@ -54,8 +54,8 @@ def test_bumpy_ece_writes_three_files_and_the_mcap_holds_the_channels(cli_out: P
         # powertrain).
         assert metadata["scenario"]["name"] == "bumpy_ece"
         spec_text = metadata["scenario"]["text"]
-        assert ("parallel_hev" in spec_text) == variant.startswith("hev")
-        assert ("conventional" in spec_text) == variant.startswith("conventional")
+        assert ("\npowertrain:\n  parallel_hev:" in spec_text) == variant.startswith("hev")
+        assert ("\npowertrain:\n  conventional:" in spec_text) == variant.startswith("conventional")
         fields: set[str] = set()
         last_t = -1
         for i, (_, channel, message, decoded) in enumerate(
