@@ -1,5 +1,6 @@
 //! `ashev`: run, check and list simultaneous ride / powertrain scenarios.
 
+mod files;
 mod interrupt;
 mod stdout;
 
@@ -9,6 +10,7 @@ use ashev_core::record::{NullSink, Summary};
 use ashev_core::scenario::{self, Scenario, Variant};
 use ashev_core::sim::Prepared;
 use clap::{Parser, Subcommand};
+use files::{load_all, EXIT_BAD_INPUT, EXIT_RUN_FAILED};
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::PathBuf;
@@ -122,11 +124,6 @@ enum ChannelFormat {
     None,
 }
 
-/// Exit code for input that cannot be run.
-const EXIT_BAD_INPUT: u8 = 2;
-/// Exit code when some variants failed while running.
-const EXIT_RUN_FAILED: u8 = 1;
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -204,31 +201,6 @@ fn write_report(
             eprintln!("error: {e}");
             ExitCode::from(EXIT_BAD_INPUT)
         }
-    }
-}
-
-fn load_all(files: &[PathBuf], max_steps: Option<u64>) -> Result<Vec<Scenario>, ExitCode> {
-    let mut out = Vec::new();
-    let mut ok = true;
-    for f in files {
-        match scenario::load_any_lenient_with(f, max_steps) {
-            Ok((s, failed)) => {
-                for (name, e) in &failed {
-                    eprintln!("error: variant `{name}` of {}: {e}", f.display());
-                }
-                ok &= failed.is_empty();
-                out.push(s);
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ok = false;
-            }
-        }
-    }
-    if ok {
-        Ok(out)
-    } else {
-        Err(ExitCode::from(EXIT_BAD_INPUT))
     }
 }
 

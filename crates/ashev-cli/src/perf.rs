@@ -5,8 +5,8 @@
 //! no powertrain in any variant, or a car that cannot move off stops the command (exit 2) with nothing
 //! written. A variant without a powertrain beside others with one is skipped with a note.
 
+use crate::files::{load_all, EXIT_BAD_INPUT, EXIT_RUN_FAILED};
 use crate::stdout::say;
-use crate::{load_all, EXIT_BAD_INPUT};
 use ashev_core::output::write_file_atomic;
 use ashev_core::performance::{self, Performance, PNGV};
 use std::path::{Path, PathBuf};
@@ -103,7 +103,7 @@ pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
         );
     }
     if failed {
-        ExitCode::from(crate::EXIT_RUN_FAILED)
+        ExitCode::from(EXIT_RUN_FAILED)
     } else {
         ExitCode::SUCCESS
     }

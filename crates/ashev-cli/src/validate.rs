@@ -61,6 +61,6 @@ pub fn validate(files: &[PathBuf], max_steps: Option<u64>) -> ExitCode {
     if ok {
         ExitCode::SUCCESS
     } else {
-        ExitCode::from(crate::EXIT_BAD_INPUT)
+        ExitCode::from(crate::files::EXIT_BAD_INPUT)
     }
 }
