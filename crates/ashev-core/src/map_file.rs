@@ -345,6 +345,29 @@ fn looks_like_path(s: &str) -> bool {
     s.contains('/') || s.contains('\\') || s.ends_with(".yaml") || s.ends_with(".yml")
 }
 
+/// Where a map named `name_or_path` is: a built-in, or a file (which may not exist when the name looks
+/// like a path).
+enum Found {
+    Builtin(&'static resources::Resource),
+    File(std::path::PathBuf),
+}
+
+/// The one resolution rule of [`load`] and [`check_named`]: `name_or_path` is looked up among the
+/// built-ins of `kind` unless it looks like a path; a bare name that is neither a built-in nor an
+/// existing file is [`Error::Data`] listing the built-ins.
+fn resolve(kind: ResourceKind, name_or_path: &str, base_dir: &Path) -> Result<Found> {
+    let path = base_dir.join(name_or_path);
+    if !looks_like_path(name_or_path) {
+        if let Some(r) = resources::find(kind, name_or_path) {
+            return Ok(Found::Builtin(r));
+        }
+        if !path.is_file() {
+            return Err(unknown_builtin(kind, name_or_path, Some(&path)));
+        }
+    }
+    Ok(Found::File(path))
+}
+
 /// Whether [`load`] would find `name_or_path` for a map of `kind` (a built-in, or an existing file relative
 /// to `base_dir`), checked without reading it: the message [`load`] would give otherwise. The scenario
 /// loader asks this so that an unknown map is refused at its line, not when the variant is built.
@@ -353,18 +376,12 @@ pub fn check_named(
     name_or_path: &str,
     base_dir: &Path,
 ) -> std::result::Result<(), String> {
-    let path = base_dir.join(name_or_path);
-    if path.is_file()
-        || (!looks_like_path(name_or_path) && resources::find(kind, name_or_path).is_some())
-    {
-        return Ok(());
-    }
-    if looks_like_path(name_or_path) {
-        return Err(format!("there is no {kind} file {}", path.display()));
-    }
-    match unknown_builtin(kind, name_or_path, Some(&path)) {
-        Error::Data { message, .. } => Err(message),
-        other => Err(other.to_string()),
+    match resolve(kind, name_or_path, base_dir) {
+        Ok(Found::Builtin(_)) => Ok(()),
+        Ok(Found::File(path)) if path.is_file() => Ok(()),
+        Ok(Found::File(path)) => Err(format!("there is no {kind} file {}", path.display())),
+        Err(Error::Data { message, .. }) => Err(message),
+        Err(other) => Err(other.to_string()),
     }
 }
 
@@ -376,17 +393,13 @@ pub fn check_named(
 /// a bare name that is neither a built-in nor an existing file is [`Error::Data`] listing the built-ins;
 /// bad content is [`Error::Data`] naming the file and the field.
 pub fn load<T: ComponentMap>(name_or_path: &str, base_dir: &Path) -> Result<T> {
-    let path = base_dir.join(name_or_path);
-    if !looks_like_path(name_or_path) {
-        if let Some(r) = resources::find(T::KIND, name_or_path) {
-            return parse_builtin(r);
-        }
-        if !path.is_file() {
-            return Err(unknown_builtin(T::KIND, name_or_path, Some(&path)));
+    match resolve(T::KIND, name_or_path, base_dir)? {
+        Found::Builtin(r) => parse_builtin(r),
+        Found::File(path) => {
+            let text = crate::input::read_text(&path, crate::input::FileKind::Map)?;
+            parse(&text, &path.display().to_string())
         }
     }
-    let text = crate::input::read_text(&path, crate::input::FileKind::Map)?;
-    parse(&text, &path.display().to_string())
 }
 
 /// Load the built-in map of type `T` named `name` (ignoring ASCII case).

@@ -4,9 +4,7 @@
 //! The scenario keeps `builtin:NAME` as its path: messages name it, and a relative path inside it (the
 //! shipped ones have none) would resolve against the working folder.
 
-use super::load::{
-    load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,
-};
+use super::load::{load, load_lenient_with, load_str, load_str_lenient_with};
 use super::spec::Scenario;
 use crate::error::{Error, Result};
 use crate::resources::{self, ResourceKind};
@@ -64,13 +62,9 @@ pub fn load_any_lenient_with(
     }
 }
 
-/// [`load_lenient`], taking `builtin:NAME` too.
+/// [`super::load_lenient`], taking `builtin:NAME` too.
 pub fn load_any_lenient(path: impl AsRef<Path>) -> Result<(Scenario, Vec<(String, Error)>)> {
-    let path = path.as_ref();
-    match builtin_text(path) {
-        Some(text) => load_str_lenient(text?, path),
-        None => load_lenient(path),
-    }
+    load_any_lenient_with(path, None)
 }
 
 #[cfg(test)]
