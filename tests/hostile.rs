@@ -212,6 +212,50 @@ fn a_non_finite_value_is_a_divergence_not_a_result() {
     );
 }
 
+/// A ride-only run that diverges stops as `Diverged` naming the time and the ride state, and writes no
+/// summary (before, a ride-only run was not checked: a 1e300 road step gave `null` in summary.json
+/// with exit 0). The scenario layer refuses every input that could do this (road magnitudes, and a step
+/// that does not resolve the fastest mode), and `Prepared` checks the road again, so the model is edited
+/// after the checks, as a library caller can: front dampers of 1e9 N s/m put a real mode at about
+/// -2.5e7 1/s, far outside RK4's stability region at 1 ms, and the state grows until it overflows.
+#[test]
+fn a_ride_only_divergence_is_diverged_not_a_result() {
+    let s = scenario::load(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/ride_bump.yaml"),
+    )
+    .unwrap();
+    let mut v = s.variants[0].clone();
+    assert!(v.spec.powertrain.is_none(), "ride_bump is ride only");
+    v.vehicle.ride.damper_front_n_s_per_m = 1.0e9;
+    let g = v.vehicle.road_load.gravity_m_per_s2;
+    let model = ashev_core::ride::RideModel::build(&v.vehicle.ride, &v.spec.suspension, g).unwrap();
+    assert!(model.max_step_s() < 1e-6, "{}", model.max_step_s());
+    v.ride_model = Some(model);
+    let p = ashev_core::sim::Prepared::new(&s.name, &v, &s.base_dir).unwrap();
+    let mut sink = ashev_core::record::MemorySink::default();
+    match p.run(&mut sink) {
+        Err(e @ Error::Diverged { .. }) => {
+            let Error::Diverged { t_s, ref channel } = e else {
+                unreachable!()
+            };
+            // The first hump starts at 25 m, reached at 2.25 s at 40 km/h; from its first disturbance
+            // the state grows by orders of magnitude per step.
+            assert!((2.25..=2.5).contains(&t_s), "{t_s}");
+            assert!(
+                channel.starts_with("body_")
+                    || channel.starts_with("wheel_")
+                    || channel.starts_with("the rate of "),
+                "{channel}"
+            );
+            assert!(
+                e.to_string().starts_with("simulation diverged at t = 2."),
+                "{e}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 // ---- messages (issue 16, item 5) ------------------------------------------------------------------
 
 const FLAT: &str = "road: {flat: {}}\ncycle: {constant: {speed_kmh: 40, duration_s: 1}}\n";
@@ -324,6 +368,40 @@ fn an_unknown_map_or_rule_base_is_refused_at_its_line() {
         "{HEAD}cycle: {{builtin: ece15}}\npowertrain: {{conventional: {{engine: my_engine.yaml}}}}\n"
     );
     assert!(scenario::load_str(&yaml, &d.join("s.yaml")).is_ok());
+}
+
+/// A shift schedule that does not fit its gearbox is refused when the file is loaded, at the upshift
+/// speeds' line and naming the gearbox (it was found only when the variant was built, with no location).
+#[test]
+fn a_shift_schedule_that_does_not_fit_the_gearbox_is_refused_at_its_line() {
+    let yaml = format!(
+        "{HEAD}cycle: {{builtin: ece15}}\npowertrain:\n  conventional:\n    shift:\n      upshift_kmh: [20, 40]\n"
+    );
+    match scenario::load_str(&yaml, Path::new("s.yaml")) {
+        Err(Error::Scenario {
+            line,
+            column,
+            field,
+            message,
+            ..
+        }) => {
+            assert_eq!(
+                (line, column, field.as_str()),
+                (
+                    Some(7),
+                    Some(7),
+                    "powertrain.conventional.shift.upshift_kmh"
+                ),
+                "{message}"
+            );
+            // The built-in small car's gearbox has five gears: four upshift speeds.
+            assert!(
+                message.contains("5-speed gearbox (4), got 2") && message.contains("gearbox"),
+                "{message}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
 }
 
 use proptest::prelude::*;

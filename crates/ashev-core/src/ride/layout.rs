@@ -78,6 +78,38 @@ pub const FR: usize = 1;
 pub const RL: usize = 2;
 /// Corner index of the rear-right corner.
 pub const RR: usize = 3;
+/// The name of state entry `i` (with its unit, as the channels are named), for messages.
+pub fn state_name(i: usize) -> String {
+    const Q: [&str; N_DOF] = [
+        "body_bounce",
+        "body_pitch",
+        "body_roll",
+        "wheel_fl",
+        "wheel_fr",
+        "wheel_rl",
+        "wheel_rr",
+    ];
+    const UNIT: [&str; N_DOF] = ["m", "rad", "rad", "m", "m", "m", "m"];
+    const REST: [&str; N_STATE - N_MECH] = [
+        "damper_energy_j",
+        "actuator_net_work_j",
+        "actuator_positive_electrical_energy_j",
+        "actuator_negative_electrical_energy_j",
+        "actuator_force_fl_n",
+        "actuator_force_fr_n",
+        "actuator_force_rl_n",
+        "actuator_force_rr_n",
+        "actuator_copper_loss_j",
+    ];
+    match i {
+        i if i < N_DOF => format!("{}_{}", Q[i], UNIT[i]),
+        i if i < N_MECH => format!("{}_vel_{}_per_s", Q[i - N_DOF], UNIT[i - N_DOF]),
+        i => REST
+            .get(i - N_MECH)
+            .map_or_else(|| format!("ride state {i}"), |n| (*n).to_string()),
+    }
+}
+
 /// Corner names in corner order ([`FL`], [`FR`], [`RL`], [`RR`]).
 pub const CORNERS: [&str; 4] = ["fl", "fr", "rl", "rr"];
 

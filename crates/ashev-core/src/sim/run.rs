@@ -91,9 +91,14 @@ impl RideRun {
             let i = (0..N_MECH)
                 .find(|&i| !x[i].is_finite() || !k[i].is_finite())
                 .unwrap_or(0);
+            let name = crate::ride::state_name(i);
             return Err(Error::Diverged {
                 t_s: t,
-                channel: format!("ride state {i}"),
+                channel: if x[i].is_finite() {
+                    format!("the rate of {name}")
+                } else {
+                    name
+                },
             });
         }
         self.recorder.record(f, h);
