@@ -260,3 +260,43 @@ def test_a_builtin_map_comes_as_arrays_equal_to_its_file() -> None:
     assert ashev.map("fuzzy_efficiency")
     with pytest.raises(KeyError, match="no built-in map `nope`.*fc_si41_emis"):
         ashev.map("nope")
+
+
+# ---------------------------------------------------------------------------------------------------
+# Cycles and roads from arrays (issue 17, item 5)
+
+
+def _conventional_on(cycle: dict[str, object]) -> ashev.Scenario:
+    sc = ashev.Scenario.from_yaml("version: 1\nvehicle: {base: small_car}\ncycle: {builtin: ece15}\npowertrain: {conventional: {}}\nsimulation: {dt_s: 1.0}\n")
+    sc["cycle"] = cycle
+    return sc
+
+
+def test_a_cycle_set_from_numpy_arrays_runs_as_the_builtin() -> None:
+    """The built-in UDDS as arrays (`ashev.cycle`), set back as `samples`, runs to the same numbers as
+    `{builtin: udds}`: the arrays reach the core unchanged (m/s is the core's own unit, no conversion)."""
+    c = ashev.cycle("udds")
+    arrays = _conventional_on({"samples": {"time_s": c["time_s"], "speed_m_per_s": c["speed_m_per_s"]}})
+    builtin = _conventional_on({"builtin": "udds"})
+    a, b = ashev.run(arrays, "base", record=False), ashev.run(builtin, "base", record=False)
+    assert a.summary["powertrain"] == b.summary["powertrain"]
+    assert a.summary["powertrain"]["fuel_l_per_100km"] > 0
+
+
+def test_a_road_set_from_numpy_arrays_runs_as_the_same_csv(tmp_path: Path) -> None:
+    x = np.arange(0.0, 100.0, 0.5)
+    z = 0.02 * np.sin(0.7 * x) ** 2
+    (tmp_path / "road.csv").write_text("distance_m,height_m\n" + "".join(f"{float(a)!r},{float(b)!r}\n" for a, b in zip(x, z)))
+    text = "version: 1\nvehicle: {base: small_car}\ncycle: {constant: {speed_kmh: 40, duration_s: 8}}\nroad: {flat: {}}\n"
+    from_csv = ashev.Scenario.from_yaml(text, tmp_path / "s.yaml")
+    from_csv["road"] = {"csv": {"path": "road.csv"}}
+    arrays = ashev.Scenario.from_yaml(text, tmp_path / "s.yaml")
+    arrays["road"] = {"samples": {"distance_m": x, "height_m": z}}
+    a, b = ashev.run(arrays, "base", record=False), ashev.run(from_csv, "base", record=False)
+    assert a.summary["ride"] == b.summary["ride"]
+    assert a.summary["ride"]["bounce_acc_rms_m_per_s2"] > 0
+
+
+def test_a_bad_array_sample_names_the_sample_and_the_range() -> None:
+    with pytest.raises(ashev.ScenarioError, match=r"cycle\.samples\.speed_kmh\[1\].*at most 300 km/h"):
+        _conventional_on({"samples": {"time_s": np.array([0.0, 10.0, 20.0]), "speed_kmh": np.array([0, 400, 0])}})

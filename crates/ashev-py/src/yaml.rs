@@ -41,7 +41,7 @@ pub fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
 }
 
 /// A Python object as a YAML value: None, bool, int, float, str, lists/tuples and dicts of them (and
-/// anything with `__index__` or `__float__`, such as numpy scalars).
+/// numpy arrays, as lists, and anything with `__index__` or `__float__`, such as numpy scalars).
 pub fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
     if obj.is_none() {
         return Ok(Value::Null);
@@ -79,6 +79,11 @@ pub fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
             .collect::<PyResult<_>>()
             .map(Value::Sequence);
     }
+    if obj.hasattr("tolist")? && obj.hasattr("ndim")? {
+        // A numpy array (or a pandas Series): its values as Python numbers and lists, e.g. a cycle's
+        // `samples: {time_s: array, speed_kmh: array}`.
+        return from_py(&obj.call_method0("tolist")?);
+    }
     if obj.hasattr("__index__")? {
         return int_value(obj);
     }
@@ -86,7 +91,7 @@ pub fn from_py(obj: &Bound<'_, PyAny>) -> PyResult<Value> {
         return Ok(Value::Number(Number::from(obj.extract::<f64>()?)));
     }
     Err(PyTypeError::new_err(format!(
-        "a scenario value must be None, bool, int, float, str, or a list or dict of them, got {}",
+        "a scenario value must be None, bool, int, float, str, a numpy array, or a list or dict of them, got {}",
         obj.get_type().name()?
     )))
 }

@@ -21,7 +21,8 @@ mod csv;
 mod spec;
 
 pub use spec::{
-    CycleKind, CycleSpec, CYCLE_KINDS, MAX_CONSTANT_DURATION_S, MAX_CONSTANT_SPEED_KMH, MAX_REPEAT,
+    CycleKind, CycleSamples, CycleSpec, CYCLE_KINDS, MAX_CONSTANT_DURATION_S,
+    MAX_CONSTANT_SPEED_KMH, MAX_REPEAT, MAX_SAMPLES,
 };
 
 use crate::check;
@@ -105,6 +106,12 @@ impl DriveCycle {
                 let (t, v) = parse_csv(&text, &file)?;
                 let c = DriveCycle::from_samples(&name, t, v).map_err(|e| e.in_file(&file))?;
                 (file, c)
+            }
+            CycleKind::Samples(samples) => {
+                let within = |e: Invalid| misuse(e.within("samples"));
+                let (t, v) = samples.checked().map_err(within)?;
+                let c = DriveCycle::from_samples(&name, t, v).map_err(within)?;
+                ("scenario".to_string(), c)
             }
         };
         base.repeated(spec.repeat).map_err(|e| e.in_file(source))

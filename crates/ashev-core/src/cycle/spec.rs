@@ -1,5 +1,6 @@
 //! What the user writes under `cycle:`: one kind and a repeat count, checked by [`CycleSpec::validate`].
 
+use super::csv::{check_sample, SpeedColumn, SPEED_COLUMNS};
 use crate::check;
 use crate::error::Invalid;
 use crate::resources::{self, Resource, ResourceKind};
@@ -7,7 +8,11 @@ use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// The keys naming a cycle's kind: `cycle:` holds exactly one of them, beside an optional `repeat`.
-pub const CYCLE_KINDS: [&str; 3] = ["builtin", "constant", "csv"];
+pub const CYCLE_KINDS: [&str; 4] = ["builtin", "constant", "csv", "samples"];
+
+/// Most samples a cycle written in the scenario may hold (`cycle: {samples: ...}`): 10 h at 10 Hz
+/// many times over; a longer measured cycle belongs in a CSV file.
+pub const MAX_SAMPLES: usize = 1_000_000;
 
 /// Largest allowed `repeat`.
 pub const MAX_REPEAT: u32 = 1000;
@@ -30,6 +35,7 @@ pub(super) fn builtin(name: &str) -> Option<&'static Resource> {
 /// cycle: {builtin: ece15}            # ece15, ece15_advisor, eudc, nedc, udds, hwfet
 /// cycle: {constant: {speed_kmh: 80, duration_s: 195}}
 /// cycle: {csv: {path: my_cycle.csv}} # columns time_s and speed_kmh, speed_m_per_s or speed_mph; '#' comments
+/// cycle: {samples: {time_s: [0, 10, 20], speed_kmh: [0, 30, 0]}}  # the same columns, in the scenario
 /// ```
 ///
 /// plus an optional sibling key in the same mapping, `repeat: 10` (default 1), to run the cycle N times back
@@ -61,6 +67,79 @@ pub enum CycleKind {
         /// Path of the CSV file.
         path: PathBuf,
     },
+    /// Samples written in the scenario (or set from arrays in Python).
+    Samples(CycleSamples),
+}
+
+/// A cycle's samples written in the scenario: the columns of a cycle CSV, as lists of equal length
+/// (at least 2, at most [`MAX_SAMPLES`]), checked sample by sample as a CSV's rows are.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CycleSamples {
+    /// Sample times, s: the first 0, strictly increasing, at most 1e7.
+    pub time_s: Vec<f64>,
+    /// Speeds, km/h (exactly one of `speed_kmh`, `speed_m_per_s`, `speed_mph`), ≥ 0, at most 300 km/h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_kmh: Option<Vec<f64>>,
+    /// Speeds, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_m_per_s: Option<Vec<f64>>,
+    /// Speeds, mph.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed_mph: Option<Vec<f64>>,
+}
+
+impl CycleSamples {
+    /// The one speed column given: its conversion to m/s and its values; else why not (field relative
+    /// to `samples`).
+    fn speed(&self) -> Result<(SpeedColumn, &[f64]), Invalid> {
+        let given: Vec<(SpeedColumn, &[f64])> =
+            [&self.speed_kmh, &self.speed_m_per_s, &self.speed_mph]
+                .into_iter()
+                .zip(SPEED_COLUMNS)
+                .filter_map(|(v, c)| v.as_deref().map(|v| (c, v)))
+                .collect();
+        match given.as_slice() {
+            [one] => Ok(*one),
+            _ => Err(Invalid::new(
+                "speed_kmh",
+                format!(
+                    "needs exactly one of {}, got {}",
+                    SPEED_COLUMNS.map(|c| c.0).join(", "),
+                    given.len()
+                ),
+            )),
+        }
+    }
+
+    /// Times, s, and speeds, m/s, each sample checked as [`check_sample`] checks a CSV row; errors name
+    /// the sample relative to `samples`, e.g. `speed_kmh[3]`.
+    pub fn checked(&self) -> Result<(Vec<f64>, Vec<f64>), Invalid> {
+        let ((name, to_m_per_s), speed) = self.speed()?;
+        let n = self.time_s.len();
+        if !(2..=MAX_SAMPLES).contains(&n) {
+            return Err(Invalid::new(
+                "time_s",
+                format!("needs 2 to {MAX_SAMPLES} samples, got {n}"),
+            ));
+        }
+        if speed.len() != n {
+            return Err(Invalid::new(
+                name,
+                format!("needs as many samples as time_s ({n}), got {}", speed.len()),
+            ));
+        }
+        let mut prev = None;
+        for (i, (&t, &v)) in self.time_s.iter().zip(speed).enumerate() {
+            check_sample(prev, t, v, (name, to_m_per_s))
+                .map_err(|(column, message)| Invalid::new(format!("{column}[{i}]"), message))?;
+            prev = Some(t);
+        }
+        Ok((
+            self.time_s.clone(),
+            speed.iter().map(|&v| to_m_per_s(v)).collect(),
+        ))
+    }
 }
 
 impl Default for CycleSpec {
@@ -97,42 +176,35 @@ struct RawCycleSpec {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     csv: Option<CsvCycleSpec>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
+    samples: Option<CycleSamples>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     repeat: Option<u32>,
 }
 
 impl TryFrom<RawCycleSpec> for CycleSpec {
     type Error = String;
     fn try_from(r: RawCycleSpec) -> std::result::Result<Self, String> {
-        let mut given = Vec::new();
-        if r.builtin.is_some() {
-            given.push("builtin");
-        }
-        if r.constant.is_some() {
-            given.push("constant");
-        }
-        if r.csv.is_some() {
-            given.push("csv");
-        }
         let repeat = r.repeat.unwrap_or(1);
-        let kind = match (r.builtin, r.constant, r.csv) {
-            (Some(name), None, None) => CycleKind::Builtin(name),
-            (None, Some(c), None) => CycleKind::Constant {
-                speed_kmh: c.speed_kmh,
-                duration_s: c.duration_s,
-            },
-            (None, None, Some(c)) => CycleKind::Csv { path: c.path },
-            _ => {
-                let got = if given.is_empty() {
-                    "none".to_string()
-                } else {
-                    given.join(" and ")
-                };
-                let keys = CYCLE_KINDS.map(|k| format!("`{k}`")).join(", ");
-                return Err(format!(
-                    "a cycle needs exactly one of the keys {keys} (plus an optional `repeat`), got {got}"
-                ));
-            }
-        };
+        let kinds: Vec<(&str, CycleKind)> = [
+            r.builtin.map(|n| ("builtin", CycleKind::Builtin(n))),
+            r.constant.map(|c| {
+                let (speed_kmh, duration_s) = (c.speed_kmh, c.duration_s);
+                (
+                    "constant",
+                    CycleKind::Constant {
+                        speed_kmh,
+                        duration_s,
+                    },
+                )
+            }),
+            r.csv.map(|c| ("csv", CycleKind::Csv { path: c.path })),
+            r.samples.map(|s| ("samples", CycleKind::Samples(s))),
+        ]
+        .into_iter()
+        .flatten()
+        .collect();
+        let kind = crate::check::exactly_one("a cycle", "kind", &CYCLE_KINDS, kinds)
+            .map_err(|e| format!("{e} (plus an optional `repeat`)"))?;
         Ok(CycleSpec { kind, repeat })
     }
 }
@@ -143,6 +215,7 @@ impl From<CycleSpec> for RawCycleSpec {
             builtin: None,
             constant: None,
             csv: None,
+            samples: None,
             repeat: (s.repeat != 1).then_some(s.repeat),
         };
         match s.kind {
@@ -157,6 +230,7 @@ impl From<CycleSpec> for RawCycleSpec {
                 })
             }
             CycleKind::Csv { path } => r.csv = Some(CsvCycleSpec { path }),
+            CycleKind::Samples(samples) => r.samples = Some(samples),
         }
         r
     }
@@ -224,6 +298,9 @@ impl CycleSpec {
                     ));
                 }
             }
+            CycleKind::Samples(samples) => {
+                samples.checked().map_err(|e| e.within("samples"))?;
+            }
         }
         if self.repeat < 1 || self.repeat > MAX_REPEAT {
             return Err(Invalid::new(
@@ -249,6 +326,11 @@ impl CycleSpec {
                 duration_s,
             } => format!("constant {speed_kmh} km/h for {duration_s} s"),
             CycleKind::Csv { path } => format!("CSV {}", path.display()),
+            CycleKind::Samples(samples) => format!(
+                "{} samples over {} s",
+                samples.time_s.len(),
+                samples.time_s.last().copied().unwrap_or(0.0)
+            ),
         };
         if self.repeat == 1 {
             base

@@ -587,7 +587,7 @@ fn yaml_rejects_unknown_keys_and_wrong_kind_counts() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("exactly one") && e.contains("builtin and constant"),
+        e.contains("exactly one") && e.contains("got builtin, constant"),
         "{e}"
     );
     let e = parse("repeat: 3").unwrap_err().to_string();

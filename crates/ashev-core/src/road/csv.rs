@@ -1,5 +1,7 @@
-//! The road profile read from a CSV file ([`read_profile`]) through the one CSV reader
-//! ([`crate::csv_table::CsvTable`]): columns `distance_m` and `height_m`, or `left_m` and `right_m`.
+//! The road profile as points: read from a CSV file ([`read_profile`]) through the one CSV reader
+//! ([`crate::csv_table::CsvTable`]), or written in the scenario (`road: {samples: {...}}`); columns
+//! `distance_m` and `height_m`, or `left_m` and `right_m`, each point checked by [`check_distance`]
+//! and [`check_height`].
 
 use super::shape::Side;
 use crate::csv_table::{shown, CsvTable};
@@ -87,32 +89,11 @@ pub(crate) fn read_profile(path: &Path) -> Result<Table> {
     let mut z: Vec<Vec<f64>> = vec![Vec::with_capacity(csv.len()); tracks.len()];
     for row in 0..csv.len() {
         let v = csv.number(row, d, "distance_m")?;
-        if let Some(&prev) = x.last() {
-            if v <= prev {
-                return Err(csv.cell_error(
-                    row,
-                    "distance_m",
-                    format!("distance must be strictly increasing, but {v} follows {prev}"),
-                ));
-            }
-        }
+        check_distance(x.last().copied(), v).map_err(|m| csv.cell_error(row, "distance_m", m))?;
         x.push(v);
-        if v.abs() > MAX_DISTANCE_M {
-            return Err(csv.cell_error(
-                row,
-                "distance_m",
-                format!("must be in [-{MAX_DISTANCE_M:e}, {MAX_DISTANCE_M:e}] m, got {v}"),
-            ));
-        }
         for (&(c, name), track) in tracks.iter().zip(z.iter_mut()) {
             let h = csv.number(row, c, name)?;
-            if h.abs() > MAX_HEIGHT_M {
-                return Err(csv.cell_error(
-                    row,
-                    name,
-                    format!("must be in [-{MAX_HEIGHT_M}, {MAX_HEIGHT_M}] m (as a bump's height or a sine's amplitude), got {h}"),
-                ));
-            }
+            check_height(h).map_err(|m| csv.cell_error(row, name, m))?;
             track.push(h);
         }
     }
@@ -122,13 +103,40 @@ pub(crate) fn read_profile(path: &Path) -> Result<Table> {
             format!("needs at least 2 data rows, got {}", csv.len()),
         ));
     }
-    let table = |y: Vec<f64>| {
-        Table1::new(x.clone(), y, Extrapolation::Clamp)
-            .map_err(|e: Invalid| e.in_file(path.display().to_string()))
-    };
+    table(x, z).map_err(|e| e.in_file(path.display().to_string()))
+}
+
+/// The profile of checked points: distances `x` and one track (both sides) or two (left, right).
+pub(crate) fn table(x: Vec<f64>, mut z: Vec<Vec<f64>>) -> std::result::Result<Table, Invalid> {
     let right = if z.len() == 2 { z.pop() } else { None };
+    let table = |y: Vec<f64>| Table1::new(x.clone(), y, Extrapolation::Clamp);
     Ok(Table {
         left: table(z.pop().unwrap_or_default())?,
         right: right.map(table).transpose()?,
     })
+}
+
+/// A point's distance `x`, m, after the point at `prev`: strictly increasing, within [`MAX_DISTANCE_M`].
+pub(crate) fn check_distance(prev: Option<f64>, x: f64) -> std::result::Result<(), String> {
+    if let Some(prev) = prev {
+        if x.is_nan() || x <= prev {
+            return Err(format!(
+                "distance must be strictly increasing, but {x} follows {prev}"
+            ));
+        }
+    }
+    if x.is_nan() || x.abs() > MAX_DISTANCE_M {
+        return Err(format!(
+            "must be in [-{MAX_DISTANCE_M:e}, {MAX_DISTANCE_M:e}] m, got {x}"
+        ));
+    }
+    Ok(())
+}
+
+/// A point's height, m: within ±[`MAX_HEIGHT_M`].
+pub(crate) fn check_height(h: f64) -> std::result::Result<(), String> {
+    if h.is_nan() || h.abs() > MAX_HEIGHT_M {
+        return Err(format!("must be in [-{MAX_HEIGHT_M}, {MAX_HEIGHT_M}] m (as a bump's height or a sine's amplitude), got {h}"));
+    }
+    Ok(())
 }

@@ -18,7 +18,7 @@ pub(crate) use csv::check_csv;
 pub use profile::Road;
 pub use spec::{
     BumpTracks, BumpsSpec, CsvRoadSpec, FlatSpec, Iso8608Spec, IsoClass, IsoTracks, RawRoadSpec,
-    RoadSpec, SineSpec, ROAD_KINDS,
+    RoadSamples, RoadSpec, SineSpec, MAX_POINTS, ROAD_KINDS,
 };
 
 pub use shape::Side;

@@ -1,6 +1,6 @@
 //! The built road: [`Road::build`] from a checked spec, [`Road::height_m`] per track.
 
-use super::csv::{read_profile, Table};
+use super::csv::{read_profile, table, Table};
 use super::iso8608::Grid;
 use super::shape::{ramp, Side};
 use super::spec::{BumpTracks, BumpsSpec, RoadSpec, SineSpec};
@@ -69,6 +69,14 @@ impl Road {
             RoadSpec::Sine(s) => Profile::Sine(s.clone()),
             RoadSpec::Iso8608(i) => Profile::Grid(Grid::new(i, length_m)),
             RoadSpec::Csv(c) => Profile::Table(read_profile(&base_dir.join(&c.path))?),
+            RoadSpec::Samples(p) => {
+                let misuse = |inv: Invalid| {
+                    let inv = inv.within("samples").within("road");
+                    Error::argument(&inv.field, spec.describe(), inv.message)
+                };
+                let (x, z) = p.checked().map_err(misuse)?;
+                Profile::Table(table(x, z).map_err(misuse)?)
+            }
         };
         let same_tracks = match &profile {
             Profile::Flat => true,

@@ -21,6 +21,8 @@ pub enum RoadSpec {
     Iso8608(Iso8608Spec),
     /// Measured or hand-made profile from a CSV file.
     Csv(CsvRoadSpec),
+    /// A profile's points written in the scenario (or set from arrays in Python).
+    Samples(RoadSamples),
 }
 
 /// `flat:` takes no fields (`flat: {}`).
@@ -47,10 +49,13 @@ pub struct RawRoadSpec {
     /// `csv: {...}`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub csv: Option<CsvRoadSpec>,
+    /// `samples: {...}`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<RoadSamples>,
 }
 
 /// The keys naming a road's kind: `road:` holds exactly one of them (the fields of [`RawRoadSpec`]).
-pub const ROAD_KINDS: [&str; 5] = ["flat", "bumps", "sine", "iso8608", "csv"];
+pub const ROAD_KINDS: [&str; 6] = ["flat", "bumps", "sine", "iso8608", "csv", "samples"];
 
 impl TryFrom<RawRoadSpec> for RoadSpec {
     type Error = String;
@@ -61,6 +66,7 @@ impl TryFrom<RawRoadSpec> for RoadSpec {
             sine,
             iso8608,
             csv,
+            samples,
         } = raw;
         let kinds: Vec<(&str, RoadSpec)> = [
             flat.map(|_| ("flat", RoadSpec::Flat)),
@@ -68,6 +74,7 @@ impl TryFrom<RawRoadSpec> for RoadSpec {
             sine.map(|s| ("sine", RoadSpec::Sine(s))),
             iso8608.map(|i| ("iso8608", RoadSpec::Iso8608(i))),
             csv.map(|c| ("csv", RoadSpec::Csv(c))),
+            samples.map(|p| ("samples", RoadSpec::Samples(p))),
         ]
         .into_iter()
         .flatten()
@@ -85,6 +92,7 @@ impl From<RoadSpec> for RawRoadSpec {
             RoadSpec::Sine(s) => raw.sine = Some(s),
             RoadSpec::Iso8608(i) => raw.iso8608 = Some(i),
             RoadSpec::Csv(c) => raw.csv = Some(c),
+            RoadSpec::Samples(p) => raw.samples = Some(p),
         }
         raw
     }
@@ -251,6 +259,74 @@ pub struct CsvRoadSpec {
     pub path: PathBuf,
 }
 
+/// A road profile's points written in the scenario: the columns of a road CSV ([`CsvRoadSpec`]), as
+/// lists of equal length (at least 2, at most [`MAX_POINTS`]), checked point by point as a CSV's rows
+/// are: `distance_m` with `height_m` (both tracks), or with `left_m` and `right_m`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RoadSamples {
+    /// Distances along the road, m: strictly increasing, within ±1e7.
+    pub distance_m: Vec<f64>,
+    /// Heights of both tracks, m, within ±0.5.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height_m: Option<Vec<f64>>,
+    /// Heights of the left track, m (with `right_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub left_m: Option<Vec<f64>>,
+    /// Heights of the right track, m (with `left_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub right_m: Option<Vec<f64>>,
+}
+
+/// Most points a road written in the scenario may hold (`road: {samples: ...}`); a longer measured
+/// profile belongs in a CSV file.
+pub const MAX_POINTS: usize = 1_000_000;
+
+impl RoadSamples {
+    /// The distances and the tracks (one, or left and right), each point checked; errors name the
+    /// point relative to `samples`, e.g. `height_m[3]`.
+    pub fn checked(&self) -> Result<(Vec<f64>, Vec<Vec<f64>>), Invalid> {
+        let tracks: Vec<(&str, &Vec<f64>)> = match (&self.height_m, &self.left_m, &self.right_m) {
+            (Some(h), None, None) => vec![("height_m", h)],
+            (None, Some(l), Some(r)) => vec![("left_m", l), ("right_m", r)],
+            _ => {
+                return Err(Invalid::new(
+                    "height_m",
+                    "needs height_m (both tracks), or left_m and right_m",
+                ))
+            }
+        };
+        let n = self.distance_m.len();
+        if !(2..=MAX_POINTS).contains(&n) {
+            return Err(Invalid::new(
+                "distance_m",
+                format!("needs 2 to {MAX_POINTS} points, got {n}"),
+            ));
+        }
+        let mut prev = None;
+        for (i, &x) in self.distance_m.iter().enumerate() {
+            super::csv::check_distance(prev, x)
+                .map_err(|m| Invalid::new(format!("distance_m[{i}]"), m))?;
+            prev = Some(x);
+        }
+        for (name, z) in &tracks {
+            if z.len() != n {
+                return Err(Invalid::new(
+                    *name,
+                    format!("needs as many points as distance_m ({n}), got {}", z.len()),
+                ));
+            }
+            for (i, &h) in z.iter().enumerate() {
+                super::csv::check_height(h).map_err(|m| Invalid::new(format!("{name}[{i}]"), m))?;
+            }
+        }
+        Ok((
+            self.distance_m.clone(),
+            tracks.into_iter().map(|(_, z)| z.clone()).collect(),
+        ))
+    }
+}
+
 /// Largest ISO 8608 grid (points per track, 4 MiB): 26.2 km at the default 0.05 m spacing. A longer
 /// road repeats this tile, so memory stays bounded however long the run (a 10 h run at 80 km/h is 800 km).
 /// The tile's lowest line, 1/26.2 km, lies far below the 0.01 cycle/m the spectrum starts at, so the PSD
@@ -261,6 +337,7 @@ impl RoadSpec {
     pub fn validate(&self) -> Result<(), Invalid> {
         match self {
             RoadSpec::Flat | RoadSpec::Csv(_) => Ok(()),
+            RoadSpec::Samples(p) => p.checked().map(|_| ()).map_err(|e| e.within("samples")),
             RoadSpec::Bumps(b) => validate_bumps(b).map_err(|e| e.within("bumps")),
             RoadSpec::Sine(s) => validate_sine(s).map_err(|e| e.within("sine")),
             RoadSpec::Iso8608(i) => validate_iso(i).map_err(|e| e.within("iso8608")),
@@ -303,6 +380,11 @@ impl RoadSpec {
                 s
             }
             RoadSpec::Csv(c) => format!("CSV {}", c.path.display()),
+            RoadSpec::Samples(p) => format!(
+                "{} points over {} m",
+                p.distance_m.len(),
+                p.distance_m.last().copied().unwrap_or(0.0)
+            ),
         }
     }
 }

@@ -272,7 +272,7 @@ fn yaml_kinds_round_trip_and_errors() {
         "{}",
     ] {
         assert!(
-            msg(two).contains("one of: flat, bumps, sine, iso8608, csv;"),
+            msg(two).contains("one of: flat, bumps, sine, iso8608, csv, samples;"),
             "{}",
             msg(two)
         );

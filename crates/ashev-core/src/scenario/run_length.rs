@@ -16,6 +16,7 @@ use std::path::Path;
 fn cycle_field(spec: &ScenarioSpec) -> FieldPath {
     match spec.cycle.kind {
         CycleKind::Csv { .. } => FieldPath::root().key("cycle").key("csv").key("path"),
+        CycleKind::Samples(_) => FieldPath::root().key("cycle").key("samples"),
         _ => FieldPath::root().key("cycle"),
     }
 }
