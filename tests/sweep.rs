@@ -104,8 +104,10 @@ fn grid_is_the_product_point_major_with_names_from_the_values() {
             "suspension.active_spring_scale"
         ]
     );
-    // Defaults: Table 3's metrics.
-    assert_eq!(sw.metrics.len(), 13);
+    // Defaults: the headline metrics (Table 3's and the trust checks), fuel first, SOC last.
+    assert_eq!(sw.metrics.len(), 18);
+    assert_eq!(sw.metrics[0], "powertrain.fuel_l_per_100km");
+    assert_eq!(sw.metrics[17], "powertrain.soc_end");
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The comparison table of `ashev run`, laid out as the study's Table 3: a block per scenario, one row
-//! per metric (its unit beside it), one column per variant and, after each variant but the first, its
+//! per [headline metric](ashev_core::record::headline) (its unit beside it), one column per variant and, after each variant but the first, its
 //! change in per cent against the first variant of the block.
 //!
 //! Forms (`--table`): `text` (aligned, values to [`SIGNIFICANT`] significant digits, under 100 columns
@@ -7,6 +7,8 @@
 //! and variant, full precision, for Python's `csv` module or pandas) and `json` (the blocks as data, full
 //! precision). Δ % is `100 (v - v_first) / |v_first|`, absent when the first variant's value is 0 or
 //! either value is missing.
+use ashev_core::output::metric_values;
+use ashev_core::record::headline::{Headline, HEADLINE_METRICS};
 use ashev_core::record::Summary;
 use serde_json::json;
 
@@ -26,112 +28,12 @@ pub enum TableForm {
     Json,
 }
 
-/// A metric row: its label, its unit and how to read it from a summary (None: not simulated). The
-/// label and unit sit beside the accessor so they cannot drift apart.
-struct Metric {
-    label: &'static str,
-    unit: &'static str,
-    value: fn(&Summary) -> Option<f64>,
-}
-
-const METRICS: [Metric; 16] = [
-    Metric {
-        label: "fuel",
-        unit: "L/100km",
-        value: |s| s.powertrain.as_ref().map(|p| p.fuel_l_per_100km),
-    },
-    Metric {
-        label: "fuel corr.",
-        unit: "L/100km",
-        value: |s| {
-            s.powertrain
-                .as_ref()
-                .map(|p| p.fuel_l_per_100km_soc_corrected)
-        },
-    },
-    Metric {
-        label: "HC",
-        unit: "g/km",
-        value: |s| s.powertrain.as_ref().map(|p| p.hc_g_per_km),
-    },
-    Metric {
-        label: "CO",
-        unit: "g/km",
-        value: |s| s.powertrain.as_ref().map(|p| p.co_g_per_km),
-    },
-    Metric {
-        label: "NOx",
-        unit: "g/km",
-        value: |s| s.powertrain.as_ref().map(|p| p.nox_g_per_km),
-    },
-    Metric {
-        label: "AS energy",
-        unit: "kJ",
-        value: |s| s.active_suspension.as_ref().map(|a| a.energy_j * 1e-3),
-    },
-    Metric {
-        label: "AS mean power",
-        unit: "W",
-        value: |s| s.active_suspension.as_ref().map(|a| a.mean_power_w),
-    },
-    Metric {
-        label: "AS peak power",
-        unit: "W",
-        value: |s| s.active_suspension.as_ref().map(|a| a.peak_power_w),
-    },
-    Metric {
-        label: "bounce acc RMS",
-        unit: "m/s²",
-        value: |s| s.ride.as_ref().map(|r| r.bounce_acc_rms_m_per_s2),
-    },
-    Metric {
-        label: "pitch acc RMS",
-        unit: "rad/s²",
-        value: |s| s.ride.as_ref().map(|r| r.pitch_acc_rms_rad_per_s2),
-    },
-    Metric {
-        label: "roll acc RMS",
-        unit: "rad/s²",
-        value: |s| s.ride.as_ref().map(|r| r.roll_acc_rms_rad_per_s2),
-    },
-    Metric {
-        label: "Wk acc RMS",
-        unit: "m/s²",
-        value: |s| s.ride.as_ref().map(|r| r.iso2631_wk_rms_m_per_s2),
-    },
-    Metric {
-        label: "tyre lift-off",
-        unit: "s",
-        value: |s| s.ride.as_ref().map(|r| r.tyre_contact_loss_s),
-    },
-    Metric {
-        label: "power shortage",
-        unit: "kJ",
-        value: |s| s.powertrain.as_ref().map(|p| p.shortage_energy_j * 1e-3),
-    },
-    Metric {
-        label: "SOC start",
-        unit: "-",
-        value: |s| s.powertrain.as_ref().and_then(|p| p.soc_start),
-    },
-    Metric {
-        label: "SOC end",
-        unit: "-",
-        value: |s| s.powertrain.as_ref().and_then(|p| p.soc_end),
-    },
-];
-
-/// One scenario's block: its variants in run order and the metrics some variant has.
+/// One scenario's block: its variants in run order and the metrics some variant has, each with its
+/// values (in the shown unit) per variant.
 struct Block<'a> {
     scenario: &'a str,
     variants: Vec<(&'a str, &'a Summary)>,
-    metrics: Vec<&'static Metric>,
-}
-
-impl Block<'_> {
-    fn values(&self, m: &Metric) -> Vec<Option<f64>> {
-        self.variants.iter().map(|(_, s)| (m.value)(s)).collect()
-    }
+    metrics: Vec<(&'static Headline, Vec<Option<f64>>)>,
 }
 
 /// Group `(scenario, variant, summary)` rows into blocks, scenarios in order of first appearance.
@@ -151,10 +53,28 @@ fn blocks<'a>(done: &'a [(&'a str, &'a str, Summary)]) -> Vec<Block<'a>> {
         };
         out[at].variants.push((variant, summary));
     }
+    let paths: Vec<String> = HEADLINE_METRICS
+        .iter()
+        .map(|m| m.path.to_string())
+        .collect();
     for b in &mut out {
-        b.metrics = METRICS
+        // Per variant, every metric's value (one pass over its summary).
+        let per_variant: Vec<Vec<Option<f64>>> = b
+            .variants
             .iter()
-            .filter(|m| b.variants.iter().any(|(_, s)| (m.value)(s).is_some()))
+            .map(|(_, s)| metric_values(s, &paths))
+            .collect();
+        b.metrics = HEADLINE_METRICS
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let vals: Vec<Option<f64>> = per_variant
+                    .iter()
+                    .map(|v| v[i].map(|x| x * m.scale))
+                    .collect();
+                (m, vals)
+            })
+            .filter(|(_, vals)| vals.iter().any(Option::is_some))
             .collect();
     }
     out
@@ -213,8 +133,7 @@ fn grid(b: &Block<'_>) -> Vec<Vec<String>> {
         }
     }
     let mut rows = vec![header];
-    for m in &b.metrics {
-        let vals = b.values(m);
+    for (m, vals) in &b.metrics {
         let mut row = vec![format!("{} [{}]", m.label, m.unit)];
         for (i, v) in vals.iter().enumerate() {
             row.push(cell(*v));
@@ -369,9 +288,8 @@ fn number(v: Option<f64>) -> String {
 fn csv(blocks: &[Block<'_>]) -> String {
     let mut out = String::from("scenario,metric,unit,variant,value,delta_pct\n");
     for b in blocks {
-        for m in &b.metrics {
-            let vals = b.values(m);
-            for (i, ((variant, _), v)) in b.variants.iter().zip(&vals).enumerate() {
+        for (m, vals) in &b.metrics {
+            for (i, ((variant, _), v)) in b.variants.iter().zip(vals).enumerate() {
                 let d = if i == 0 { None } else { delta_pct(vals[0], *v) };
                 let fields = [
                     csv_field(b.scenario),
@@ -396,8 +314,7 @@ fn json_form(blocks: &[Block<'_>]) -> String {
             let metrics: Vec<serde_json::Value> = b
                 .metrics
                 .iter()
-                .map(|m| {
-                    let vals = b.values(m);
+                .map(|(m, vals)| {
                     let deltas: Vec<Option<f64>> = vals
                         .iter()
                         .enumerate()

@@ -1,7 +1,9 @@
 //! What a run records: the channel rows streamed to a [`Sink`] (one table of `(name, accessor)` per
-//! subsystem), the ride metrics with the ISO 2631-1 comfort weighting, and the [`Summary`] of a run.
+//! subsystem), the ride metrics with the ISO 2631-1 comfort weighting, the [`Summary`] of a run and
+//! its [`headline`] metrics (the tables' rows).
 
 mod channels;
+pub mod headline;
 pub mod iso2631;
 pub mod metrics;
 

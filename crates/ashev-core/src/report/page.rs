@@ -1,4 +1,4 @@
-//! The HTML page: per scenario Table 3 (the study's metrics, variants as columns, Δ % of each active
+//! The HTML page: per scenario Table 3 (the [headline metrics](crate::record::headline), variants as columns, Δ % of each active
 //! variant against its passive twin), the figures inline and the run settings, from the template
 //! `report.html.j2` (minijinja, HTML auto-escaping). One self-contained file: no script, no network.
 
@@ -8,46 +8,7 @@ use serde::Serialize;
 use super::figures::Figure;
 use super::results::{ScenarioResults, VariantResult};
 use crate::error::{Error, Result};
-
-/// The rows of Table 3: label with unit, summary path, scale to the shown unit.
-const TABLE3: [(&str, &str, f64); 12] = [
-    (
-        "ISO 2631 Wk RMS (m/s²)",
-        "ride.iso2631_wk_rms_m_per_s2",
-        1.0,
-    ),
-    (
-        "bounce acceleration RMS (m/s²)",
-        "ride.bounce_acc_rms_m_per_s2",
-        1.0,
-    ),
-    (
-        "pitch acceleration RMS (rad/s²)",
-        "ride.pitch_acc_rms_rad_per_s2",
-        1.0,
-    ),
-    (
-        "suspension travel max (mm)",
-        "ride.suspension_travel_max_m",
-        1000.0,
-    ),
-    ("AS energy (kJ)", "active_suspension.energy_j", 0.001),
-    (
-        "AS mean positive power (W)",
-        "active_suspension.mean_positive_power_w",
-        1.0,
-    ),
-    ("fuel (L/100 km)", "powertrain.fuel_l_per_100km", 1.0),
-    (
-        "fuel, SOC-corrected (L/100 km)",
-        "powertrain.fuel_l_per_100km_soc_corrected",
-        1.0,
-    ),
-    ("HC (g/km)", "powertrain.hc_g_per_km", 1.0),
-    ("CO (g/km)", "powertrain.co_g_per_km", 1.0),
-    ("NOx (g/km)", "powertrain.nox_g_per_km", 1.0),
-    ("SOC at the end (-)", "powertrain.soc_end", 1.0),
-];
+use crate::record::headline::HEADLINE_METRICS;
 
 #[derive(Serialize)]
 struct Cell {
@@ -57,7 +18,7 @@ struct Cell {
 
 #[derive(Serialize)]
 struct Row {
-    label: &'static str,
+    label: String,
     cells: Vec<Cell>,
 }
 
@@ -117,10 +78,12 @@ fn scenario_view<'a>(s: &'a ScenarioResults, figures: &'a [Figure]) -> ScenarioV
             .iter()
             .map(|&(a, _)| format!("Δ % {}", s.variants[a].name)),
     );
-    let rows = TABLE3
+    let rows = HEADLINE_METRICS
         .iter()
-        .filter(|(_, path, _)| s.variants.iter().any(|v| v.number(path).is_some()))
-        .map(|&(label, path, scale)| {
+        .filter(|m| s.variants.iter().any(|v| v.number(m.path).is_some()))
+        .map(|m| {
+            let (path, scale) = (m.path, m.scale);
+            let label = format!("{} ({})", m.label, m.unit);
             let mut cells: Vec<Cell> = s
                 .variants
                 .iter()

@@ -8,7 +8,7 @@
 //!     suspension.active_spring_scale: {values: [0.5, 0.75, 1.0]}
 //!     road.iso8608.class: [A, B, C]         # a plain list is `values:`
 //!   combine: grid                           # grid (product, default) | zip | {latin_hypercube: {n, seed}}
-//!   metrics: [ride.iso2631_wk_rms_m_per_s2] # summary paths for sweep.csv (default: TABLE3_METRICS)
+//!   metrics: [ride.iso2631_wk_rms_m_per_s2] # summary paths for sweep.csv (default: the headline metrics)
 //!   variants: [active]                      # the declared variants to sweep (default: all)
 //! ```
 //!
@@ -37,27 +37,19 @@ use super::refused::Refused;
 use super::source::{serde_failure, short, Source};
 use super::spec::Variant;
 use crate::error::Result;
+use crate::record::headline::HEADLINE_METRICS;
 use serde::Deserialize;
 use serde_yaml::{Mapping, Value};
 use std::path::Path;
 
-/// The summary values `sweep.csv` holds when the section names no `metrics:`: the study's Table 3
-/// (fuel, corrected fuel, emissions, AS energy and power, comfort) and the SOC at both ends.
-pub const TABLE3_METRICS: [&str; 13] = [
-    "powertrain.fuel_l_per_100km",
-    "powertrain.fuel_l_per_100km_soc_corrected",
-    "powertrain.hc_g_per_km",
-    "powertrain.co_g_per_km",
-    "powertrain.nox_g_per_km",
-    "active_suspension.energy_j",
-    "active_suspension.mean_power_w",
-    "ride.bounce_acc_rms_m_per_s2",
-    "ride.pitch_acc_rms_rad_per_s2",
-    "ride.roll_acc_rms_rad_per_s2",
-    "ride.iso2631_wk_rms_m_per_s2",
-    "powertrain.soc_start",
-    "powertrain.soc_end",
-];
+/// The summary values `sweep.csv` holds when the section names no `metrics:`: the
+/// [headline metrics](crate::record::headline) (the study's Table 3 and the SOC at both ends).
+pub fn default_metrics() -> Vec<String> {
+    HEADLINE_METRICS
+        .iter()
+        .map(|m| m.path.to_string())
+        .collect()
+}
 
 /// The sections of a summary a metric can name.
 const SUMMARY_SECTIONS: [&str; 4] = ["run", "ride", "active_suspension", "powertrain"];
@@ -153,7 +145,7 @@ pub(super) fn expand(src: &Source<'_>, raw: &Value) -> Result<Expanded> {
         }
     }
     let metrics = match sweep.metrics {
-        None => TABLE3_METRICS.iter().map(|m| m.to_string()).collect(),
+        None => default_metrics(),
         Some(list) => {
             if list.is_empty() {
                 return Err(src.error(
