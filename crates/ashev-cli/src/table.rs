@@ -200,7 +200,7 @@ fn text(blocks: &[Block<'_>]) -> String {
             body.max(head)
         };
         let widths: Vec<usize> = (0..n).map(width).collect();
-        let is_delta = |c: usize| c >= 3 && (c - 3) % 2 == 0;
+        let is_delta = |c: usize| c >= 3 && (c - 3).is_multiple_of(2);
         let line = |cells: &[String]| {
             let mut l = String::new();
             for (c, s) in cells.iter().enumerate() {

@@ -110,7 +110,7 @@ fn zero_torque_index(torque: &[f64]) -> Result<usize, Invalid> {
         }
     }
     // Symmetric and strictly increasing: an odd count has zero in the middle, an even one has no zero.
-    if n % 2 == 0 {
+    if n.is_multiple_of(2) {
         return Err(Invalid::new(
             "torque_n_m",
             "must contain zero torque (an odd number of breakpoints, symmetric about 0)",
