@@ -189,3 +189,43 @@ fn every_shipped_hev_case_balances_within_max_runs_or_is_reported() {
         "bumpy_ece x2, random_80 x2, pt_ece15_cold, pt_udds_hot, as_laws x8 (its HEV variants)"
     );
 }
+
+/// The search runs after the first replay the ride's hand-overs instead of simulating the ride again
+/// (the coupling is one way: the ride does not depend on the SOC). The balanced summary, taken from such
+/// a replayed run (the sink keeps no rows, so it is not run again), equals a live run of the same
+/// variant started at the SOC the balance found, to the last bit: every ride, AS and powertrain number.
+#[test]
+fn a_replayed_balance_run_is_the_live_run_from_the_same_soc() {
+    let s = scenario::load(shipped("bumpy_ece.yaml")).unwrap();
+    let v = s.variants.iter().find(|v| v.name == "hev_active").unwrap();
+    let balanced = Prepared::new(&s.name, v, &s.base_dir)
+        .unwrap()
+        .run(&mut NullSink)
+        .unwrap();
+    let b = balanced.pt().soc_balance.unwrap();
+    assert!(
+        b.runs >= 2,
+        "the result must come from a replayed run: {} runs",
+        b.runs
+    );
+    let mut live = v.clone();
+    live.spec.simulation.soc_balance = None;
+    match &mut live.spec.powertrain {
+        Some(ashev_core::powertrain::PowertrainSpec::ParallelHev(h)) => {
+            h.soc_initial = b.soc_initial
+        }
+        other => panic!("{other:?}"),
+    }
+    let live = Prepared::new(&s.name, &live, &s.base_dir)
+        .unwrap()
+        .run(&mut NullSink)
+        .unwrap();
+    let mut balanced = serde_json::to_value(&balanced).unwrap();
+    balanced["powertrain"]
+        .as_object_mut()
+        .unwrap()
+        .remove("soc_balance");
+    let live = serde_json::to_value(&live).unwrap();
+    assert!(live["ride"]["bounce_acc_rms_m_per_s2"].as_f64().unwrap() > 0.0);
+    assert_eq!(balanced, live);
+}

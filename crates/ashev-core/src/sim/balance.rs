@@ -6,14 +6,15 @@
 //! s_{k+1} = s_k - f(s_k) (s_k - s_{k-1}) / (f(s_k) - f(s_{k-1})), falling back to the fixed-point step
 //! where the two f are equal, every guess clamped to the allowed [0.05, 0.95]. The first run with
 //! |f| <= tolerance is the result, run once more to stream it to a sink that keeps rows (the search
-//! runs stream nothing; for a sink that keeps nothing the search run's summary is the result); none within
+//! runs stream nothing, and all but the first replay the ride's hand-overs from the first instead of
+//! simulating the ride again: `run.rs`; for a sink that keeps nothing the search run's summary is the result); none within
 //! `max_runs` runs is [`Error::NotBalanced`], never a silently unbalanced result.
 
 use super::observe::Observer;
 use super::prepare::Prepared;
 use crate::error::{Error, Result};
 use crate::powertrain::SocBalance;
-use crate::record::{NullSink, Sink, Summary};
+use crate::record::{Sink, Summary};
 use crate::scenario::SocBalanceSpec;
 
 /// The range of an initial SOC (`parallel_hev.soc_initial`).
@@ -44,12 +45,21 @@ impl Prepared {
         let delta = |s: &Summary| s.powertrain.as_ref().map_or(f64::NAN, delta_of);
         let mut s = start;
         let mut last: Option<(f64, f64)> = None;
+        let mut tape = None;
         for run in 1..=spec.max_runs {
             let restarted = pt
                 .restarted_at_soc(s)
                 .map_err(|inv| Error::argument("soc_initial", s, inv.message))?;
-            // Only a run that balances is kept; the search runs stream nowhere.
-            let probe = self.run_from(Some(restarted.clone()), &mut NullSink, progress)?;
+            // Only a run that balances is kept; the search runs stream nowhere. The first records the
+            // ride's hand-overs, the others replay them (the ride does not depend on the SOC).
+            let probe = match &tape {
+                Some(t) => self.run_taped(Some(restarted.clone()), t, progress)?,
+                None => {
+                    let (probe, t) = self.run_taping(Some(restarted.clone()), progress)?;
+                    tape = t;
+                    probe
+                }
+            };
             let f = delta(&probe);
             if !f.is_finite() {
                 return Err(Error::Diverged {

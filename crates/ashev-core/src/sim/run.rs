@@ -2,6 +2,11 @@
 //! exact discretisation with `simulation.integrator: exact`) and hands
 //! it to the recorder, steps the powertrain every n ride steps with the supply energy of those steps,
 //! and streams every `decimation`-th row to the sink.
+//!
+//! The coupling is one way (the ride hands the powertrain its energies and takes nothing back), so a
+//! run of the same variant from another initial SOC has the same ride: the zero-ΔSOC iteration records
+//! the energies handed over in its first run ([`RideTape`]) and replays them in the next, which then
+//! step the powertrain only, to the same numbers.
 
 use super::finite;
 use super::observe::Observer;
@@ -9,9 +14,10 @@ use super::prepare::{Prepared, RidePart};
 use crate::cycle::{Cursor, DriveCycle};
 use crate::error::{Error, Result};
 use crate::powertrain::{AsLoad, Powertrain, PowertrainStep};
-use crate::record::metrics::RideRecorder;
+use crate::record::metrics::{ActiveSuspensionMetrics, RideMetrics, RideRecorder};
 use crate::record::{
-    write_channels, BaseFrame, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS, RIDE_CHANNELS,
+    write_channels, BaseFrame, NullSink, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS,
+    RIDE_CHANNELS,
 };
 use crate::ride::{State, I_COPPER_J, N_MECH};
 use std::sync::atomic::AtomicU64;
@@ -123,6 +129,39 @@ impl RideRun {
     }
 }
 
+/// The ride of one run as the powertrain saw it: the energies handed over at each powertrain step, in
+/// order, and the ride's metrics; recorded by a live run, replayed by a run of the same variant from
+/// another initial SOC (see the module docs).
+pub(super) struct RideTape {
+    loads: Vec<AsLoad>,
+    metrics: (RideMetrics, ActiveSuspensionMetrics),
+}
+
+/// Most hand-overs a tape holds (24 bytes each, 48 MB): a longer run is not taped but run again.
+const MAX_TAPE_LOADS: u64 = 2_000_000;
+
+/// Where a run's ride comes from.
+enum RideSource<'a> {
+    /// Simulated as the run goes.
+    Live(&'a RidePart, RideRun),
+    /// Replayed from a tape: `next` is the next hand-over's index.
+    Taped { tape: &'a RideTape, next: usize },
+}
+
+impl RideSource<'_> {
+    /// The energies of the ride steps since the last hand-over.
+    fn hand_over(&mut self) -> AsLoad {
+        match self {
+            RideSource::Live(_, run) => run.hand_over(),
+            RideSource::Taped { tape, next } => {
+                let load = tape.loads.get(*next).copied().unwrap_or_default();
+                *next += 1;
+                load
+            }
+        }
+    }
+}
+
 impl Prepared {
     /// Run from static equilibrium at rest; stream rows to `sink`; return the summary.
     pub fn run(&self, sink: &mut dyn Sink) -> Result<Summary> {
@@ -159,16 +198,67 @@ impl Prepared {
     /// at another SOC).
     pub(super) fn run_from(
         &self,
-        mut pt: Option<Powertrain>,
+        pt: Option<Powertrain>,
         sink: &mut dyn Sink,
         progress: Observer<'_>,
     ) -> Result<Summary> {
+        let ride = self.live_ride()?;
+        self.run_with(pt, ride, sink, progress, None)
+    }
+
+    /// [`Prepared::run_from`] to a sink that keeps nothing, with the ride's tape if the run has a ride
+    /// and the tape fits in [`MAX_TAPE_LOADS`].
+    pub(super) fn run_taping(
+        &self,
+        pt: Option<Powertrain>,
+        progress: Observer<'_>,
+    ) -> Result<(Summary, Option<RideTape>)> {
+        let hand_overs = self.steps.div_ceil(self.powertrain_every);
+        if self.ride.is_none() || hand_overs > MAX_TAPE_LOADS {
+            return Ok((self.run_from(pt, &mut NullSink, progress)?, None));
+        }
+        let mut loads = Vec::with_capacity(hand_overs as usize);
+        let ride = self.live_ride()?;
+        let summary = self.run_with(pt, ride, &mut NullSink, progress, Some(&mut loads))?;
+        let metrics = match (&summary.ride, &summary.active_suspension) {
+            (Some(r), Some(a)) => (r.clone(), a.clone()),
+            _ => return Ok((summary, None)),
+        };
+        Ok((summary, Some(RideTape { loads, metrics })))
+    }
+
+    /// [`Prepared::run_from`] to a sink that keeps nothing, with the ride replayed from `tape` (a run of
+    /// this variant's): the same summary as a live run, the powertrain's work only.
+    pub(super) fn run_taped(
+        &self,
+        pt: Option<Powertrain>,
+        tape: &RideTape,
+        progress: Observer<'_>,
+    ) -> Result<Summary> {
+        let ride = Some(RideSource::Taped { tape, next: 0 });
+        self.run_with(pt, ride, &mut NullSink, progress, None)
+    }
+
+    /// The ride simulated as the run goes (None without a road).
+    fn live_ride(&self) -> Result<Option<RideSource<'_>>> {
+        match &self.ride {
+            Some(part) => Ok(Some(RideSource::Live(part, RideRun::new(part, self.dt_s)?))),
+            None => Ok(None),
+        }
+    }
+
+    /// The loop: `ride` live or taped (a taped ride streams no ride channels: its sink keeps nothing),
+    /// each hand-over also pushed to `tape` if given.
+    fn run_with(
+        &self,
+        mut pt: Option<Powertrain>,
+        mut ride: Option<RideSource<'_>>,
+        sink: &mut dyn Sink,
+        progress: Observer<'_>,
+        mut tape: Option<&mut Vec<AsLoad>>,
+    ) -> Result<Summary> {
         let h = self.dt_s;
         let cycle = &self.cycle;
-        let mut ride = match &self.ride {
-            Some(part) => Some((part, RideRun::new(part, h)?)),
-            None => None,
-        };
         // Channel layout: base, ride, powertrain.
         let mut names: Vec<&str> = BASE_CHANNELS.iter().map(|(name, _)| *name).collect();
         let mut groups: Vec<(&str, std::ops::Range<usize>)> =
@@ -201,7 +291,7 @@ impl Prepared {
             let t = n as f64 * h;
             progress.at(n, t)?;
             if n > 0 {
-                if let Some((part, run)) = ride.as_mut() {
+                if let Some(RideSource::Live(part, run)) = ride.as_mut() {
                     run.advance(part, cycle, t, h)?;
                 }
                 if let Some(p) = pt.as_mut() {
@@ -210,8 +300,11 @@ impl Prepared {
                         // Hand over the AS energies of exactly these ride steps.
                         let as_load = ride
                             .as_mut()
-                            .map_or(AsLoad::default(), |(_, run)| run.hand_over());
+                            .map_or(AsLoad::default(), RideSource::hand_over);
                         finite::check_as_load(&as_load, t)?;
+                        if let Some(tape) = tape.as_mut() {
+                            tape.push(as_load);
+                        }
                         p.step_into(
                             t - pt_t0,
                             cycle.speed_m_per_s_from(pt_t0, &mut pt_cursor),
@@ -233,7 +326,7 @@ impl Prepared {
                     distance_m: cycle.distance_m_from(t, &mut row_cursor),
                 };
                 write_channels(BASE_CHANNELS, &base, &mut row[..ride_start]);
-                if let Some((_, run)) = &ride {
+                if let Some(RideSource::Live(_, run)) = &ride {
                     write_channels(RIDE_CHANNELS, &run.frame, &mut row[ride_start..pt_start]);
                 }
                 if let Some(p) = &pt {
@@ -250,11 +343,14 @@ impl Prepared {
         progress.done(self.steps);
         let duration = self.steps as f64 * h;
         let (ride_m, as_m) = match &ride {
-            Some((_, run)) => {
+            Some(RideSource::Live(_, run)) => {
                 let (r, a) = run.recorder.metrics(&run.frame, duration);
                 finite::check_section("ride", &r, duration)?;
                 finite::check_section("active_suspension", &a, duration)?;
                 (Some(r), Some(a))
+            }
+            Some(RideSource::Taped { tape, .. }) => {
+                (Some(tape.metrics.0.clone()), Some(tape.metrics.1.clone()))
             }
             None => (None, None),
         };
