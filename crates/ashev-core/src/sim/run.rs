@@ -140,7 +140,9 @@ pub(super) struct RideTape {
 /// Most hand-overs a tape holds (24 bytes each, 48 MB): a longer run is not taped but run again.
 const MAX_TAPE_LOADS: u64 = 2_000_000;
 
-/// Where a run's ride comes from.
+/// Where a run's ride comes from. One per run, on the stack: the live ride stays inline (no box to
+/// follow at every step), however much larger than the tape's cursor it is.
+#[allow(clippy::large_enum_variant)]
 enum RideSource<'a> {
     /// Simulated as the run goes.
     Live(&'a RidePart, RideRun),
