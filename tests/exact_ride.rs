@@ -6,7 +6,7 @@
 use ashev_core::cycle::DriveCycle;
 use ashev_core::ride::{
     CornerOutputs, ExactStep, RideModel, State, StepKind, I_ACT_NEG_J, I_ACT_NET_J, I_ACT_POS_J,
-    I_BOUNCE_VEL, I_DAMPER_J, I_PITCH_VEL, I_ROLL_VEL,
+    I_BOUNCE_VEL, I_DAMPER_J, I_PITCH_VEL, I_ROLL_VEL, I_WHEEL_VEL,
 };
 use ashev_core::road::Road;
 use ashev_core::scenario::{self, Variant};
@@ -204,7 +204,8 @@ fn load(file: &str) -> Vec<Variant> {
     scenario::load(path).unwrap().variants
 }
 
-/// Every shipped ride case the exact step covers (no lag, no copper loss, not semi-active), 10 s of
+/// Every shipped ride case the exact step covers in contact throughout (no lag, no copper loss, not the
+/// semi-active damper: [`exact_agrees_with_fine_rk4_on_the_semi_active_cases`]), 10 s of
 /// each (30 s of as_laws, whose ECE-15 cycle idles for its first 11 s), exact at 1 ms against RK4 at 0.1 ms, sampled at the same instants:
 /// - on the road as the exact step holds it (so that only the integrators differ), the ride figures
 ///   agree within 1e-6 relative and the energies within 1e-5 of the largest;
@@ -224,6 +225,9 @@ fn exact_agrees_with_fine_rk4_on_the_shipped_ride_cases() {
             let Some(exact) = ExactStep::new(model, 1e-3) else {
                 continue;
             };
+            if v.name.contains("semi_active") {
+                continue;
+            }
             let track = Track::new(&v, duration);
             let (ex, counts) = run(model, &track, duration, 1e-3, 1, Some(&exact));
             let held = Track::new(&v, duration).held(1e-3);
@@ -371,14 +375,112 @@ fn exact_hands_over_to_rk4_at_a_force_limit_and_at_lift_off() {
     }
 }
 
+/// The semi-active variants of as_laws (`semi_active`, `conventional_semi_active`: skyhook 2500 N s/m
+/// in [300, 5000] N s/m), 30 s, exact at 1 ms (RK4 on the steps where the clip is active) against RK4 at
+/// 0.1 ms, sampled at the same instants, on the road as the exact step holds it: the ride figures
+/// within 1e-6 relative, the energies (the damper's net work, its only one) within 1e-5 of the
+/// largest (measured: 5.9e-7 and 4.1e-7); and within 1.1 times the error of RK4 at 1 ms throughout
+/// (measured: the same, 5.9e-7 and 4.1e-7: the error is that of the RK4 steps across the clip's
+/// kinks, which both runs take).
+#[test]
+fn exact_agrees_with_fine_rk4_on_the_semi_active_cases() {
+    let mut checked = 0;
+    for v in load("as_laws.yaml") {
+        if !v.name.contains("semi_active") {
+            continue;
+        }
+        let duration = 30.0;
+        let model = v.ride_model.as_ref().unwrap();
+        let exact = ExactStep::new(model, 1e-3).unwrap();
+        let held = Track::new(&v, duration).held(1e-3);
+        let (ex, counts) = run(model, &held, duration, 1e-3, 1, Some(&exact));
+        let (fine, _) = run(model, &held, duration, 1e-3, 10, None);
+        let (rk4, _) = run(model, &held, duration, 1e-3, 1, None);
+        let (motion, energy) = differences(&ex, &fine);
+        let (m_rk4, e_rk4) = differences(&rk4, &fine);
+        eprintln!(
+            "{}: steps exact/RK4 {counts:?}; held road: exact {motion:.2e}/{energy:.2e}, RK4 1 ms \
+             {m_rk4:.2e}/{e_rk4:.2e}; net work {:e} J",
+            v.name, ex.energy_j[1]
+        );
+        assert!(counts[0] > 0 && counts[1] > 0, "{}: {counts:?}", v.name);
+        assert!(ex.energy_j[1] < 0.0, "{}: the damper dissipates", v.name);
+        assert_eq!([ex.energy_j[2], ex.energy_j[3]], [0.0; 2], "{}", v.name);
+        assert!(motion <= 1e-6, "{}: motion {motion:e}", v.name);
+        assert!(energy <= 1e-5, "{}: energy {energy:e}", v.name);
+        assert!(motion <= 1.1 * m_rk4 + 1e-9, "{}: {motion:e}", v.name);
+        assert!(energy <= 1.1 * e_rk4 + 1e-9, "{}: {energy:e}", v.name);
+        checked += 1;
+    }
+    assert_eq!(checked, 2);
+}
+
+/// The semi-active hand-over step by step (as_laws `semi_active`, 30 s on its road): a step that starts
+/// with the clip active at some corner is RK4's, and a step the exact discretisation took starts and
+/// ends with the clip inactive at every corner, the clip judged here from the spec's band
+/// `-[c_min, c_max] (ż_b - ż_w)` and the asked force; both kinds occur.
+#[test]
+fn exact_takes_no_step_where_the_semi_active_clip_is_active() {
+    let v = load("as_laws.yaml")
+        .into_iter()
+        .find(|v| v.name == "semi_active")
+        .unwrap();
+    let (c_min, c_max) = match v.spec.suspension.law() {
+        Some(ashev_core::ride::ControlSpec::SemiActive(sa)) => {
+            (sa.c_min_n_s_per_m, sa.c_max_n_s_per_m)
+        }
+        other => panic!("{other:?}"),
+    };
+    let clipped = |x: &State, corners: &[CornerOutputs; 4]| {
+        corners.iter().zip(I_WHEEL_VEL).any(|(c, iw)| {
+            let v_rel = c.body_velocity_m_per_s - x[iw];
+            let (a, b) = (-c_min * v_rel, -c_max * v_rel);
+            let (lo, hi) = (a.min(b), a.max(b));
+            c.actuator_force_asked_n < lo || c.actuator_force_asked_n > hi
+        })
+    };
+    let model = v.ride_model.as_ref().unwrap();
+    let exact = ExactStep::new(model, 1e-3).unwrap();
+    let (duration, dt) = (30.0, 1e-3);
+    let track = Track::new(&v, duration);
+    let mut x = State::zeros();
+    let mut road = track.at(0.0);
+    let (mut k, mut corners) = model.derivative_and_corners(&x, &road);
+    let mut counts = [0u64; 2];
+    let mut clipped_starts = 0;
+    for i in 0..(duration / dt).round() as u64 {
+        let t0 = i as f64 * dt;
+        let start = road;
+        road = track.at(t0 + dt);
+        let clipped_start = clipped(&x, &corners);
+        let kind = model.exact_step(
+            &exact,
+            &mut x,
+            &mut k,
+            &mut corners,
+            &start,
+            &track.at(t0 + 0.5 * dt),
+            &road,
+        );
+        counts[usize::from(kind == StepKind::Rk4)] += 1;
+        clipped_starts += u64::from(clipped_start);
+        if clipped_start {
+            assert_eq!(kind, StepKind::Rk4, "step {i}");
+        }
+        if kind == StepKind::Exact {
+            assert!(!clipped(&x, &corners), "step {i}: ends clipped");
+        }
+    }
+    eprintln!("semi_active: steps exact/RK4 {counts:?}, {clipped_starts} start clipped");
+    assert!(counts[0] > 1000 && clipped_starts > 1000, "{counts:?}");
+}
+
 /// The variants the exact step does not cover run RK4 throughout: no exact step is built for them.
 #[test]
-fn exact_is_not_built_for_lag_copper_loss_or_the_semi_active_damper() {
+fn exact_is_not_built_for_lag_or_copper_loss() {
     for v in load("as_laws.yaml") {
         let model = v.ride_model.as_ref().unwrap();
-        let uncovered = v.name.contains("semi_active")
-            || v.name.contains("limited")
-            || v.name.contains("regen");
+        let uncovered = v.name.contains("limited") || v.name.contains("regen");
         assert_eq!(
             ExactStep::new(model, 1e-3).is_none(),
             uncovered,

@@ -20,14 +20,22 @@
 //! them): `f` the model's own rates at the start and end states, `ḟ` their time derivatives from the
 //! states and their derivatives (`d/dt c v² = 2 c v a`, `d/dt F v = Ḟ v + F a`, `Ḟ` the linear law on
 //! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`). In the steps this covers, the
-//! electrical power is the mechanical one (no copper loss, no semi-active damper).
+//! electrical power is the mechanical one (a powered actuator without copper loss) or zero (the
+//! semi-active damper: it has no supply, its net work `∫ F v` is what it dissipates).
+//!
+//! The semi-active damper: its force is the desired velocity law `F* = -a ż_b + b ż_w` clipped into
+//! the band `-[c_min, c_max] (ż_b - ż_w)`; while the clip is not active (`F*` inside the band) the
+//! force is `F*`, a linear law, and the closed loop is the desired law's on the model without passive
+//! dampers (the semi-active damper replaces them): `A` is [`RideModel::state_matrix`] of the model with
+//! the desired law in force, not the semi-active model's own (which linearises at `c_max`).
 //!
 //! A step is taken exactly only if at its start and end every tyre force is positive and, with a
-//! force limit, every asked force within it; otherwise the same step is taken by
+//! force limit, every asked force within it (for the semi-active damper: every delivered force the
+//! asked one, the clip and the limit not active); otherwise the same step is taken by
 //! [`RideModel::rk4_step`] from the same state (the hand-over needs nothing else: both steps start from
 //! the state and its derivative, and both end with the new state's derivative and corner outputs). A
-//! variant whose actuator has a lag or copper loss, or whose law is the semi-active damper, runs RK4
-//! throughout ([`ExactStep::new`] gives `None`).
+//! variant whose actuator has a lag or copper loss runs RK4 throughout ([`ExactStep::new`] gives
+//! `None`).
 
 use super::law::{Ask, Law};
 use super::layout::{Corners, State, StateExtent, I_WHEEL_VEL, N_IDEAL, N_MECH, N_PASSIVE};
@@ -55,21 +63,27 @@ pub struct ExactStep {
 pub enum StepKind {
     /// The exact discretisation.
     Exact,
-    /// RK4 (a tyre off the ground, a limit biting, or a law the exact step does not cover).
+    /// RK4 (a tyre off the ground, a limit or the semi-active clip biting, or a law the exact step
+    /// does not cover).
     Rk4,
 }
 
 impl ExactStep {
     /// The exact step of `model` over `h_s` (s), or `None` if the variant's actuator is one the exact
-    /// step does not cover (a lag, copper loss, the semi-active damper) or the matrix exponential is not
-    /// finite.
+    /// step does not cover (a lag, copper loss) or the matrix exponential is not finite.
     pub fn new(model: &RideModel, h_s: f64) -> Option<Self> {
-        if matches!(model.act.law, Law::SemiActive(_))
-            || matches!(model.act.extent(), StateExtent::Full)
-        {
+        if matches!(model.act.extent(), StateExtent::Full) {
             return None;
         }
-        let a = model.state_matrix();
+        let a = match &model.act.law {
+            // The unclipped semi-active damper: its desired law alone (`c_s` is already zero).
+            Law::SemiActive(sa) => {
+                let mut unclipped = model.clone();
+                unclipped.act.law = Law::Velocity(sa.desired.clone());
+                unclipped.state_matrix()
+            }
+            _ => model.state_matrix(),
+        };
         let mut e = SMatrix::<f64, N_MECH, 4>::zeros();
         for c in 0..4 {
             e[(I_WHEEL_VEL[c], c)] = model.k_t[c] / model.m_u[c];
@@ -142,12 +156,18 @@ fn discretise(
 }
 
 /// `true` if a state's corner outputs allow the linear model: every tyre on the ground and, with a
-/// limit `f_max`, every asked force within it.
+/// limit `f_max`, every asked force within it; `SEMI` (the semi-active damper, no lag): every
+/// delivered force the asked one (neither the band's clip nor the limit active).
 #[inline(always)]
-fn linear_at(corners: &[CornerOutputs; 4], limited: bool, f_max: f64) -> bool {
-    corners
-        .iter()
-        .all(|c| c.tyre_force_n > 0.0 && (!limited || c.actuator_force_asked_n.abs() <= f_max))
+fn linear_at<const SEMI: bool>(corners: &[CornerOutputs; 4], limited: bool, f_max: f64) -> bool {
+    corners.iter().all(|c| {
+        c.tyre_force_n > 0.0
+            && if SEMI {
+                c.actuator_force_n == c.actuator_force_asked_n
+            } else {
+                !limited || c.actuator_force_asked_n.abs() <= f_max
+            }
+    })
 }
 
 impl RideModel {
@@ -168,17 +188,27 @@ impl RideModel {
     ) -> StepKind {
         let roads = (z_road_start_m, z_road_mid_m, z_road_end_m);
         let taken = match (self.act.extent(), &self.act.law) {
-            (StateExtent::Passive, law) => {
-                self.exact_of::<N_PASSIVE, false, _>(law, exact, x, k, corners, roads)
-            }
+            (StateExtent::Passive, law) => self
+                .exact_of::<N_PASSIVE, false, false, _, _>(law, law, exact, x, k, corners, roads),
             (StateExtent::Ideal, Law::Velocity(law)) => {
-                self.exact_of::<N_IDEAL, true, _>(law, exact, x, k, corners, roads)
+                self.exact_of::<N_IDEAL, true, false, _, _>(law, law, exact, x, k, corners, roads)
             }
             (StateExtent::Ideal, Law::Lqr(law)) => {
-                self.exact_of::<N_IDEAL, true, _>(&**law, exact, x, k, corners, roads)
+                let law = &**law;
+                self.exact_of::<N_IDEAL, true, false, _, _>(law, law, exact, x, k, corners, roads)
             }
+            (StateExtent::Unlagged, Law::SemiActive(law)) => self
+                .exact_of::<N_IDEAL, false, true, _, _>(
+                    law,
+                    &law.desired,
+                    exact,
+                    x,
+                    k,
+                    corners,
+                    roads,
+                ),
             (StateExtent::Unlagged, law) => {
-                self.exact_of::<N_IDEAL, false, _>(law, exact, x, k, corners, roads)
+                self.exact_of::<N_IDEAL, false, false, _, _>(law, law, exact, x, k, corners, roads)
             }
             _ => false,
         };
@@ -190,12 +220,15 @@ impl RideModel {
         }
     }
 
-    /// The exact step on the first `N` entries under `law` (`IDEAL` as [`super::law::Actuation::forces`]);
-    /// `false`, with nothing changed, if the step leaves the linear model.
+    /// The exact step on the first `N` entries under `law` (`IDEAL` as [`super::law::Actuation::forces`]),
+    /// whose linear regime is the law `linear` (`law` itself, or for the semi-active damper, `SEMI`, its
+    /// desired law); `false`, with nothing changed, if the step leaves the linear model.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn exact_of<const N: usize, const IDEAL: bool, L: Ask>(
+    fn exact_of<const N: usize, const IDEAL: bool, const SEMI: bool, L: Ask, R: Ask>(
         &self,
         law: &L,
+        linear: &R,
         exact: &ExactStep,
         x: &mut State,
         k: &mut State,
@@ -203,7 +236,7 @@ impl RideModel {
         (r0, rm, re): (&[f64; 4], &[f64; 4], &[f64; 4]),
     ) -> bool {
         let (limited, f_max) = (self.act.limited, self.act.force_max_n);
-        if !linear_at(corners, limited, f_max) {
+        if !linear_at::<SEMI>(corners, limited, f_max) {
             return false;
         }
         let u: [f64; N_ROAD] = std::array::from_fn(|i| [r0, rm, re][i / 4][i % 4]);
@@ -214,14 +247,14 @@ impl RideModel {
             .fixed_rows_mut::<N_MECH>(0)
             .copy_from(&exact.apply(&x0, &u));
         let (d_end, c_end) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, &x_end, re);
-        if !linear_at(&c_end, limited, f_max) {
+        if !linear_at::<SEMI>(&c_end, limited, f_max) {
             return false;
         }
         // The two-point Hermite rule on the energy rates.
         let kp: SVector<f64, N> = k.fixed_rows::<N>(0).into_owned();
         let (s0, s1) = (
-            self.rate_slopes::<N, L>(law, &x.fixed_rows::<N>(0).into_owned(), &kp),
-            self.rate_slopes::<N, L>(law, &x_end, &d_end),
+            self.rate_slopes::<N, SEMI, R>(linear, &x.fixed_rows::<N>(0).into_owned(), &kp),
+            self.rate_slopes::<N, SEMI, R>(linear, &x_end, &d_end),
         );
         let h = exact.h_s;
         let (half, twelfth) = (0.5 * h, h * h / 12.0);
@@ -236,9 +269,10 @@ impl RideModel {
 
     /// Time derivatives of the energy rates `[Σ c v², Σ F v, Σ max(F v, 0), Σ max(-F v, 0)]` (the
     /// first `N - 14` of them) of state `x` with derivative `d`, while the law is linear and in force
-    /// unlimited and the electrical power is the mechanical one, W/s.
+    /// unlimited and the electrical power is the mechanical one, W/s; `SEMI` (the semi-active damper,
+    /// unclipped, `law` its desired law): the electrical power is zero, so are its two slopes.
     #[inline(always)]
-    fn rate_slopes<const N: usize, L: Ask>(
+    fn rate_slopes<const N: usize, const SEMI: bool, L: Ask>(
         &self,
         law: &L,
         x: &SVector<f64, N>,
@@ -255,6 +289,9 @@ impl RideModel {
         let (f, _) = law.ask(x, &kx.body_velocity_m_per_s, v);
         let (fd, _) = law.ask(d, &kd.body_velocity_m_per_s, a);
         let (p, pd) = (f.component_mul(v), fd.component_mul(v) + f.component_mul(a));
+        if SEMI {
+            return [damper, sum4(&pd), 0.0, 0.0];
+        }
         let (mut pos, mut neg) = (0.0, 0.0);
         for c in 0..4 {
             if p[c] > 0.0 {
