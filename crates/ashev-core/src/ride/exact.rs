@@ -19,9 +19,10 @@
 //! two-point Hermite rule `∫ f = h/2 (f0 + f1) + h²/12 (ḟ0 - ḟ1)` (fourth order, as the RK4 step carries
 //! them): `f` the model's own rates at the start and end states, `ḟ` their time derivatives from the
 //! states and their derivatives (`d/dt c v² = 2 c v a`, `d/dt F v = Ḟ v + F a`, `Ḟ` the linear law on
-//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`). In the steps this covers, the
-//! electrical power is the mechanical one (a powered actuator without copper loss) or zero (the
-//! semi-active damper: it has no supply, its net work `∫ F v` is what it dissipates).
+//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`; a step across which the rule would
+//! let the positive or negative electrical energy fall, at the kink of `max`, is RK4's). In the steps
+//! this covers, the electrical power is the mechanical one (a powered actuator without copper loss) or
+//! zero (the semi-active damper: it has no supply, its net work `∫ F v` is what it dissipates).
 //!
 //! The semi-active damper: its force is the desired velocity law `F* = -a ż_b + b ż_w` clipped into
 //! the band `-[c_min, c_max] (ż_b - ż_w)`; while the clip is not active (`F*` inside the band) the
@@ -258,8 +259,18 @@ impl RideModel {
         );
         let h = exact.h_s;
         let (half, twelfth) = (0.5 * h, h * h / 12.0);
+        let mut gain = [0.0; 4];
         for (j, i) in (N_MECH..N).enumerate() {
-            x_end[i] += (k[i] + d_end[i]) * half + (s0[j] - s1[j]) * twelfth;
+            gain[j] = (k[i] + d_end[i]) * half + (s0[j] - s1[j]) * twelfth;
+        }
+        // `max(±P, 0)` has a kink where a corner's power changes sign; across one the rule can give
+        // a negative gain of the positive or negative electrical energy (which never falls: RK4's
+        // positive weights keep it rising). RK4 takes such a step.
+        if gain[2] < 0.0 || gain[3] < 0.0 {
+            return false;
+        }
+        for (j, i) in (N_MECH..N).enumerate() {
+            x_end[i] += gain[j];
         }
         x.fixed_rows_mut::<N>(0).copy_from(&x_end);
         k.fixed_rows_mut::<N>(0).copy_from(&d_end);
