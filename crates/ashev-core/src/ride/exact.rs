@@ -40,23 +40,79 @@
 
 use super::law::{Ask, Law};
 use super::layout::{Corners, State, StateExtent, I_WHEEL_VEL, N_IDEAL, N_MECH, N_PASSIVE};
-use super::model::{CornerOutputs, RideModel};
+use super::model::{prefix, CornerOutputs, RideModel};
 use nalgebra::{DMatrix, SMatrix, SVector};
-
-/// The mechanical state.
-type Mech = SVector<f64, N_MECH>;
 
 /// The three road samples of a step, stacked: start, middle, end (four corners each), m.
 const N_ROAD: usize = 12;
+
+/// Rows of a column taken two at a time (one SSE2 register).
+const N_PAIRS: usize = N_MECH / 2;
+
+/// Two consecutive rows of a column: an SSE2 register on x86-64 (baseline: no `target-cpu` needed),
+/// else a plain pair; the product is the same multiplies and adds in the same order either way.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+type Pair = std::arch::x86_64::__m128d;
+#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+type Pair = [f64; 2];
+
+/// The columns of the step matrix by row pairs (a column is 14 doubles).
+#[derive(Debug, Clone, Copy)]
+struct Columns([[Pair; N_PAIRS]; N_IN]);
+
+/// The pair `[lo, hi]`.
+#[inline(always)]
+fn pair(lo: f64, hi: f64) -> Pair {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    // SAFETY: the intrinsic needs SSE2, which this build has (the cfg).
+    return unsafe { std::arch::x86_64::_mm_set_pd(hi, lo) };
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    return [lo, hi];
+}
+
+/// `acc + col z` pair by pair: one multiply and one add per pair (SSE2 `mulpd`, `addpd`; no fused
+/// multiply-add, so the same result as the scalar code).
+#[inline(always)]
+fn axpy(acc: &mut [Pair; N_PAIRS], col: &[Pair; N_PAIRS], z: f64) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use std::arch::x86_64::{_mm_add_pd, _mm_mul_pd, _mm_set1_pd};
+        // SAFETY: the intrinsics need SSE2, which this build has (the cfg); they read no memory.
+        unsafe {
+            let zz = _mm_set1_pd(z);
+            for (a, c) in acc.iter_mut().zip(col) {
+                *a = _mm_add_pd(*a, _mm_mul_pd(*c, zz));
+            }
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    for (a, c) in acc.iter_mut().zip(col) {
+        a[0] += c[0] * z;
+        a[1] += c[1] * z;
+    }
+}
+
+/// The two entries of a pair, `[lo, hi]`.
+#[inline(always)]
+fn unpair(p: Pair) -> [f64; 2] {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use std::arch::x86_64::{_mm_cvtsd_f64, _mm_unpackhi_pd};
+        // SAFETY: the intrinsics need SSE2, which this build has (the cfg); they read no memory.
+        unsafe { [_mm_cvtsd_f64(p), _mm_cvtsd_f64(_mm_unpackhi_pd(p, p))] }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    p
+}
 
 /// The exact step of one variant at one step size (built once per variant).
 #[derive(Debug, Clone)]
 pub struct ExactStep {
     /// The step, s.
     h_s: f64,
-    /// `x(h) = M [x(0); r_start; r_mid; r_end]`: `Φ`, then the hold's `Γj` folded with its
-    /// coefficients (one column block per road sample).
-    m: SMatrix<f64, N_MECH, N_IN>,
+    /// `x(h) = M [x(0); r_start; r_mid; r_end]` by columns: `Φ`, then the hold's `Γj` folded with
+    /// its coefficients (one column block per road sample).
+    m: Columns,
 }
 
 /// Which integrator took a step.
@@ -89,9 +145,12 @@ impl ExactStep {
         for c in 0..4 {
             e[(I_WHEEL_VEL[c], c)] = model.k_t[c] / model.m_u[c];
         }
+        let m = discretise(&a, &e, h_s)?;
         Some(Self {
             h_s,
-            m: discretise(&a, &e, h_s)?,
+            m: Columns(std::array::from_fn(|c| {
+                std::array::from_fn(|p| pair(m[(2 * p, c)], m[(2 * p + 1, c)]))
+            })),
         })
     }
 
@@ -100,22 +159,23 @@ impl ExactStep {
         self.h_s
     }
 
-    /// `x(h)` from `x(0) = x` and the road samples `u`: `M`'s columns (contiguous, column-major)
-    /// scaled and summed on plain arrays, which the compiler keeps in vector registers.
+    /// `x(h)` from `x(0) = x` (its mechanical entries) and the road samples `roads` (start, middle,
+    /// end): `M`'s columns scaled and summed in column order on plain arrays, which the compiler keeps
+    /// in vector registers.
     #[inline(always)]
-    fn apply(&self, x: &Mech, u: &[f64; N_ROAD]) -> Mech {
-        let m = self.m.as_slice();
-        let mut z = [0.0; N_IN];
-        z[..N_MECH].copy_from_slice(x.as_slice());
-        z[N_MECH..].copy_from_slice(u);
-        let mut acc = [0.0; N_MECH];
-        for (col, zj) in m.chunks_exact(N_MECH).zip(z) {
-            let col: &[f64; N_MECH] = col.try_into().unwrap_or(&[0.0; N_MECH]);
-            for r in 0..N_MECH {
-                acc[r] += col[r] * zj;
+    fn apply(&self, x: &[f64], roads: [&[f64; 4]; 3]) -> [f64; N_MECH] {
+        let (phi, gamma) = self.m.0.split_at(N_MECH);
+        let mut acc = [pair(0.0, 0.0); N_PAIRS];
+        for (col, &z) in phi.iter().zip(x) {
+            axpy(&mut acc, col, z);
+        }
+        for (cols, road) in gamma.chunks_exact(4).zip(roads) {
+            for (col, &z) in cols.iter().zip(road) {
+                axpy(&mut acc, col, z);
             }
         }
-        Mech::from(acc)
+        let acc = acc.map(unpair);
+        std::array::from_fn(|r| acc[r / 2][r % 2])
     }
 }
 
@@ -240,21 +300,17 @@ impl RideModel {
         if !linear_at::<SEMI>(corners, limited, f_max) {
             return false;
         }
-        let u: [f64; N_ROAD] = std::array::from_fn(|i| [r0, rm, re][i / 4][i % 4]);
-        let x0: Mech = x.fixed_rows::<N_MECH>(0).into_owned();
+        let x0: SVector<f64, N> = prefix(x);
         // The end state: the mechanical part exact, the energies (read by no rate) as they were.
-        let mut x_end: SVector<f64, N> = x.fixed_rows::<N>(0).into_owned();
-        x_end
-            .fixed_rows_mut::<N_MECH>(0)
-            .copy_from(&exact.apply(&x0, &u));
+        let mut x_end = x0;
+        x_end.as_mut_slice()[..N_MECH].copy_from_slice(&exact.apply(x0.as_slice(), [r0, rm, re]));
         let (d_end, c_end) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, &x_end, re);
         if !linear_at::<SEMI>(&c_end, limited, f_max) {
             return false;
         }
         // The two-point Hermite rule on the energy rates.
-        let kp: SVector<f64, N> = k.fixed_rows::<N>(0).into_owned();
         let (s0, s1) = (
-            self.rate_slopes::<N, SEMI, R>(linear, &x.fixed_rows::<N>(0).into_owned(), &kp),
+            self.rate_slopes::<N, SEMI, R>(linear, &x0, &prefix(k)),
             self.rate_slopes::<N, SEMI, R>(linear, &x_end, &d_end),
         );
         let h = exact.h_s;
@@ -272,8 +328,8 @@ impl RideModel {
         for (j, i) in (N_MECH..N).enumerate() {
             x_end[i] += gain[j];
         }
-        x.fixed_rows_mut::<N>(0).copy_from(&x_end);
-        k.fixed_rows_mut::<N>(0).copy_from(&d_end);
+        x.as_mut_slice()[..N].copy_from_slice(x_end.as_slice());
+        k.as_mut_slice()[..N].copy_from_slice(d_end.as_slice());
         *corners = c_end;
         true
     }

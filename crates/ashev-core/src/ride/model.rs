@@ -97,6 +97,15 @@ fn positive(v: f64) -> f64 {
     }
 }
 
+/// The first `N` entries of a state, copied as one block (a view's `into_owned` copies entry by
+/// entry through an iterator, out of line: 230 instructions for 18 entries, measured).
+#[inline(always)]
+pub(super) fn prefix<const N: usize>(x: &State) -> SVector<f64, N> {
+    let mut p = [0.0; N];
+    p.copy_from_slice(&x.as_slice()[..N]);
+    SVector::from(p)
+}
+
 /// Sum over the corners, `(fl + fr) + (rl + rr)`.
 #[inline(always)]
 fn sum4(v: &Corners) -> f64 {
@@ -416,11 +425,10 @@ impl RideModel {
         corners: &mut [CornerOutputs; 4],
         road: (f64, &[f64; 4], &[f64; 4]),
     ) {
-        let mut xp: SVector<f64, N> = x.fixed_rows::<N>(0).into_owned();
-        let mut kp: SVector<f64, N> = k.fixed_rows::<N>(0).into_owned();
+        let (mut xp, mut kp) = (prefix::<N>(x), prefix::<N>(k));
         self.step_of::<N, IDEAL, L>(law, &mut xp, &mut kp, corners, road);
-        x.fixed_rows_mut::<N>(0).copy_from(&xp);
-        k.fixed_rows_mut::<N>(0).copy_from(&kp);
+        x.as_mut_slice()[..N].copy_from_slice(xp.as_slice());
+        k.as_mut_slice()[..N].copy_from_slice(kp.as_slice());
         k.rows_mut(N, N_STATE - N).fill(0.0);
     }
 
