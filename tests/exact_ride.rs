@@ -242,14 +242,11 @@ fn exact_agrees_with_fine_rk4_on_the_shipped_ride_cases() {
                  {energy:.2e}; road: exact {m_ex:.2e}/{e_ex:.2e}, RK4 1 ms {m_rk4:.2e}/{e_rk4:.2e}",
                 v.name
             );
-            // Tyres in contact, no limit: RK4 takes only the rare steps across which the Hermite
-            // rule would let an electrical energy fall (ride/exact.rs), none without an actuator.
-            let rare = if v.name.contains("passive") {
-                0
-            } else {
-                counts[0] / 200
-            };
-            assert!(counts[1] <= rare, "{file} {}: {counts:?}", v.name);
+            assert_eq!(
+                counts[1], 0,
+                "{file} {}: tyres in contact, no limit",
+                v.name
+            );
             assert!(motion <= 1e-6, "{file} {}: motion {motion:e}", v.name);
             assert!(energy <= 1e-5, "{file} {}: energy {energy:e}", v.name);
             assert!(

@@ -320,10 +320,13 @@ impl RideModel {
             gain[j] = (k[i] + d_end[i]) * half + (s0[j] - s1[j]) * twelfth;
         }
         // `max(±P, 0)` has a kink where a corner's power changes sign; across one the rule can give
-        // a negative gain of the positive or negative electrical energy (which never falls: RK4's
-        // positive weights keep it rising). RK4 takes such a step.
-        if gain[2] < 0.0 || gain[3] < 0.0 {
-            return false;
+        // a negative gain of the positive or negative electrical energy, whose integrand is never
+        // negative: the gain is then the nearest it can be, zero (RK4's positive weights give a
+        // gain of at least zero too).
+        for g in &mut gain[2..] {
+            if *g < 0.0 {
+                *g = 0.0;
+            }
         }
         for (j, i) in (N_MECH..N).enumerate() {
             x_end[i] += gain[j];
