@@ -16,7 +16,7 @@ use ashev_core::output::{CsvSink, McapSink, TeeSink};
 use ashev_core::powertrain::{AsLoad, Powertrain};
 use ashev_core::record::{NullSink, Sink};
 use ashev_core::ride::{
-    CornerOutputs, ExactStep, RideModel, State, SuspensionMode, SuspensionSpec,
+    Carry, CornerOutputs, ExactStep, RideModel, State, SuspensionMode, SuspensionSpec,
 };
 use ashev_core::scenario::{self, Integrator, Scenario};
 use ashev_core::sim::Prepared;
@@ -129,9 +129,11 @@ fn ride_step(c: &mut Criterion) {
     g.bench_function("ride_step_exact", |b| {
         let mut k = model.derivative(&x, &road);
         let mut corners = model.corner_outputs(&x, &road);
+        let mut carry = Carry::default();
         b.iter(|| {
             model.exact_step(
                 &exact,
+                &mut carry,
                 &mut x,
                 &mut k,
                 &mut corners,

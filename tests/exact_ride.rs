@@ -5,8 +5,8 @@
 
 use ashev_core::cycle::DriveCycle;
 use ashev_core::ride::{
-    CornerOutputs, ExactStep, RideModel, State, StepKind, I_ACT_NEG_J, I_ACT_NET_J, I_ACT_POS_J,
-    I_BOUNCE_VEL, I_DAMPER_J, I_PITCH_VEL, I_ROLL_VEL, I_WHEEL_VEL,
+    Carry, CornerOutputs, ExactStep, RideModel, State, StepKind, I_ACT_NEG_J, I_ACT_NET_J,
+    I_ACT_POS_J, I_BOUNCE_VEL, I_DAMPER_J, I_PITCH_VEL, I_ROLL_VEL, I_WHEEL_VEL,
 };
 use ashev_core::road::Road;
 use ashev_core::scenario::{self, Variant};
@@ -104,6 +104,7 @@ fn run(
     let statics = model.static_tyre_force_n();
     let mut sampled = Sampled::default();
     let mut counts = [0u64; 2];
+    let mut carry = Carry::default();
     for i in 0..n {
         let t0 = i as f64 * dt;
         match exact {
@@ -112,6 +113,7 @@ fn run(
                 road = track.at(t0 + dt);
                 let kind = model.exact_step(
                     e,
+                    &mut carry,
                     &mut x,
                     &mut k,
                     &mut corners,
@@ -312,12 +314,14 @@ fn run_sampled(
     let n = (duration_s / dt).round() as u64;
     let mut sampled = Sampled::default();
     let mut counts = [0u64; 2];
+    let mut carry = Carry::default();
     for i in 0..n * per {
         let t0 = i as f64 * h;
         let start = road;
         road = track.at(t0 + h);
         let kind = model.exact_step(
             exact,
+            &mut carry,
             &mut x,
             &mut k,
             &mut corners,
@@ -447,6 +451,7 @@ fn exact_takes_no_step_where_the_semi_active_clip_is_active() {
     let mut road = track.at(0.0);
     let (mut k, mut corners) = model.derivative_and_corners(&x, &road);
     let mut counts = [0u64; 2];
+    let mut carry = Carry::default();
     let mut clipped_starts = 0;
     for i in 0..(duration / dt).round() as u64 {
         let t0 = i as f64 * dt;
@@ -455,6 +460,7 @@ fn exact_takes_no_step_where_the_semi_active_clip_is_active() {
         let clipped_start = clipped(&x, &corners);
         let kind = model.exact_step(
             &exact,
+            &mut carry,
             &mut x,
             &mut k,
             &mut corners,
@@ -541,4 +547,35 @@ fn the_integrator_is_read_from_the_scenario_and_checked() {
             && e.contains("`rk4`"),
         "{e}"
     );
+}
+
+/// The carried slopes ([`Carry`]) are the ones the next step would compute: on as_laws `skyhook` and
+/// `semi_active` (20 s, exact and RK4 steps mixed for the latter), stepping with the carry and with
+/// nothing carried gives the same states to the bit.
+#[test]
+fn the_carry_changes_no_bit() {
+    for name in ["skyhook", "semi_active"] {
+        let v = load("as_laws.yaml")
+            .into_iter()
+            .find(|v| v.name == name)
+            .unwrap();
+        let model = v.ride_model.as_ref().unwrap();
+        let exact = ExactStep::new(model, 1e-3).unwrap();
+        let (duration, dt) = (20.0, 1e-3);
+        let track = Track::new(&v, duration);
+        let start = model.derivative_and_corners(&State::zeros(), &track.at(0.0));
+        let (mut a, mut b) = ((State::zeros(), start), (State::zeros(), start));
+        let mut carry = Carry::default();
+        let mut road = track.at(0.0);
+        for i in 0..(duration / dt).round() as u64 {
+            let t0 = i as f64 * dt;
+            let (r0, rm) = (road, track.at(t0 + 0.5 * dt));
+            road = track.at(t0 + dt);
+            let (x, (k, c)) = &mut a;
+            model.exact_step(&exact, &mut carry, x, k, c, &r0, &rm, &road);
+            let (x, (k, c)) = &mut b;
+            model.exact_step(&exact, &mut Carry::default(), x, k, c, &r0, &rm, &road);
+            assert_eq!(a.0, b.0, "{name}: step {i}");
+        }
+    }
 }

@@ -115,6 +115,16 @@ pub struct ExactStep {
     m: Columns,
 }
 
+/// What an exact step leaves for the next step of the same state: the energy rates' slopes at its
+/// end state, the next step's start slopes (so each step evaluates them once). Start a state with
+/// [`Carry::default`] (nothing carried) and pass the same one to each of its steps; a step that RK4
+/// takes carries nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Carry {
+    /// The slopes at the state the last step ended on, W/s (as [`RideModel::exact_step`] computes them).
+    slopes: Option<[f64; 4]>,
+}
+
 /// Which integrator took a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum StepKind {
@@ -234,12 +244,13 @@ fn linear_at<const SEMI: bool>(corners: &[CornerOutputs; 4], limited: bool, f_ma
 impl RideModel {
     /// One ride step over `exact.h_s()` as [`RideModel::rk4_step`] does it (same arguments, and the
     /// road at the start of the step `z_road_start_m`), taken by the exact discretisation where it holds
-    /// and by RK4 where it does not; returns which one took it.
+    /// and by RK4 where it does not; returns which one took it. `carry` is the state's [`Carry`].
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn exact_step(
         &self,
         exact: &ExactStep,
+        carry: &mut Carry,
         x: &mut State,
         k: &mut State,
         corners: &mut [CornerOutputs; 4],
@@ -249,33 +260,39 @@ impl RideModel {
     ) -> StepKind {
         let roads = (z_road_start_m, z_road_mid_m, z_road_end_m);
         let taken = match (self.act.extent(), &self.act.law) {
-            (StateExtent::Passive, law) => self
-                .exact_of::<N_PASSIVE, false, false, _, _>(law, law, exact, x, k, corners, roads),
-            (StateExtent::Ideal, Law::Velocity(law)) => {
-                self.exact_of::<N_IDEAL, true, false, _, _>(law, law, exact, x, k, corners, roads)
-            }
+            (StateExtent::Passive, law) => self.exact_of::<N_PASSIVE, false, false, _, _>(
+                law, law, exact, carry, x, k, corners, roads,
+            ),
+            (StateExtent::Ideal, Law::Velocity(law)) => self
+                .exact_of::<N_IDEAL, true, false, _, _>(
+                    law, law, exact, carry, x, k, corners, roads,
+                ),
             (StateExtent::Ideal, Law::Lqr(law)) => {
                 let law = &**law;
-                self.exact_of::<N_IDEAL, true, false, _, _>(law, law, exact, x, k, corners, roads)
+                self.exact_of::<N_IDEAL, true, false, _, _>(
+                    law, law, exact, carry, x, k, corners, roads,
+                )
             }
             (StateExtent::Unlagged, Law::SemiActive(law)) => self
                 .exact_of::<N_IDEAL, false, true, _, _>(
                     law,
                     &law.desired,
                     exact,
+                    carry,
                     x,
                     k,
                     corners,
                     roads,
                 ),
-            (StateExtent::Unlagged, law) => {
-                self.exact_of::<N_IDEAL, false, false, _, _>(law, law, exact, x, k, corners, roads)
-            }
+            (StateExtent::Unlagged, law) => self.exact_of::<N_IDEAL, false, false, _, _>(
+                law, law, exact, carry, x, k, corners, roads,
+            ),
             _ => false,
         };
         if taken {
             StepKind::Exact
         } else {
+            carry.slopes = None;
             self.rk4_step(x, k, corners, exact.h_s, z_road_mid_m, z_road_end_m);
             StepKind::Rk4
         }
@@ -291,6 +308,7 @@ impl RideModel {
         law: &L,
         linear: &R,
         exact: &ExactStep,
+        carry: &mut Carry,
         x: &mut State,
         k: &mut State,
         corners: &mut [CornerOutputs; 4],
@@ -309,10 +327,11 @@ impl RideModel {
             return false;
         }
         // The two-point Hermite rule on the energy rates.
-        let (s0, s1) = (
-            self.rate_slopes::<N, SEMI, R>(linear, &x0, &prefix(k)),
-            self.rate_slopes::<N, SEMI, R>(linear, &x_end, &d_end),
-        );
+        let s0 = match carry.slopes {
+            Some(s) => s,
+            None => self.rate_slopes::<N, SEMI, R>(linear, &x0, &prefix(k)),
+        };
+        let s1 = self.rate_slopes::<N, SEMI, R>(linear, &x_end, &d_end);
         let h = exact.h_s;
         let (half, twelfth) = (0.5 * h, h * h / 12.0);
         let mut gain = [0.0; 4];
@@ -334,6 +353,7 @@ impl RideModel {
         x.as_mut_slice()[..N].copy_from_slice(x_end.as_slice());
         k.as_mut_slice()[..N].copy_from_slice(d_end.as_slice());
         *corners = c_end;
+        carry.slopes = Some(s1);
         true
     }
 

@@ -62,7 +62,7 @@ pub use control::{
     ControlSpec, DesiredLaw, GroundhookSpec, HybridSpec, LqrSpec, LqrWeights, RawControlSpec,
     SemiActiveSpec, SkyhookSpec, CONTROL_KINDS,
 };
-pub use exact::{ExactStep, StepKind};
+pub use exact::{Carry, ExactStep, StepKind};
 pub use layout::{
     Corners, State, CORNERS, FL, FR, I_ACT_FORCE, I_ACT_NEG_J, I_ACT_NET_J, I_ACT_POS_J, I_BOUNCE,
     I_BOUNCE_VEL, I_COPPER_J, I_DAMPER_J, I_PITCH, I_PITCH_VEL, I_ROLL, I_ROLL_VEL, I_WHEEL,

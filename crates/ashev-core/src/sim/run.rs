@@ -13,7 +13,7 @@ use crate::record::metrics::RideRecorder;
 use crate::record::{
     write_channels, BaseFrame, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS, RIDE_CHANNELS,
 };
-use crate::ride::{State, I_COPPER_J, N_MECH};
+use crate::ride::{Carry, State, I_COPPER_J, N_MECH};
 use std::sync::atomic::AtomicU64;
 
 /// The ride's running state during a run: the frame of the last step and its recorder.
@@ -28,6 +28,8 @@ struct RideRun {
     copper_handed_j: f64,
     /// The cycle segment of the last distance query.
     cursor: Cursor,
+    /// What the last exact ride step left for the next (`simulation.integrator: exact`).
+    carry: Carry,
 }
 
 impl RideRun {
@@ -52,6 +54,7 @@ impl RideRun {
             regen_handed_j: 0.0,
             copper_handed_j: 0.0,
             cursor: Cursor::default(),
+            carry: Carry::default(),
         })
     }
 
@@ -66,6 +69,7 @@ impl RideRun {
             Some(exact) => {
                 part.model.exact_step(
                     exact,
+                    &mut self.carry,
                     &mut f.state,
                     &mut f.derivative,
                     &mut f.corners,
