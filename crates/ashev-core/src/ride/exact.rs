@@ -19,35 +19,110 @@
 //! two-point Hermite rule `∫ f = h/2 (f0 + f1) + h²/12 (ḟ0 - ḟ1)` (fourth order, as the RK4 step carries
 //! them): `f` the model's own rates at the start and end states, `ḟ` their time derivatives from the
 //! states and their derivatives (`d/dt c v² = 2 c v a`, `d/dt F v = Ḟ v + F a`, `Ḟ` the linear law on
-//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`). In the steps this covers, the
-//! electrical power is the mechanical one (no copper loss, no semi-active damper).
+//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`; a step across which the rule would
+//! let the positive or negative electrical energy fall, at the kink of `max`, is RK4's). In the steps
+//! this covers, the electrical power is the mechanical one (a powered actuator without copper loss) or
+//! zero (the semi-active damper: it has no supply, its net work `∫ F v` is what it dissipates).
+//!
+//! The semi-active damper: its force is the desired velocity law `F* = -a ż_b + b ż_w` clipped into
+//! the band `-[c_min, c_max] (ż_b - ż_w)`; while the clip is not active (`F*` inside the band) the
+//! force is `F*`, a linear law, and the closed loop is the desired law's on the model without passive
+//! dampers (the semi-active damper replaces them): `A` is [`RideModel::state_matrix`] of the model with
+//! the desired law in force, not the semi-active model's own (which linearises at `c_max`).
 //!
 //! A step is taken exactly only if at its start and end every tyre force is positive and, with a
-//! force limit, every asked force within it; otherwise the same step is taken by
+//! force limit, every asked force within it (for the semi-active damper: every delivered force the
+//! asked one, the clip and the limit not active); otherwise the same step is taken by
 //! [`RideModel::rk4_step`] from the same state (the hand-over needs nothing else: both steps start from
 //! the state and its derivative, and both end with the new state's derivative and corner outputs). A
-//! variant whose actuator has a lag or copper loss, or whose law is the semi-active damper, runs RK4
-//! throughout ([`ExactStep::new`] gives `None`).
+//! variant whose actuator has a lag or copper loss runs RK4 throughout ([`ExactStep::new`] gives
+//! `None`).
 
 use super::law::{Ask, Law};
 use super::layout::{Corners, State, StateExtent, I_WHEEL_VEL, N_IDEAL, N_MECH, N_PASSIVE};
-use super::model::{CornerOutputs, RideModel};
+use super::model::{prefix, CornerOutputs, RideModel};
 use nalgebra::{DMatrix, SMatrix, SVector};
-
-/// The mechanical state.
-type Mech = SVector<f64, N_MECH>;
 
 /// The three road samples of a step, stacked: start, middle, end (four corners each), m.
 const N_ROAD: usize = 12;
+
+/// Rows of a column taken two at a time (one SSE2 register).
+const N_PAIRS: usize = N_MECH / 2;
+
+/// Two consecutive rows of a column: an SSE2 register on x86-64 (baseline: no `target-cpu` needed),
+/// else a plain pair; the product is the same multiplies and adds in the same order either way.
+#[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+type Pair = std::arch::x86_64::__m128d;
+#[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+type Pair = [f64; 2];
+
+/// The columns of the step matrix by row pairs (a column is 14 doubles).
+#[derive(Debug, Clone, Copy)]
+struct Columns([[Pair; N_PAIRS]; N_IN]);
+
+/// The pair `[lo, hi]`.
+#[inline(always)]
+fn pair(lo: f64, hi: f64) -> Pair {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    // SAFETY: the intrinsic needs SSE2, which this build has (the cfg).
+    return unsafe { std::arch::x86_64::_mm_set_pd(hi, lo) };
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    return [lo, hi];
+}
+
+/// `acc + col z` pair by pair: one multiply and one add per pair (SSE2 `mulpd`, `addpd`; no fused
+/// multiply-add, so the same result as the scalar code).
+#[inline(always)]
+fn axpy(acc: &mut [Pair; N_PAIRS], col: &[Pair; N_PAIRS], z: f64) {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use std::arch::x86_64::{_mm_add_pd, _mm_mul_pd, _mm_set1_pd};
+        // SAFETY: the intrinsics need SSE2, which this build has (the cfg); they read no memory.
+        unsafe {
+            let zz = _mm_set1_pd(z);
+            for (a, c) in acc.iter_mut().zip(col) {
+                *a = _mm_add_pd(*a, _mm_mul_pd(*c, zz));
+            }
+        }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    for (a, c) in acc.iter_mut().zip(col) {
+        a[0] += c[0] * z;
+        a[1] += c[1] * z;
+    }
+}
+
+/// The two entries of a pair, `[lo, hi]`.
+#[inline(always)]
+fn unpair(p: Pair) -> [f64; 2] {
+    #[cfg(all(target_arch = "x86_64", target_feature = "sse2"))]
+    {
+        use std::arch::x86_64::{_mm_cvtsd_f64, _mm_unpackhi_pd};
+        // SAFETY: the intrinsics need SSE2, which this build has (the cfg); they read no memory.
+        unsafe { [_mm_cvtsd_f64(p), _mm_cvtsd_f64(_mm_unpackhi_pd(p, p))] }
+    }
+    #[cfg(not(all(target_arch = "x86_64", target_feature = "sse2")))]
+    p
+}
 
 /// The exact step of one variant at one step size (built once per variant).
 #[derive(Debug, Clone)]
 pub struct ExactStep {
     /// The step, s.
     h_s: f64,
-    /// `x(h) = M [x(0); r_start; r_mid; r_end]`: `Φ`, then the hold's `Γj` folded with its
-    /// coefficients (one column block per road sample).
-    m: SMatrix<f64, N_MECH, N_IN>,
+    /// `x(h) = M [x(0); r_start; r_mid; r_end]` by columns: `Φ`, then the hold's `Γj` folded with
+    /// its coefficients (one column block per road sample).
+    m: Columns,
+}
+
+/// What an exact step leaves for the next step of the same state: the energy rates' slopes at its
+/// end state, the next step's start slopes (so each step evaluates them once). Start a state with
+/// [`Carry::default`] (nothing carried) and pass the same one to each of its steps; a step that RK4
+/// takes carries nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Carry {
+    /// The slopes at the state the last step ended on, W/s (as [`RideModel::exact_step`] computes them).
+    slopes: Option<[f64; 4]>,
 }
 
 /// Which integrator took a step.
@@ -55,28 +130,37 @@ pub struct ExactStep {
 pub enum StepKind {
     /// The exact discretisation.
     Exact,
-    /// RK4 (a tyre off the ground, a limit biting, or a law the exact step does not cover).
+    /// RK4 (a tyre off the ground, a limit or the semi-active clip biting, or a law the exact step
+    /// does not cover).
     Rk4,
 }
 
 impl ExactStep {
     /// The exact step of `model` over `h_s` (s), or `None` if the variant's actuator is one the exact
-    /// step does not cover (a lag, copper loss, the semi-active damper) or the matrix exponential is not
-    /// finite.
+    /// step does not cover (a lag, copper loss) or the matrix exponential is not finite.
     pub fn new(model: &RideModel, h_s: f64) -> Option<Self> {
-        if matches!(model.act.law, Law::SemiActive(_))
-            || matches!(model.act.extent(), StateExtent::Full)
-        {
+        if matches!(model.act.extent(), StateExtent::Full) {
             return None;
         }
-        let a = model.state_matrix();
+        let a = match &model.act.law {
+            // The unclipped semi-active damper: its desired law alone (`c_s` is already zero).
+            Law::SemiActive(sa) => {
+                let mut unclipped = model.clone();
+                unclipped.act.law = Law::Velocity(sa.desired.clone());
+                unclipped.state_matrix()
+            }
+            _ => model.state_matrix(),
+        };
         let mut e = SMatrix::<f64, N_MECH, 4>::zeros();
         for c in 0..4 {
             e[(I_WHEEL_VEL[c], c)] = model.k_t[c] / model.m_u[c];
         }
+        let m = discretise(&a, &e, h_s)?;
         Some(Self {
             h_s,
-            m: discretise(&a, &e, h_s)?,
+            m: Columns(std::array::from_fn(|c| {
+                std::array::from_fn(|p| pair(m[(2 * p, c)], m[(2 * p + 1, c)]))
+            })),
         })
     }
 
@@ -85,22 +169,23 @@ impl ExactStep {
         self.h_s
     }
 
-    /// `x(h)` from `x(0) = x` and the road samples `u`: `M`'s columns (contiguous, column-major)
-    /// scaled and summed on plain arrays, which the compiler keeps in vector registers.
+    /// `x(h)` from `x(0) = x` (its mechanical entries) and the road samples `roads` (start, middle,
+    /// end): `M`'s columns scaled and summed in column order on plain arrays, which the compiler keeps
+    /// in vector registers.
     #[inline(always)]
-    fn apply(&self, x: &Mech, u: &[f64; N_ROAD]) -> Mech {
-        let m = self.m.as_slice();
-        let mut z = [0.0; N_IN];
-        z[..N_MECH].copy_from_slice(x.as_slice());
-        z[N_MECH..].copy_from_slice(u);
-        let mut acc = [0.0; N_MECH];
-        for (col, zj) in m.chunks_exact(N_MECH).zip(z) {
-            let col: &[f64; N_MECH] = col.try_into().unwrap_or(&[0.0; N_MECH]);
-            for r in 0..N_MECH {
-                acc[r] += col[r] * zj;
+    fn apply(&self, x: &[f64], roads: [&[f64; 4]; 3]) -> [f64; N_MECH] {
+        let (phi, gamma) = self.m.0.split_at(N_MECH);
+        let mut acc = [pair(0.0, 0.0); N_PAIRS];
+        for (col, &z) in phi.iter().zip(x) {
+            axpy(&mut acc, col, z);
+        }
+        for (cols, road) in gamma.chunks_exact(4).zip(roads) {
+            for (col, &z) in cols.iter().zip(road) {
+                axpy(&mut acc, col, z);
             }
         }
-        Mech::from(acc)
+        let acc = acc.map(unpair);
+        std::array::from_fn(|r| acc[r / 2][r % 2])
     }
 }
 
@@ -142,23 +227,30 @@ fn discretise(
 }
 
 /// `true` if a state's corner outputs allow the linear model: every tyre on the ground and, with a
-/// limit `f_max`, every asked force within it.
+/// limit `f_max`, every asked force within it; `SEMI` (the semi-active damper, no lag): every
+/// delivered force the asked one (neither the band's clip nor the limit active).
 #[inline(always)]
-fn linear_at(corners: &[CornerOutputs; 4], limited: bool, f_max: f64) -> bool {
-    corners
-        .iter()
-        .all(|c| c.tyre_force_n > 0.0 && (!limited || c.actuator_force_asked_n.abs() <= f_max))
+fn linear_at<const SEMI: bool>(corners: &[CornerOutputs; 4], limited: bool, f_max: f64) -> bool {
+    corners.iter().all(|c| {
+        c.tyre_force_n > 0.0
+            && if SEMI {
+                c.actuator_force_n == c.actuator_force_asked_n
+            } else {
+                !limited || c.actuator_force_asked_n.abs() <= f_max
+            }
+    })
 }
 
 impl RideModel {
     /// One ride step over `exact.h_s()` as [`RideModel::rk4_step`] does it (same arguments, and the
     /// road at the start of the step `z_road_start_m`), taken by the exact discretisation where it holds
-    /// and by RK4 where it does not; returns which one took it.
+    /// and by RK4 where it does not; returns which one took it. `carry` is the state's [`Carry`].
     #[allow(clippy::too_many_arguments)]
     #[inline]
     pub fn exact_step(
         &self,
         exact: &ExactStep,
+        carry: &mut Carry,
         x: &mut State,
         k: &mut State,
         corners: &mut [CornerOutputs; 4],
@@ -168,77 +260,109 @@ impl RideModel {
     ) -> StepKind {
         let roads = (z_road_start_m, z_road_mid_m, z_road_end_m);
         let taken = match (self.act.extent(), &self.act.law) {
-            (StateExtent::Passive, law) => {
-                self.exact_of::<N_PASSIVE, false, _>(law, exact, x, k, corners, roads)
-            }
-            (StateExtent::Ideal, Law::Velocity(law)) => {
-                self.exact_of::<N_IDEAL, true, _>(law, exact, x, k, corners, roads)
-            }
+            (StateExtent::Passive, law) => self.exact_of::<N_PASSIVE, false, false, _, _>(
+                law, law, exact, carry, x, k, corners, roads,
+            ),
+            (StateExtent::Ideal, Law::Velocity(law)) => self
+                .exact_of::<N_IDEAL, true, false, _, _>(
+                    law, law, exact, carry, x, k, corners, roads,
+                ),
             (StateExtent::Ideal, Law::Lqr(law)) => {
-                self.exact_of::<N_IDEAL, true, _>(&**law, exact, x, k, corners, roads)
+                let law = &**law;
+                self.exact_of::<N_IDEAL, true, false, _, _>(
+                    law, law, exact, carry, x, k, corners, roads,
+                )
             }
-            (StateExtent::Unlagged, law) => {
-                self.exact_of::<N_IDEAL, false, _>(law, exact, x, k, corners, roads)
-            }
+            (StateExtent::Unlagged, Law::SemiActive(law)) => self
+                .exact_of::<N_IDEAL, false, true, _, _>(
+                    law,
+                    &law.desired,
+                    exact,
+                    carry,
+                    x,
+                    k,
+                    corners,
+                    roads,
+                ),
+            (StateExtent::Unlagged, law) => self.exact_of::<N_IDEAL, false, false, _, _>(
+                law, law, exact, carry, x, k, corners, roads,
+            ),
             _ => false,
         };
         if taken {
             StepKind::Exact
         } else {
+            carry.slopes = None;
             self.rk4_step(x, k, corners, exact.h_s, z_road_mid_m, z_road_end_m);
             StepKind::Rk4
         }
     }
 
-    /// The exact step on the first `N` entries under `law` (`IDEAL` as [`super::law::Actuation::forces`]);
-    /// `false`, with nothing changed, if the step leaves the linear model.
+    /// The exact step on the first `N` entries under `law` (`IDEAL` as [`super::law::Actuation::forces`]),
+    /// whose linear regime is the law `linear` (`law` itself, or for the semi-active damper, `SEMI`, its
+    /// desired law); `false`, with nothing changed, if the step leaves the linear model.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn exact_of<const N: usize, const IDEAL: bool, L: Ask>(
+    fn exact_of<const N: usize, const IDEAL: bool, const SEMI: bool, L: Ask, R: Ask>(
         &self,
         law: &L,
+        linear: &R,
         exact: &ExactStep,
+        carry: &mut Carry,
         x: &mut State,
         k: &mut State,
         corners: &mut [CornerOutputs; 4],
         (r0, rm, re): (&[f64; 4], &[f64; 4], &[f64; 4]),
     ) -> bool {
         let (limited, f_max) = (self.act.limited, self.act.force_max_n);
-        if !linear_at(corners, limited, f_max) {
+        if !linear_at::<SEMI>(corners, limited, f_max) {
             return false;
         }
-        let u: [f64; N_ROAD] = std::array::from_fn(|i| [r0, rm, re][i / 4][i % 4]);
-        let x0: Mech = x.fixed_rows::<N_MECH>(0).into_owned();
+        let x0: SVector<f64, N> = prefix(x);
         // The end state: the mechanical part exact, the energies (read by no rate) as they were.
-        let mut x_end: SVector<f64, N> = x.fixed_rows::<N>(0).into_owned();
-        x_end
-            .fixed_rows_mut::<N_MECH>(0)
-            .copy_from(&exact.apply(&x0, &u));
+        let mut x_end = x0;
+        x_end.as_mut_slice()[..N_MECH].copy_from_slice(&exact.apply(x0.as_slice(), [r0, rm, re]));
         let (d_end, c_end) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, &x_end, re);
-        if !linear_at(&c_end, limited, f_max) {
+        if !linear_at::<SEMI>(&c_end, limited, f_max) {
             return false;
         }
         // The two-point Hermite rule on the energy rates.
-        let kp: SVector<f64, N> = k.fixed_rows::<N>(0).into_owned();
-        let (s0, s1) = (
-            self.rate_slopes::<N, L>(law, &x.fixed_rows::<N>(0).into_owned(), &kp),
-            self.rate_slopes::<N, L>(law, &x_end, &d_end),
-        );
+        let s0 = match carry.slopes {
+            Some(s) => s,
+            None => self.rate_slopes::<N, SEMI, R>(linear, &x0, &prefix(k)),
+        };
+        let s1 = self.rate_slopes::<N, SEMI, R>(linear, &x_end, &d_end);
         let h = exact.h_s;
         let (half, twelfth) = (0.5 * h, h * h / 12.0);
+        let mut gain = [0.0; 4];
         for (j, i) in (N_MECH..N).enumerate() {
-            x_end[i] += (k[i] + d_end[i]) * half + (s0[j] - s1[j]) * twelfth;
+            gain[j] = (k[i] + d_end[i]) * half + (s0[j] - s1[j]) * twelfth;
         }
-        x.fixed_rows_mut::<N>(0).copy_from(&x_end);
-        k.fixed_rows_mut::<N>(0).copy_from(&d_end);
+        // `max(±P, 0)` has a kink where a corner's power changes sign; across one the rule can give
+        // a negative gain of the positive or negative electrical energy, whose integrand is never
+        // negative: the gain is then the nearest it can be, zero (RK4's positive weights give a
+        // gain of at least zero too).
+        for g in &mut gain[2..] {
+            if *g < 0.0 {
+                *g = 0.0;
+            }
+        }
+        for (j, i) in (N_MECH..N).enumerate() {
+            x_end[i] += gain[j];
+        }
+        x.as_mut_slice()[..N].copy_from_slice(x_end.as_slice());
+        k.as_mut_slice()[..N].copy_from_slice(d_end.as_slice());
         *corners = c_end;
+        carry.slopes = Some(s1);
         true
     }
 
     /// Time derivatives of the energy rates `[Σ c v², Σ F v, Σ max(F v, 0), Σ max(-F v, 0)]` (the
     /// first `N - 14` of them) of state `x` with derivative `d`, while the law is linear and in force
-    /// unlimited and the electrical power is the mechanical one, W/s.
+    /// unlimited and the electrical power is the mechanical one, W/s; `SEMI` (the semi-active damper,
+    /// unclipped, `law` its desired law): the electrical power is zero, so are its two slopes.
     #[inline(always)]
-    fn rate_slopes<const N: usize, L: Ask>(
+    fn rate_slopes<const N: usize, const SEMI: bool, L: Ask>(
         &self,
         law: &L,
         x: &SVector<f64, N>,
@@ -255,6 +379,9 @@ impl RideModel {
         let (f, _) = law.ask(x, &kx.body_velocity_m_per_s, v);
         let (fd, _) = law.ask(d, &kd.body_velocity_m_per_s, a);
         let (p, pd) = (f.component_mul(v), fd.component_mul(v) + f.component_mul(a));
+        if SEMI {
+            return [damper, sum4(&pd), 0.0, 0.0];
+        }
         let (mut pos, mut neg) = (0.0, 0.0);
         for c in 0..4 {
             if p[c] > 0.0 {
