@@ -65,8 +65,8 @@ pub enum Integrator {
     #[default]
     Rk4,
     /// `x' = Φ x + Γ r` (exact for the linear model in contact, the road held as a quadratic over the
-    /// step), RK4 on the steps where a tyre lifts off or a force limit bites, and throughout for an
-    /// actuator with lag or copper loss or the semi-active damper.
+    /// step), RK4 on the steps where a tyre lifts off, a force limit bites or the semi-active damper's
+    /// clip is active, and throughout for an actuator with lag or copper loss.
     Exact,
 }
 
