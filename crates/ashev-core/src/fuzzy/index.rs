@@ -1,15 +1,22 @@
 //! Where an input's sets are on: the sorted corners of its sets cut the universe into cells (each open
 //! stretch between two cuts, and each cut itself) on which the same sets have μ > 0, each as one straight
-//! line. Built once with the system; fuzzification then looks the cell up (a binary search) and evaluates
-//! only the sets listed there (usually two of eleven), each by its line.
+//! line. Built once with the system; fuzzification then looks the cell up (a bucket table over the universe
+//! gives the first cut at or above x, corrected by stepping over the cuts between: no step at all when the
+//! cuts are evenly spaced, as in the ADVISOR rule bases) and evaluates only the sets listed there (usually
+//! two of eleven), each by its line.
 
 use super::set::{Variable, MAX_SETS};
 
 /// The cells of one input variable and the sets that are on in each.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct OnIndex {
-    /// The distinct set corners inside the universe, ascending.
+    /// The distinct set corners inside the universe, ascending (the universe's edges among them).
     cuts: Vec<f64>,
+    /// The universe's lower edge, and buckets per unit of x: `bucket[g]` is the first cut at or above
+    /// `lo + g / buckets_per_x`, the start of the search for x in bucket g.
+    lo: f64,
+    buckets_per_x: f64,
+    bucket: Vec<u16>,
     /// `on[start[c]..start[c + 1]]`: the sets (ascending) with μ > 0 in cell `c`. Cell `2k` is the open
     /// stretch just below cut `k` (cell `2m` the one above the last of the `m` cuts), cell `2k + 1` is
     /// cut `k` itself.
@@ -74,8 +81,17 @@ impl OnIndex {
             most_on = most_on.max(on.len() - before);
             start.push(on.len() as u16);
         }
+        // Four buckets per cut: with evenly spaced cuts the bucket's first cut is the answer or the next.
+        let n_buckets = (4 * m).min(4096);
+        let buckets_per_x = n_buckets as f64 / (hi - lo);
+        let bucket = (0..n_buckets)
+            .map(|g| cuts.partition_point(|&c| c < lo + g as f64 / buckets_per_x) as u16)
+            .collect();
         Self {
             cuts,
+            lo,
+            buckets_per_x,
+            bucket,
             start,
             on,
             most_on,
@@ -83,11 +99,21 @@ impl OnIndex {
     }
 
     /// The sets that are on at `x` (already clamped into the universe), ascending, with μ as lines.
-    #[inline]
+    #[inline(always)]
     pub(super) fn on(&self, x: f64) -> &[Term] {
-        // The index of the first cut at or above x.
-        let k = self.cuts.partition_point(|&c| c < x);
-        let cell = if self.cuts.get(k) == Some(&x) {
+        // The index k of the first cut at or above x (x ≤ the last cut, the universe's upper edge): the
+        // bucket's guess, corrected both ways so that rounding in the bucket arithmetic cannot make it
+        // wrong. (Through i32: a saturating f64 → i32 cast is cheaper than f64 → usize.)
+        let g = (((x - self.lo) * self.buckets_per_x) as i32).max(0) as usize;
+        let cuts = &self.cuts[..];
+        let mut k = self.bucket[g.min(self.bucket.len() - 1)] as usize;
+        while k > 0 && cuts[k - 1] >= x {
+            k -= 1;
+        }
+        while k < cuts.len() && cuts[k] < x {
+            k += 1;
+        }
+        let cell = if k < cuts.len() && cuts[k] == x {
             2 * k + 1
         } else {
             2 * k

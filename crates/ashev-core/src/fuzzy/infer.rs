@@ -21,48 +21,94 @@ pub(super) enum Outcome {
 /// [`MAX_SETS`](super::MAX_SETS) otherwise. The two sizes run the same code; the small one only clears less memory.
 pub(super) const FEW: usize = 4;
 
+/// An output set as inference uses it: its corners and the reciprocal widths of its rising and falling
+/// edges (1/(b − a), 1/(d − c), in 1 per unit of the output; infinite for a vertical edge, and then never
+/// used, since no stretch of the sweep lies on such an edge). Derived once per system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct OutputShape {
+    corners: [f64; 4],
+    up: f64,
+    down: f64,
+}
+
+impl OutputShape {
+    pub(super) fn new(k: [f64; 4]) -> Self {
+        Self {
+            corners: k,
+            up: 1.0 / (k[1] - k[0]),
+            down: 1.0 / (k[3] - k[2]),
+        }
+    }
+}
+
+/// An output set clipped at height `h` (0 < h ≤ 1): clipped corners `[a, b', c', d]` (μ = h on
+/// `[b', c']`) and the edges' reciprocal widths of [`OutputShape`].
+#[derive(Debug, Clone, Copy, Default)]
+struct Piece {
+    /// The output set's index.
+    set: u8,
+    corners: [f64; 4],
+    h: f64,
+    up: f64,
+    down: f64,
+}
+
+impl Piece {
+    #[inline]
+    fn clip(shape: &OutputShape, set: u8, h: f64) -> Self {
+        Self {
+            set,
+            corners: clipped_corners(&shape.corners, h),
+            h,
+            up: shape.up,
+            down: shape.down,
+        }
+    }
+}
+
 /// Fuzzify both inputs, fire the rules of the combinations of sets that are on (premise = min of the
 /// memberships), aggregate and take the centre of gravity. `rules` is the row-major rule table (cell
-/// `i·n1 + j` the 1-based output set of "input 0 in set i and input 1 in set j", 0 = no rule); `C` is
-/// room for the sets on per input and for the fired output sets (see [`FEW`]).
+/// `i·n1 + j` the 1-based output set of "input 0 in set i and input 1 in set j", 0 = no rule); `shapes`
+/// are the output variable's sets ([`OutputShape`]); `C` is room for the sets on per input and for the
+/// fired output sets (see [`FEW`]).
 pub(super) fn infer<const C: usize>(
     inputs: &[Variable; INPUTS],
     index: &[OnIndex; INPUTS],
     rules: &[u8],
-    output: &Variable,
+    shapes: &[OutputShape],
     aggregation: Aggregation,
     x: [f64; INPUTS],
 ) -> Outcome {
     if x[0].is_nan() || x[1].is_nan() {
         return Outcome::BadInput;
     }
-    let sets = &output.sets;
     let (area, moment) = match aggregation {
         Aggregation::Max => {
-            // Per fired output set (in the order they first fire) its strongest firing.
-            let mut fired = [(0u8, 0.0f64); C];
+            // Per fired output set (in the order they first fire) its strongest firing, then clipped
+            // there.
+            let mut pieces = [Piece::default(); C];
             let mut n = 0;
             fire_rules::<C>(inputs, index, rules, x, |k, w| {
-                match fired[..n].iter_mut().find(|(s, _)| *s == k) {
-                    Some((_, h)) => *h = max(*h, w),
+                match pieces[..n].iter_mut().find(|p| p.set == k) {
+                    Some(p) => p.h = max(p.h, w),
                     None if n < C => {
-                        fired[n] = (k, w);
+                        pieces[n].set = k;
+                        pieces[n].h = w;
                         n += 1;
                     }
                     // Cannot happen: C is at least the number of output sets that can fire at once.
                     None => {}
                 }
             });
-            let mut pieces = [([0.0f64; 4], 0.0f64); C];
-            for (p, &(k, h)) in pieces.iter_mut().zip(&fired[..n]) {
-                *p = (sets[k as usize].corners, h);
+            for p in &mut pieces[..n] {
+                *p = Piece::clip(&shapes[p.set as usize], p.set, p.h);
             }
-            envelope_moments::<C>(&pieces[..n])
+            envelope::<C>(&pieces[..n])
         }
         Aggregation::Sum => {
             let (mut area, mut moment) = (0.0, 0.0);
             fire_rules::<C>(inputs, index, rules, x, |k, w| {
-                let (a, m6) = clipped_moments6(&sets[k as usize].corners, w);
+                let (a, m6) = clipped_moments6(&shapes[k as usize].corners, w);
                 area += a;
                 moment += m6;
             });
@@ -109,19 +155,17 @@ fn fire_rules<const C: usize>(
     let x0 = clamp(x[0], inputs[0].universe);
     let x1 = clamp(x[1], inputs[1].universe);
     let on1 = index[1].on(x1);
-    let mut mu1 = [0.0f64; C];
-    for (m, t) in mu1.iter_mut().zip(on1) {
-        *m = t.mu(x1);
-    }
     let n1 = inputs[1].sets.len();
     for t0 in index[0].on(x0) {
         let m0 = t0.mu(x0);
-        let row = &rules[t0.set as usize * n1..];
-        for (t1, &m1) in on1.iter().zip(&mu1) {
-            let out = row[t1.set as usize];
+        let row = t0.set as usize * n1;
+        for t1 in on1 {
+            let m1 = t1.mu(x1);
             let w = if m0 < m1 { m0 } else { m1 };
-            if out != 0 && w > 0.0 {
-                fire(out - 1, w);
+            if let Some(&out) = rules.get(row + t1.set as usize) {
+                if out != 0 && w > 0.0 {
+                    fire(out - 1, w);
+                }
             }
         }
     }
@@ -158,7 +202,12 @@ pub(super) fn clipped_moments(k: &[f64; 4], h: f64) -> (f64, f64) {
 /// [`clipped_moments`] with the moment times 6 (the division is left to the caller's sum).
 #[inline]
 fn clipped_moments6(k: &[f64; 4], h: f64) -> (f64, f64) {
-    let [a, b, c, d] = clipped_corners(k, h);
+    clipped_moments6_of(&clipped_corners(k, h), h)
+}
+
+/// [`clipped_moments6`] from the clipped corners `[a, b', c', d]` and the height `h`.
+#[inline]
+fn clipped_moments6_of(&[a, b, c, d]: &[f64; 4], h: f64) -> (f64, f64) {
     (
         0.5 * h * ((d - a) + (c - b)),
         h * ((d - a) * (d + a) + (c - b) * (c + b) + c * d - a * b),
@@ -176,22 +225,28 @@ fn clipped_moments6(k: &[f64; 4], h: f64) -> (f64, f64) {
 /// stretch with two or more pieces on, the sum of the lines is one line and their upper envelope is
 /// walked from the left ([`upper_envelope_moments`]). Every linear stretch is integrated in closed form
 /// ([`segment_moments`]).
+#[cfg(test)]
 pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f64, f64) {
-    let pieces = &pieces[..pieces.len().min(C)];
+    let mut clipped = [Piece::default(); C];
+    let n = pieces.len().min(C);
+    for (c, &(k, h)) in clipped.iter_mut().zip(&pieces[..n]) {
+        *c = Piece::clip(&OutputShape::new(k), 0, h);
+    }
+    envelope::<C>(&clipped[..n])
+}
+
+/// [`envelope_moments`] of pieces already clipped (at most `C`; `C` bounds the buffers).
+#[inline]
+fn envelope<const C: usize>(pieces: &[Piece]) -> (f64, f64) {
     let (mut area, mut moment) = (0.0, 0.0);
-    // Per piece: clipped corners [a, b', c', d], height, slopes of the rising and falling edge (not used
-    // where an edge is vertical, since no stretch then lies on it).
-    let mut clipped = [([0.0f64; 4], 0.0f64, 0.0f64, 0.0f64); C];
     // The two smallest left corners and the two largest right corners.
     let (mut a_lo, mut a_2nd) = (f64::INFINITY, f64::INFINITY);
     let (mut d_hi, mut d_2nd) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for (c, &(k, h)) in clipped.iter_mut().zip(pieces) {
-        let (da, dm) = clipped_moments6(&k, h);
+    for p in pieces {
+        let (da, dm) = clipped_moments6_of(&p.corners, p.h);
         area += da;
         moment += dm;
-        let corners = clipped_corners(&k, h);
-        *c = (corners, h, 1.0 / (k[1] - k[0]), 1.0 / (k[3] - k[2]));
-        let (a, d) = (corners[0], corners[3]);
+        let [a, _, _, d] = p.corners;
         if a < a_lo {
             (a_lo, a_2nd) = (a, a_lo);
         } else if a < a_2nd {
@@ -208,19 +263,26 @@ pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f
         // At most one piece is on anywhere (fewer than two pieces, or supports that do not overlap).
         return (area, moment / 6.0);
     }
-    let clipped = &clipped[..pieces.len()];
-    // The corners inside the overlap [lo, hi] (lo and hi are corners themselves), ascending.
+    // The corners inside the overlap [lo, hi] (lo and hi are corners themselves), ascending: each
+    // piece's corners are ascending already, so each is inserted from the top end of the sorted run
+    // (insertion sort; all values are finite).
     let mut bp = [[0.0f64; 4]; C];
     let bp = bp.as_flattened_mut();
     let mut n_bp = 0;
-    for x in clipped.iter().flat_map(|c| c.0) {
-        if x >= lo && x <= hi {
-            bp[n_bp] = x;
-            n_bp += 1;
+    for p in pieces {
+        for &x in &p.corners {
+            if x >= lo && x <= hi {
+                let mut i = n_bp;
+                while i > 0 && bp[i - 1] > x {
+                    bp[i] = bp[i - 1];
+                    i -= 1;
+                }
+                bp[i] = x;
+                n_bp += 1;
+            }
         }
     }
-    let bp = &mut bp[..n_bp];
-    bp.sort_unstable_by(f64::total_cmp);
+    let bp = &bp[..n_bp];
 
     // The pieces that are on on the current stretch, as lines: (value at its left end, slope).
     let mut lines = [(0.0f64, 0.0f64); C];
@@ -231,15 +293,16 @@ pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f
         }
         // The corners are breakpoints, so the stretch lies on one edge of each piece: the one at `l`.
         let (mut n_on, mut y_sum, mut m_sum) = (0, 0.0, 0.0);
-        for &([a, b1, c1, d], h, up, down) in clipped {
+        for p in pieces {
+            let [a, b1, c1, d] = p.corners;
             let (y, m) = if l < a || l >= d {
                 continue;
             } else if l < b1 {
-                ((l - a) * up, up)
+                ((l - a) * p.up, p.up)
             } else if l < c1 {
-                (h, 0.0)
+                (p.h, 0.0)
             } else {
-                ((d - l) * down, -down)
+                ((d - l) * p.down, -p.down)
             };
             lines[n_on] = (y, m);
             n_on += 1;

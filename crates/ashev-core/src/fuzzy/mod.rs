@@ -90,7 +90,7 @@ use crate::map_file::{self, ComponentMap, MapInfo};
 use crate::resources::ResourceKind;
 
 use index::OnIndex;
-use infer::{infer, Outcome, FEW};
+use infer::{infer, Outcome, OutputShape, FEW};
 use load::{rule_table, variable};
 pub use load::{RawFuzzySet, RawFuzzySystem, RawVariable, RuleTable};
 pub use set::{Aggregation, FuzzySet, Shape, Variable, INPUTS, MAX_SETS};
@@ -113,6 +113,8 @@ pub struct FuzzySystem {
     rule_count: usize,
     /// Per input, the sets that are on in each stretch of its universe (derived from `inputs`).
     index: [OnIndex; INPUTS],
+    /// The output sets with the reciprocal widths of their edges (derived from `output`).
+    shapes: Vec<OutputShape>,
     /// No input has more than [`FEW`] sets on at once and no more than [`FEW`] output sets can fire at
     /// once: inference runs with buffers of that size.
     few: bool,
@@ -161,6 +163,11 @@ impl FuzzySystem {
         let index = [OnIndex::new(&inputs[0]), OnIndex::new(&inputs[1])];
         let (on0, on1) = (index[0].most_on(), index[1].most_on());
         let few = on0.max(on1) <= FEW && (on0 * on1).min(output.sets.len()) <= FEW;
+        let shapes = output
+            .sets
+            .iter()
+            .map(|s| OutputShape::new(s.corners))
+            .collect();
         Ok(Self {
             info,
             aggregation: raw.aggregation,
@@ -169,6 +176,7 @@ impl FuzzySystem {
             rules,
             rule_count,
             index,
+            shapes,
             few,
         })
     }
@@ -218,11 +226,11 @@ impl FuzzySystem {
     /// The inference of this system at `x` ([`infer`]), before the fallbacks of [`FuzzySystem::eval2`].
     #[inline]
     fn infer(&self, x: [f64; INPUTS]) -> Outcome {
-        let (inputs, index, rules, output) = (&self.inputs, &self.index, &self.rules, &self.output);
+        let (inputs, index, rules, shapes) = (&self.inputs, &self.index, &self.rules, &self.shapes);
         if self.few {
-            infer::<FEW>(inputs, index, rules, output, self.aggregation, x)
+            infer::<FEW>(inputs, index, rules, shapes, self.aggregation, x)
         } else {
-            infer::<MAX_SETS>(inputs, index, rules, output, self.aggregation, x)
+            infer::<MAX_SETS>(inputs, index, rules, shapes, self.aggregation, x)
         }
     }
 
