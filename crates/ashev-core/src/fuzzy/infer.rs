@@ -21,36 +21,36 @@ pub(super) enum Outcome {
 /// [`MAX_SETS`](super::MAX_SETS) otherwise. The two sizes run the same code; the small one only clears less memory.
 pub(super) const FEW: usize = 4;
 
-/// An output set as inference uses it: its corners and the reciprocal widths of its rising and falling
-/// edges (1/(b − a), 1/(d − c), in 1 per unit of the output; infinite for a vertical edge, and then never
-/// used, since no stretch of the sweep lies on such an edge). Derived once per system.
+/// An output set as inference uses it: its corners `[a, b, c, d]` and the widths of its rising and
+/// falling edges, `b − a` and `d − c` (in output units; 0 for a vertical edge). At level y ∈ [0, 1) the
+/// set's μ > y on the interval `(a + y·(b − a), d − y·(d − c))`. Derived once per system.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct OutputShape {
     corners: [f64; 4],
-    up: f64,
-    down: f64,
+    rise: f64,
+    fall: f64,
 }
 
 impl OutputShape {
     pub(super) fn new(k: [f64; 4]) -> Self {
         Self {
             corners: k,
-            up: 1.0 / (k[1] - k[0]),
-            down: 1.0 / (k[3] - k[2]),
+            rise: k[1] - k[0],
+            fall: k[3] - k[2],
         }
     }
 }
 
 /// An output set clipped at height `h` (0 < h ≤ 1): clipped corners `[a, b', c', d]` (μ = h on
-/// `[b', c']`) and the edges' reciprocal widths of [`OutputShape`].
+/// `[b', c']`) and the edges' widths of [`OutputShape`].
 #[derive(Debug, Clone, Copy, Default)]
 struct Piece {
     /// The output set's index.
     set: u8,
     corners: [f64; 4],
     h: f64,
-    up: f64,
-    down: f64,
+    rise: f64,
+    fall: f64,
 }
 
 impl Piece {
@@ -60,9 +60,21 @@ impl Piece {
             set,
             corners: clipped_corners(&shape.corners, h),
             h,
-            up: shape.up,
-            down: shape.down,
+            rise: shape.rise,
+            fall: shape.fall,
         }
+    }
+
+    /// The left end of the piece's interval at level `y` (below `h`).
+    #[inline]
+    fn left(&self, y: f64) -> f64 {
+        self.corners[0] + y * self.rise
+    }
+
+    /// The right end of the piece's interval at level `y` (below `h`).
+    #[inline]
+    fn right(&self, y: f64) -> f64 {
+        self.corners[3] - y * self.fall
     }
 }
 
@@ -171,17 +183,6 @@ fn fire_rules<const C: usize>(
     }
 }
 
-/// Area and 6 × the first moment ∫x·y dx of the straight segment from `(x0, y0)` to `(x1, y1)` down to
-/// y = 0 (the division by 6 is left to the sum of the segments).
-#[inline]
-fn segment_moments(x0: f64, y0: f64, x1: f64, y1: f64) -> (f64, f64) {
-    let w = x1 - x0;
-    (
-        0.5 * w * (y0 + y1),
-        w * (x0 * (2.0 * y0 + y1) + x1 * (y0 + 2.0 * y1)),
-    )
-}
-
 /// Corners `[a, b', c', d]` of a trapezoid `k` clipped at height `h` (μ = h on `[b', c']`).
 #[inline]
 fn clipped_corners(k: &[f64; 4], h: f64) -> [f64; 4] {
@@ -215,16 +216,8 @@ fn clipped_moments6_of(&[a, b, c, d]: &[f64; 4], h: f64) -> (f64, f64) {
 }
 
 /// Area and first moment of the upper envelope max_k min(h_k, μ_k(x)) of the trapezoids `pieces` =
-/// (corners k, height h_k), at most `C` of them (more are not looked at), exactly.
-///
-/// Where one piece alone is on, the envelope is that piece; where several are, it is their sum less the
-/// excess Σ_k y_k − max_k y_k. So the envelope's moments are those of every clipped piece in closed form
-/// ([`clipped_moments`]) less the moments of the excess, which is found only where two or more pieces
-/// overlap: between the second-smallest left corner and the second-largest right corner. The clipped
-/// corners there cut it into stretches on which every piece is one straight line (or zero); on each
-/// stretch with two or more pieces on, the sum of the lines is one line and their upper envelope is
-/// walked from the left ([`upper_envelope_moments`]). Every linear stretch is integrated in closed form
-/// ([`segment_moments`]).
+/// (corners k, height h_k), at most `C` of them (more are not looked at), exactly: [`envelope`] of the
+/// clipped pieces.
 #[cfg(test)]
 pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f64, f64) {
     let mut clipped = [Piece::default(); C];
@@ -235,157 +228,109 @@ pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f
     envelope::<C>(&clipped[..n])
 }
 
-/// [`envelope_moments`] of pieces already clipped (at most `C`; `C` bounds the buffers).
+/// Area and first moment of the upper envelope of the clipped `pieces` (at most `C`), exactly.
+///
+/// The envelope is the sum of the pieces less the excess Σ_k y_k − max_k y_k where pieces overlap. The
+/// pieces are integrated in closed form ([`clipped_moments`]); the excess is integrated by levels: at
+/// level y each piece that is on above y is an interval [L_k(y), U_k(y)] (`Piece::left`, `Piece::right`:
+/// straight lines in y), and the excess at that level is the length covered more than once, Σ_k |I_k| −
+/// |∪_k I_k|. Taking the intervals by their left ends, the part of I_k already covered by earlier ones is
+/// [L_k, min(U_k, R)] with R the largest right end before it, so the excess area is ∫ Σ_k (min(U_k, R) −
+/// L_k)⁺ dy and its moment ∫ Σ_k (min(U_k, R)² − L_k²)⁺ / 2 dy. Between consecutive levels where two of
+/// the lines cross or a piece ends (its height), which line is which in these terms does not change, so
+/// each term is a straight line in y and integrates in closed form ([`level_moments6`]). The intervals
+/// only shrink as y rises, so once no two overlap, none do above: the walk up the levels stops there (two
+/// overlapping triangles take one or two stretches of levels).
 #[inline]
 fn envelope<const C: usize>(pieces: &[Piece]) -> (f64, f64) {
     let (mut area, mut moment) = (0.0, 0.0);
-    // The two smallest left corners and the two largest right corners.
-    let (mut a_lo, mut a_2nd) = (f64::INFINITY, f64::INFINITY);
-    let (mut d_hi, mut d_2nd) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+    // The two largest heights: above the second one at most one piece is on.
+    let (mut h_hi, mut h_2nd) = (0.0f64, 0.0f64);
     for p in pieces {
         let (da, dm) = clipped_moments6_of(&p.corners, p.h);
         area += da;
         moment += dm;
-        let [a, _, _, d] = p.corners;
-        if a < a_lo {
-            (a_lo, a_2nd) = (a, a_lo);
-        } else if a < a_2nd {
-            a_2nd = a;
-        }
-        if d > d_hi {
-            (d_hi, d_2nd) = (d, d_hi);
-        } else if d > d_2nd {
-            d_2nd = d;
+        if p.h > h_hi {
+            (h_hi, h_2nd) = (p.h, h_hi);
+        } else if p.h > h_2nd {
+            h_2nd = p.h;
         }
     }
-    let (lo, hi) = (a_2nd, d_2nd);
-    if lo >= hi {
-        // At most one piece is on anywhere (fewer than two pieces, or supports that do not overlap).
-        return (area, moment / 6.0);
-    }
-    // The corners inside the overlap [lo, hi] (lo and hi are corners themselves), ascending: each
-    // piece's corners are ascending already, so each is inserted from the top end of the sorted run
-    // (insertion sort; all values are finite).
-    let mut bp = [[0.0f64; 4]; C];
-    let bp = bp.as_flattened_mut();
-    let mut n_bp = 0;
-    for p in pieces {
-        for &x in &p.corners {
-            if x >= lo && x <= hi {
-                let mut i = n_bp;
-                while i > 0 && bp[i - 1] > x {
-                    bp[i] = bp[i - 1];
-                    i -= 1;
-                }
-                bp[i] = x;
-                n_bp += 1;
+    let mut y0 = 0.0;
+    // The pieces on at the current stretch of levels, ordered by their left ends there.
+    let mut order = [0u8; C];
+    while y0 < h_2nd {
+        // The next level where a piece ends or two of the lines L_i, L_j, U_i, U_j cross.
+        let mut y1 = h_2nd;
+        let mut take = |y: f64| {
+            if y > y0 && y < y1 {
+                y1 = y;
+            }
+        };
+        for (i, p) in pieces.iter().enumerate() {
+            take(p.h);
+            for q in &pieces[i + 1..] {
+                take((q.corners[0] - p.corners[0]) / (p.rise - q.rise));
+                take((p.corners[3] - q.corners[3]) / (p.fall - q.fall));
+                take((q.corners[3] - p.corners[0]) / (p.rise + q.fall));
+                take((p.corners[3] - q.corners[0]) / (q.rise + p.fall));
             }
         }
-    }
-    let bp = &bp[..n_bp];
-
-    // The pieces that are on on the current stretch, as lines: (value at its left end, slope).
-    let mut lines = [(0.0f64, 0.0f64); C];
-    for stretch in bp.windows(2) {
-        let (l, r) = (stretch[0], stretch[1]);
-        if r <= l {
-            continue;
-        }
-        // The corners are breakpoints, so the stretch lies on one edge of each piece: the one at `l`.
-        let (mut n_on, mut y_sum, mut m_sum) = (0, 0.0, 0.0);
-        for p in pieces {
-            let [a, b1, c1, d] = p.corners;
-            let (y, m) = if l < a || l >= d {
+        // Order the pieces on in (y0, y1) by their left ends in the middle (insertion).
+        let y = 0.5 * (y0 + y1);
+        let mut n_on = 0;
+        for (k, p) in pieces.iter().enumerate() {
+            if p.h <= y {
                 continue;
-            } else if l < b1 {
-                ((l - a) * p.up, p.up)
-            } else if l < c1 {
-                (p.h, 0.0)
-            } else {
-                ((d - l) * p.down, -p.down)
-            };
-            lines[n_on] = (y, m);
+            }
+            let l = p.left(y);
+            let mut i = n_on;
+            while i > 0 && pieces[order[i - 1] as usize].left(y) > l {
+                order[i] = order[i - 1];
+                i -= 1;
+            }
+            order[i] = k as u8;
             n_on += 1;
-            y_sum += y;
-            m_sum += m;
         }
-        if n_on < 2 {
-            continue;
+        // The terms (min(U_k, R) − L_k)⁺, each with the lines it takes.
+        let mut overlap = false;
+        if let Some((&first, rest)) = order[..n_on].split_first() {
+            let mut r = &pieces[first as usize];
+            for &k in rest {
+                let p = &pieces[k as usize];
+                let (u_k, u_r) = (p.right(y), r.right(y));
+                let u = if u_k < u_r { p } else { r };
+                if u.right(y) > p.left(y) {
+                    overlap = true;
+                    let (da, dm) = level_moments6(
+                        y0,
+                        y1,
+                        [u.right(y0), u.right(y1)],
+                        [p.left(y0), p.left(y1)],
+                    );
+                    area -= da;
+                    moment -= dm;
+                }
+                if u_k > u_r {
+                    r = p;
+                }
+            }
         }
-        let (sa, sm) = segment_moments(l, y_sum, r, y_sum + m_sum * (r - l));
-        let (ea, em) = match lines[..n_on] {
-            [p, q] => two_line_moments(p, q, l, r),
-            ref on => upper_envelope_moments(on, l, r - l),
-        };
-        area -= sa - ea;
-        moment -= sm - em;
+        if !overlap {
+            break;
+        }
+        y0 = y1;
     }
     (area, moment / 6.0)
 }
 
-/// [`upper_envelope_moments`] (area, 6 × moment) for two lines `p`, `q` over `[l, r]`: the higher one at `l` (the steeper one
-/// on a tie), and from where they cross, if they do inside, the other.
+/// Area and 6 × the first moment, over the levels `[y0, y1]`, of the band between two straight lines in
+/// y, `right` and `left` (given at y0 and y1, right ≥ left): ∫ (U − L) dy and 6 · ∫ (U² − L²)/2 dy.
 #[inline]
-fn two_line_moments(p: (f64, f64), q: (f64, f64), l: f64, r: f64) -> (f64, f64) {
-    let ((yc, mc), (y, m)) = if q.0 > p.0 || (q.0 == p.0 && q.1 > p.1) {
-        (q, p)
-    } else {
-        (p, q)
-    };
-    let width = r - l;
-    if m > mc {
-        let tx = (yc - y) / (m - mc);
-        if tx > 0.0 && tx < width {
-            let (a1, m1) = segment_moments(l, yc, l + tx, yc + mc * tx);
-            let (a2, m2) = segment_moments(l + tx, y + m * tx, r, y + m * width);
-            return (a1 + a2, m1 + m2);
-        }
-    }
-    segment_moments(l, yc, r, yc + mc * width)
-}
-
-/// Area and 6 × the first moment, over `[l, l + width]`, of the upper envelope of the straight `lines` (value at
-/// `l`, slope), walked from the left: start with the highest line (the steeper one on a tie); the next
-/// line to take over is, among the steeper ones, the one that crosses the current line first.
-fn upper_envelope_moments(lines: &[(f64, f64)], l: f64, width: f64) -> (f64, f64) {
-    let mut cur = 0;
-    for (j, &(y, m)) in lines.iter().enumerate().skip(1) {
-        let (yc, mc) = lines[cur];
-        if y > yc || (y == yc && m > mc) {
-            cur = j;
-        }
-    }
-    let (mut area, mut moment) = (0.0, 0.0);
-    let mut t = 0.0; // offset from l of the current position
-    loop {
-        let (yc, mc) = lines[cur];
-        let mut next: Option<(usize, f64)> = None;
-        for (j, &(y, m)) in lines.iter().enumerate() {
-            if m <= mc {
-                continue;
-            }
-            // Where line j catches up with the current one.
-            let tx = (yc - y) / (m - mc);
-            if tx > t && tx < width {
-                let better = match next {
-                    None => true,
-                    Some((nj, nt)) => tx < nt || (tx == nt && m > lines[nj].1),
-                };
-                if better {
-                    next = Some((j, tx));
-                }
-            }
-        }
-        let t_end = next.map_or(width, |(_, tx)| tx);
-        let (da, dm) = segment_moments(l + t, yc + mc * t, l + t_end, yc + mc * t_end);
-        area += da;
-        moment += dm;
-        match next {
-            Some((j, tx)) => {
-                cur = j;
-                t = tx;
-            }
-            None => return (area, moment),
-        }
-    }
+fn level_moments6(y0: f64, y1: f64, [u0, u1]: [f64; 2], [l0, l1]: [f64; 2]) -> (f64, f64) {
+    let w = y1 - y0;
+    (
+        0.5 * w * ((u0 - l0) + (u1 - l1)),
+        w * ((u0 - l0) * (u0 + l0) + (u1 - l1) * (u1 + l1) + u0 * u1 - l0 * l1),
+    )
 }

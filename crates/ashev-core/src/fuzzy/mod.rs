@@ -22,13 +22,14 @@
 //!   (x1 − x0)·(y0 + y1)/2 and moment (x1 − x0)·(x0·(2·y0 + y1) + x1·(y0 + 2·y1))/6.
 //!   With sum aggregation the centroid is Σ moment_k / Σ area_k over the fired rules, each clipped
 //!   trapezoid integrated as its three stretches. With max aggregation each output set counts once, at
-//!   its strongest firing, and the aggregated set is the upper envelope of the clipped trapezoids, a
-//!   piecewise-linear function: its breakpoints are the corners of the clipped pieces and the points where
-//!   two pieces cross. It is integrated as the sum of the clipped pieces (each in closed form) less the
-//!   excess Σ pieces − max pieces where pieces overlap: between consecutive corners every piece is one
-//!   straight line, their sum is one line, and their envelope is walked left to right (the next line to
-//!   take over is the steeper one that crosses first); each linear stretch contributes its area and
-//!   moment as above.
+//!   its strongest firing, and the aggregated set is the upper envelope of the clipped trapezoids. It is
+//!   integrated as the sum of the clipped pieces (each in closed form) less the excess Σ pieces − max
+//!   pieces where pieces overlap, and the excess is integrated by levels: at level y every piece that is on
+//!   above y is an interval whose ends are straight lines in y (`a + y·(b − a)`, `d − y·(d − c)`), the
+//!   excess at that level is the length covered more than once, and between the levels where two of those
+//!   lines cross or a piece ends it is a sum of bands between two straight lines, each integrated in
+//!   closed form (area ∫(U − L) dy, moment ∫(U² − L²)/2 dy). The intervals only shrink as y rises, so
+//!   the walk up the levels stops at the first stretch where no two overlap.
 //! * **Cost**: only the sets with μ > 0 at an input (usually two) take part: the sorted corners of an
 //!   input's sets cut its universe into cells, and each cell lists the sets that are on there with their
 //!   membership as a line (built once, `index.rs`). So only the rules that can fire are looked at (at
