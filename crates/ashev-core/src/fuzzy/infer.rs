@@ -41,6 +41,45 @@ impl OutputShape {
     }
 }
 
+/// The output variable's sets as inference uses them: each set's [`OutputShape`], and per ordered pair
+/// of sets (p, q) the levels where the lines of their interval ends cross (see [`envelope`]): L_p = L_q,
+/// U_p = U_q, L_p = U_q and U_p = L_q, in that order (NaN or ±∞ where two lines are parallel). They depend
+/// on the sets only, so they are derived once per system.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct OutputSets {
+    shapes: Vec<OutputShape>,
+    crossings: Vec<[f64; 4]>,
+}
+
+impl OutputSets {
+    pub(super) fn new(corners: impl IntoIterator<Item = [f64; 4]>) -> Self {
+        let shapes: Vec<OutputShape> = corners.into_iter().map(OutputShape::new).collect();
+        let crossings = shapes
+            .iter()
+            .flat_map(|p| shapes.iter().map(move |q| crossing_levels(p, q)))
+            .collect();
+        Self { shapes, crossings }
+    }
+
+    /// The crossing levels of sets `p` and `q` ([`OutputSets`]).
+    #[inline]
+    fn crossings(&self, p: u8, q: u8) -> &[f64; 4] {
+        &self.crossings[p as usize * self.shapes.len() + q as usize]
+    }
+}
+
+/// The levels where the interval ends of sets `p` and `q` cross: L_p = L_q, U_p = U_q, L_p = U_q, U_p = L_q
+/// (with L(y) = a + y·rise, U(y) = d − y·fall).
+fn crossing_levels(p: &OutputShape, q: &OutputShape) -> [f64; 4] {
+    let ([pa, _, _, pd], [qa, _, _, qd]) = (p.corners, q.corners);
+    [
+        (qa - pa) / (p.rise - q.rise),
+        (pd - qd) / (p.fall - q.fall),
+        (qd - pa) / (p.rise + q.fall),
+        (pd - qa) / (q.rise + p.fall),
+    ]
+}
+
 /// An output set clipped at height `h` (0 < h ≤ 1): clipped corners `[a, b', c', d]` (μ = h on
 /// `[b', c']`) and the edges' widths of [`OutputShape`].
 #[derive(Debug, Clone, Copy, Default)]
@@ -80,14 +119,14 @@ impl Piece {
 
 /// Fuzzify both inputs, fire the rules of the combinations of sets that are on (premise = min of the
 /// memberships), aggregate and take the centre of gravity. `rules` is the row-major rule table (cell
-/// `i·n1 + j` the 1-based output set of "input 0 in set i and input 1 in set j", 0 = no rule); `shapes`
-/// are the output variable's sets ([`OutputShape`]); `C` is room for the sets on per input and for the
+/// `i·n1 + j` the 1-based output set of "input 0 in set i and input 1 in set j", 0 = no rule); `output`
+/// are the output variable's sets ([`OutputSets`]); `C` is room for the sets on per input and for the
 /// fired output sets (see [`FEW`]).
 pub(super) fn infer<const C: usize>(
     inputs: &[Variable; INPUTS],
     index: &[OnIndex; INPUTS],
     rules: &[u8],
-    shapes: &[OutputShape],
+    output: &OutputSets,
     aggregation: Aggregation,
     x: [f64; INPUTS],
 ) -> Outcome {
@@ -113,14 +152,14 @@ pub(super) fn infer<const C: usize>(
                 }
             });
             for p in &mut pieces[..n] {
-                *p = Piece::clip(&shapes[p.set as usize], p.set, p.h);
+                *p = Piece::clip(&output.shapes[p.set as usize], p.set, p.h);
             }
-            envelope::<C>(&pieces[..n])
+            envelope::<C>(output, &pieces[..n])
         }
         Aggregation::Sum => {
             let (mut area, mut moment) = (0.0, 0.0);
             fire_rules::<C>(inputs, index, rules, x, |k, w| {
-                let (a, m6) = clipped_moments6(&shapes[k as usize].corners, w);
+                let (a, m6) = clipped_moments6(&output.shapes[k as usize].corners, w);
                 area += a;
                 moment += m6;
             });
@@ -220,15 +259,17 @@ fn clipped_moments6_of(&[a, b, c, d]: &[f64; 4], h: f64) -> (f64, f64) {
 /// clipped pieces.
 #[cfg(test)]
 pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f64, f64) {
-    let mut clipped = [Piece::default(); C];
     let n = pieces.len().min(C);
-    for (c, &(k, h)) in clipped.iter_mut().zip(&pieces[..n]) {
-        *c = Piece::clip(&OutputShape::new(k), 0, h);
+    let output = OutputSets::new(pieces[..n].iter().map(|&(k, _)| k));
+    let mut clipped = [Piece::default(); C];
+    for (i, (c, &(_, h))) in clipped.iter_mut().zip(&pieces[..n]).enumerate() {
+        *c = Piece::clip(&output.shapes[i], i as u8, h);
     }
-    envelope::<C>(&clipped[..n])
+    envelope::<C>(&output, &clipped[..n])
 }
 
-/// Area and first moment of the upper envelope of the clipped `pieces` (at most `C`), exactly.
+/// Area and first moment of the upper envelope of the clipped `pieces` (at most `C`, sets of `output`),
+/// exactly.
 ///
 /// The envelope is the sum of the pieces less the excess Σ_k y_k − max_k y_k where pieces overlap. The
 /// pieces are integrated in closed form ([`clipped_moments`]); the excess is integrated by levels: at
@@ -242,7 +283,7 @@ pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f
 /// only shrink as y rises, so once no two overlap, none do above: the walk up the levels stops there (two
 /// overlapping triangles take one or two stretches of levels).
 #[inline]
-fn envelope<const C: usize>(pieces: &[Piece]) -> (f64, f64) {
+fn envelope<const C: usize>(output: &OutputSets, pieces: &[Piece]) -> (f64, f64) {
     let (mut area, mut moment) = (0.0, 0.0);
     // The two largest heights: above the second one at most one piece is on.
     let (mut h_hi, mut h_2nd) = (0.0f64, 0.0f64);
@@ -270,10 +311,9 @@ fn envelope<const C: usize>(pieces: &[Piece]) -> (f64, f64) {
         for (i, p) in pieces.iter().enumerate() {
             take(p.h);
             for q in &pieces[i + 1..] {
-                take((q.corners[0] - p.corners[0]) / (p.rise - q.rise));
-                take((p.corners[3] - q.corners[3]) / (p.fall - q.fall));
-                take((q.corners[3] - p.corners[0]) / (p.rise + q.fall));
-                take((p.corners[3] - q.corners[0]) / (q.rise + p.fall));
+                for &y in output.crossings(p.set, q.set) {
+                    take(y);
+                }
             }
         }
         // Order the pieces on in (y0, y1) by their left ends in the middle (insertion).

@@ -91,7 +91,7 @@ use crate::map_file::{self, ComponentMap, MapInfo};
 use crate::resources::ResourceKind;
 
 use index::OnIndex;
-use infer::{infer, Outcome, OutputShape, FEW};
+use infer::{infer, Outcome, OutputSets, FEW};
 use load::{rule_table, variable};
 pub use load::{RawFuzzySet, RawFuzzySystem, RawVariable, RuleTable};
 pub use set::{Aggregation, FuzzySet, Shape, Variable, INPUTS, MAX_SETS};
@@ -114,8 +114,9 @@ pub struct FuzzySystem {
     rule_count: usize,
     /// Per input, the sets that are on in each stretch of its universe (derived from `inputs`).
     index: [OnIndex; INPUTS],
-    /// The output sets with the reciprocal widths of their edges (derived from `output`).
-    shapes: Vec<OutputShape>,
+    /// The output sets with the widths of their edges and the levels where their edges cross (derived
+    /// from `output`).
+    shapes: OutputSets,
     /// No input has more than [`FEW`] sets on at once and no more than [`FEW`] output sets can fire at
     /// once: inference runs with buffers of that size.
     few: bool,
@@ -164,11 +165,7 @@ impl FuzzySystem {
         let index = [OnIndex::new(&inputs[0]), OnIndex::new(&inputs[1])];
         let (on0, on1) = (index[0].most_on(), index[1].most_on());
         let few = on0.max(on1) <= FEW && (on0 * on1).min(output.sets.len()) <= FEW;
-        let shapes = output
-            .sets
-            .iter()
-            .map(|s| OutputShape::new(s.corners))
-            .collect();
+        let shapes = OutputSets::new(output.sets.iter().map(|s| s.corners));
         Ok(Self {
             info,
             aggregation: raw.aggregation,

@@ -557,6 +557,71 @@ fn envelope_matches_dense_quadrature() {
     }
 }
 
+/// Pieces with vertical edges, shared corners and equal heights (corners on a half-unit grid, heights in
+/// quarters): the envelope against a dense midpoint quadrature, which converges at O(h) across the jumps
+/// of the vertical edges (tolerance 2e-4 relative). The first case is one an earlier x-sweep got wrong by
+/// 0.5 % (area 2.5537 for 2.5662).
+#[test]
+fn envelope_with_vertical_edges_and_ties_matches_quadrature() {
+    let mut cases: Vec<Vec<([f64; 4], f64)>> = vec![vec![
+        ([0.5, 3.0, 3.5, 3.5], 0.6962828299150327),
+        ([2.0, 2.0, 2.5, 2.5], 0.046124079220076296),
+        ([2.5, 3.0, 3.0, 3.5], 0.25),
+        ([0.0, 0.0, 1.0, 1.5], 1.0),
+        ([0.0, 0.0, 0.0, 2.0], 0.9088357053295028),
+    ]];
+    let mut rng = Rng(0x0ed9_e5ed);
+    for _ in 0..60 {
+        let n = 2 + (rng.next() * 5.0) as usize;
+        cases.push(
+            (0..n)
+                .map(|_| {
+                    let mut k = [0.0; 4];
+                    for v in &mut k {
+                        *v = (rng.next() * 8.0).floor() * 0.5;
+                    }
+                    k.sort_by(f64::total_cmp);
+                    if k[3] <= k[0] {
+                        k[3] = k[0] + 0.5;
+                    }
+                    let h = if rng.next() < 0.5 {
+                        (1.0 + (rng.next() * 4.0).floor()) * 0.25
+                    } else {
+                        rng.range(0.01, 1.0)
+                    };
+                    (k, h)
+                })
+                .collect(),
+        );
+    }
+    for (case, pieces) in cases.iter().enumerate() {
+        let (area, m) = envelope_moments::<MAX_SETS>(pieces);
+        let (lo, hi) = (-0.5, 5.0);
+        let steps = 400_000;
+        let dx = (hi - lo) / steps as f64;
+        let (mut qa, mut qm) = (0.0, 0.0);
+        for s in 0..steps {
+            let x = lo + (s as f64 + 0.5) * dx;
+            let y = pieces
+                .iter()
+                .map(|(k, h)| membership(k, x).min(*h))
+                .fold(0.0, f64::max);
+            qa += y * dx;
+            qm += x * y * dx;
+        }
+        assert!(
+            close(area, qa, 2e-4 * qa),
+            "case {case}: area {area} vs {qa}"
+        );
+        assert!(
+            close(m / area, qm / qa, 2e-4 * qm / qa),
+            "case {case}: centroid {} vs {}",
+            m / area,
+            qm / qa
+        );
+    }
+}
+
 #[test]
 fn symmetric_system_gives_the_midpoint() {
     // Output sets symmetric about 0.5 and a table with rules[2-i][2-j] = 4 - rules[i][j]:
