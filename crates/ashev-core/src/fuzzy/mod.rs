@@ -22,13 +22,14 @@
 //!   (x1 − x0)·(y0 + y1)/2 and moment (x1 − x0)·(x0·(2·y0 + y1) + x1·(y0 + 2·y1))/6.
 //!   With sum aggregation the centroid is Σ moment_k / Σ area_k over the fired rules, each clipped
 //!   trapezoid integrated as its three stretches. With max aggregation each output set counts once, at
-//!   its strongest firing, and the aggregated set is the upper envelope of the clipped trapezoids, a
-//!   piecewise-linear function: its breakpoints are the corners of the clipped pieces and the points where
-//!   two pieces cross. It is integrated as the sum of the clipped pieces (each in closed form) less the
-//!   excess Σ pieces − max pieces where pieces overlap: between consecutive corners every piece is one
-//!   straight line, their sum is one line, and their envelope is walked left to right (the next line to
-//!   take over is the steeper one that crosses first); each linear stretch contributes its area and
-//!   moment as above.
+//!   its strongest firing, and the aggregated set is the upper envelope of the clipped trapezoids. It is
+//!   integrated as the sum of the clipped pieces (each in closed form) less the excess Σ pieces − max
+//!   pieces where pieces overlap, and the excess is integrated by levels: at level y every piece that is on
+//!   above y is an interval whose ends are straight lines in y (`a + y·(b − a)`, `d − y·(d − c)`), the
+//!   excess at that level is the length covered more than once, and between the levels where two of those
+//!   lines cross or a piece ends it is a sum of bands between two straight lines, each integrated in
+//!   closed form (area ∫(U − L) dy, moment ∫(U² − L²)/2 dy). The intervals only shrink as y rises, so
+//!   the walk up the levels stops at the first stretch where no two overlap.
 //! * **Cost**: only the sets with μ > 0 at an input (usually two) take part: the sorted corners of an
 //!   input's sets cut its universe into cells, and each cell lists the sets that are on there with their
 //!   membership as a line (built once, `index.rs`). So only the rules that can fire are looked at (at
@@ -90,7 +91,7 @@ use crate::map_file::{self, ComponentMap, MapInfo};
 use crate::resources::ResourceKind;
 
 use index::OnIndex;
-use infer::{infer, Outcome, FEW};
+use infer::{infer, Outcome, OutputSets, FEW};
 use load::{rule_table, variable};
 pub use load::{RawFuzzySet, RawFuzzySystem, RawVariable, RuleTable};
 pub use set::{Aggregation, FuzzySet, Shape, Variable, INPUTS, MAX_SETS};
@@ -113,6 +114,9 @@ pub struct FuzzySystem {
     rule_count: usize,
     /// Per input, the sets that are on in each stretch of its universe (derived from `inputs`).
     index: [OnIndex; INPUTS],
+    /// The output sets with the widths of their edges and the levels where their edges cross (derived
+    /// from `output`).
+    shapes: OutputSets,
     /// No input has more than [`FEW`] sets on at once and no more than [`FEW`] output sets can fire at
     /// once: inference runs with buffers of that size.
     few: bool,
@@ -161,6 +165,7 @@ impl FuzzySystem {
         let index = [OnIndex::new(&inputs[0]), OnIndex::new(&inputs[1])];
         let (on0, on1) = (index[0].most_on(), index[1].most_on());
         let few = on0.max(on1) <= FEW && (on0 * on1).min(output.sets.len()) <= FEW;
+        let shapes = OutputSets::new(output.sets.iter().map(|s| s.corners));
         Ok(Self {
             info,
             aggregation: raw.aggregation,
@@ -169,6 +174,7 @@ impl FuzzySystem {
             rules,
             rule_count,
             index,
+            shapes,
             few,
         })
     }
@@ -218,11 +224,11 @@ impl FuzzySystem {
     /// The inference of this system at `x` ([`infer`]), before the fallbacks of [`FuzzySystem::eval2`].
     #[inline]
     fn infer(&self, x: [f64; INPUTS]) -> Outcome {
-        let (inputs, index, rules, output) = (&self.inputs, &self.index, &self.rules, &self.output);
+        let (inputs, index, rules, shapes) = (&self.inputs, &self.index, &self.rules, &self.shapes);
         if self.few {
-            infer::<FEW>(inputs, index, rules, output, self.aggregation, x)
+            infer::<FEW>(inputs, index, rules, shapes, self.aggregation, x)
         } else {
-            infer::<MAX_SETS>(inputs, index, rules, output, self.aggregation, x)
+            infer::<MAX_SETS>(inputs, index, rules, shapes, self.aggregation, x)
         }
     }
 
