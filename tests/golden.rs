@@ -24,6 +24,9 @@ fn repo() -> PathBuf {
 /// Relative tolerance of every number of a summary.
 const REL: f64 = 1e-12;
 
+/// Audit fields that are small differences of the audit's large sums (see [`compare`]).
+const NET_OF_SUMS: [&str; 2] = ["residual_j", "battery_chemical_out_j"];
+
 /// Compares `got` with `want` at `path`, pushing one line per difference.
 fn compare(path: &str, got: &Value, want: &Value, scale: f64, diffs: &mut Vec<String>) {
     match (got, want) {
@@ -31,13 +34,15 @@ fn compare(path: &str, got: &Value, want: &Value, scale: f64, diffs: &mut Vec<St
             let mut keys: Vec<&String> = g.keys().chain(w.keys()).collect();
             keys.sort();
             keys.dedup();
-            // An audit's residual is a difference of sums of the size of its sources: it is compared
-            // against that size, not against itself.
+            // An audit's residual, and the battery's chemical energy out (terminal energy plus losses,
+            // near zero on a balanced run: 1.4 J of 41 kJ terms on bumpy_ece's balanced hev_active), are
+            // differences of sums of the size of its sources: they are compared against that size, not
+            // against themselves.
             let scale = w.get("sources_j").and_then(Value::as_f64).unwrap_or(scale);
             for k in keys {
                 let p = format!("{path}.{k}");
                 match (g.get(k), w.get(k)) {
-                    (Some(a), Some(b)) if k == "residual_j" => {
+                    (Some(a), Some(b)) if NET_OF_SUMS.contains(&k.as_str()) => {
                         let (a, b) = (a.as_f64().unwrap(), b.as_f64().unwrap());
                         if (a - b).abs() > REL * scale {
                             diffs.push(format!("{p}: {a} != golden {b} (scale {scale})"));
