@@ -112,7 +112,7 @@ impl CycleSamples {
         }
     }
 
-    /// Times, s, and speeds, m/s, each sample checked as [`check_sample`] checks a CSV row; errors name
+    /// Times, s, and speeds, m/s, each sample checked as a cycle CSV's rows are; errors name
     /// the sample relative to `samples`, e.g. `speed_kmh[3]`.
     pub fn checked(&self) -> Result<(Vec<f64>, Vec<f64>), Invalid> {
         let ((name, to_m_per_s), speed) = self.speed()?;
