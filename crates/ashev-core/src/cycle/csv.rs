@@ -1,28 +1,10 @@
-//! Drive cycles as samples: from a CSV file, read by the one CSV reader of the crate ([`CsvTable`]),
-//! or written in the scenario (`cycle: {samples: {...}}`); both are checked sample by sample by
-//! [`check_sample`].
-//!
-//! Required: `time_s` (s, starting at 0, strictly increasing) and exactly one speed column of
-//! [`SPEED_COLUMNS`] (finite, ≥ 0). Other CSV columns are ignored.
+//! Drive cycles from a CSV file, read by the one CSV reader of the crate ([`CsvTable`]): `time_s` and
+//! exactly one speed column of [`SPEED_COLUMNS`], each row checked by [`check_sample`]. Other
+//! columns are ignored.
 
-use super::spec::MAX_CONSTANT_SPEED_KMH;
+use super::sample::{check_sample, SpeedColumn, SPEED_COLUMNS};
 use crate::csv_table::CsvTable;
 use crate::error::Result;
-use crate::units::{KMH_PER_MPH, KMH_PER_M_PER_S};
-
-/// Latest sample time of a cycle, s: the bound of `simulation.duration_s`.
-const MAX_TIME_S: f64 = 1e7;
-
-/// A speed column's name and its value in m/s.
-pub(super) type SpeedColumn = (&'static str, fn(f64) -> f64);
-
-/// The allowed speed columns, each with its conversion to m/s.
-pub(super) const SPEED_COLUMNS: [SpeedColumn; 3] = [
-    ("speed_kmh", |v| v / KMH_PER_M_PER_S),
-    ("speed_m_per_s", |v| v),
-    // via km/h so that the km/h value is exactly mph × 1.609344
-    ("speed_mph", |v| v * KMH_PER_MPH / KMH_PER_M_PER_S),
-];
 
 /// Parse a cycle CSV into (time s, speed m/s), checking every row. `file` names the source in errors.
 pub(super) fn parse_csv(text: &str, file: &str) -> Result<(Vec<f64>, Vec<f64>)> {
@@ -76,47 +58,4 @@ pub(super) fn parse_csv(text: &str, file: &str) -> Result<(Vec<f64>, Vec<f64>)> 
         ));
     }
     Ok((t_s, v_m_per_s))
-}
-
-/// One sample of a cycle, `t` s after the sample at `prev` s (None for the first), at speed `v` in the
-/// units of `speed`: the first at 0 s, times strictly increasing and at most [`MAX_TIME_S`], speed ≥ 0
-/// and at most the constant cycle's bound. Else the column to blame (`time_s` or the speed's) and why.
-pub(super) fn check_sample(
-    prev: Option<f64>,
-    t: f64,
-    v: f64,
-    (speed_name, to_m_per_s): SpeedColumn,
-) -> std::result::Result<(), (&'static str, String)> {
-    match prev {
-        None if t != 0.0 => {
-            return Err((
-                "time_s",
-                format!("the first sample must be at 0 s, got {t}"),
-            ))
-        }
-        Some(prev) if t.is_nan() || t <= prev => {
-            return Err((
-                "time_s",
-                format!("time must be strictly increasing, but {t} s follows {prev} s"),
-            ))
-        }
-        _ => {}
-    }
-    if t > MAX_TIME_S {
-        return Err((
-            "time_s",
-            format!("must be in [0, {MAX_TIME_S:e}] s (as simulation.duration_s), got {t}"),
-        ));
-    }
-    if v.is_nan() || v < 0.0 {
-        return Err((speed_name, format!("speed must be >= 0, got {v}")));
-    }
-    let kmh = to_m_per_s(v) * KMH_PER_M_PER_S;
-    if kmh > MAX_CONSTANT_SPEED_KMH * (1.0 + 1e-12) {
-        return Err((
-            speed_name,
-            format!("must be at most {MAX_CONSTANT_SPEED_KMH} km/h (as a constant cycle), got {v} ({kmh:.1} km/h)"),
-        ));
-    }
-    Ok(())
 }

@@ -18,6 +18,7 @@
 //! `spec.rs` is what the user writes, this file the built cycle, `csv.rs` the CSV samples.
 
 mod csv;
+mod sample;
 mod spec;
 
 pub use spec::{

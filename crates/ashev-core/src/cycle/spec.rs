@@ -1,6 +1,6 @@
 //! What the user writes under `cycle:`: one kind and a repeat count, checked by [`CycleSpec::validate`].
 
-use super::csv::{check_sample, SpeedColumn, SPEED_COLUMNS};
+use super::sample::{check_sample, SpeedColumn, MAX_SPEED_KMH, SPEED_COLUMNS};
 use crate::check;
 use crate::error::Invalid;
 use crate::resources::{self, Resource, ResourceKind};
@@ -18,7 +18,7 @@ pub const MAX_SAMPLES: usize = 1_000_000;
 pub const MAX_REPEAT: u32 = 1000;
 
 /// Largest allowed constant-cycle speed, km/h.
-pub const MAX_CONSTANT_SPEED_KMH: f64 = 300.0;
+pub const MAX_CONSTANT_SPEED_KMH: f64 = MAX_SPEED_KMH;
 
 /// Largest allowed constant-cycle duration, s (one day).
 pub const MAX_CONSTANT_DURATION_S: f64 = 86_400.0;
