@@ -7,8 +7,7 @@ FASTSim 3.1 (`pip install fastsim==3.1.0`) drives UDDS with its 2012 Ford Fusion
 of `--runs` runs (default 30), each timed from the loaded vehicle and cycle (FASTSim) or the loaded
 scenario (ashev) to the finished run:
 - FASTSim: `SimDrive(vehicle, cycle)` built and run, with `save_interval = None` (no time series);
-- ashev: `ashev.run(scenario, variant, decimate=N)` with N beyond the run's steps, so only the first and
-  last rows are kept (the Python module has no summary-only run yet: that is issue 17, item 3).
+- ashev: `ashev.run(scenario, variant, record=False)`, the summary only (no time series).
 Both run in this one process, alternating A and B round by round, so machine load hits both alike.
 
 Install FASTSim in a venv of its own (not in CI), with ashev's wheel beside it:
@@ -57,7 +56,7 @@ def ashev_run(variant: str) -> Callable[[], float]:
     sc = ashev.load_scenario(REPO / "scenarios" / "pt_udds_hot.yaml")
 
     def run() -> float:
-        r = ashev.run(sc, variant, decimate=10**9)
+        r = ashev.run(sc, variant, record=False)
         return float(r.summary["powertrain"]["fuel_g"])
 
     return run

@@ -1,5 +1,6 @@
 //! Ctrl-C and progress while the core runs: the work goes to a worker thread and the calling (Python)
-//! thread wakes every [`POLL`] to run Python's signal handlers and report progress. A
+//! thread wakes every [`POLL`] (and the moment the work is done) to run Python's signal handlers and
+//! report progress. A
 //! `KeyboardInterrupt` (or an exception from the progress callback) sets the runs' cancel flag; each
 //! run stops at its next check (`ashev_core::sim::CHECK_EVERY` steps, milliseconds of work), the worker
 //! is waited for, and the exception is raised: nothing of the cancelled runs is kept.
@@ -9,7 +10,8 @@ use pyo3::exceptions::PyImportError;
 use pyo3::prelude::*;
 use pyo3::types::PyBool;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
-use std::time::{Duration, Instant};
+use std::sync::mpsc::{self, RecvTimeoutError};
+use std::time::Duration;
 
 /// How often the calling thread runs the signal handlers and the progress report.
 pub const POLL: Duration = Duration::from_millis(50);
@@ -101,14 +103,21 @@ pub fn interruptible<T: Send>(
     total: u64,
 ) -> PyResult<T> {
     let outcome = std::thread::scope(|scope| {
-        let handle = scope.spawn(work);
+        // The worker says it is done on a channel, so the wait ends the moment it is (a short run
+        // costs no poll interval); a worker that panics drops the sender, which ends the wait too.
+        let (finished_tx, mut finished) = mpsc::channel::<()>();
+        let handle = scope.spawn(move || {
+            let value = work();
+            let _ = finished_tx.send(());
+            value
+        });
         loop {
-            py.detach(|| {
-                let until = Instant::now() + POLL;
-                while !handle.is_finished() && Instant::now() < until {
-                    std::thread::sleep(Duration::from_millis(10));
-                }
+            // The receiver goes into the wait and comes back (it is Send, not Sync).
+            let (ended, back) = py.detach(move || {
+                let ended = !matches!(finished.recv_timeout(POLL), Err(RecvTimeoutError::Timeout));
+                (ended, finished)
             });
+            finished = back;
             let status = py
                 .check_signals()
                 .and_then(|()| progress.report(done(), total));
@@ -117,7 +126,7 @@ pub fn interruptible<T: Send>(
                 let _ = py.detach(move || handle.join());
                 return Err(e);
             }
-            if handle.is_finished() {
+            if ended {
                 break;
             }
         }
