@@ -109,9 +109,12 @@ impl DriveCycle {
                 (file, c)
             }
             CycleKind::Samples(samples) => {
+                // Checked by `validate` above: only the speeds' unit is looked up again.
                 let within = |e: Invalid| misuse(e.within("samples"));
-                let (t, v) = samples.checked().map_err(within)?;
-                let c = DriveCycle::from_samples(&name, t, v).map_err(within)?;
+                let ((_, to_m_per_s), v) = samples.speed().map_err(within)?;
+                let v = v.iter().map(|&v| to_m_per_s(v)).collect();
+                let c =
+                    DriveCycle::from_samples(&name, samples.time_s.clone(), v).map_err(within)?;
                 ("scenario".to_string(), c)
             }
         };

@@ -92,7 +92,7 @@ pub struct CycleSamples {
 impl CycleSamples {
     /// The one speed column given: its conversion to m/s and its values; else why not (field relative
     /// to `samples`).
-    fn speed(&self) -> Result<(SpeedColumn, &[f64]), Invalid> {
+    pub(super) fn speed(&self) -> Result<(SpeedColumn, &[f64]), Invalid> {
         let given: Vec<(SpeedColumn, &[f64])> =
             [&self.speed_kmh, &self.speed_m_per_s, &self.speed_mph]
                 .into_iter()
@@ -112,10 +112,11 @@ impl CycleSamples {
         }
     }
 
-    /// Times, s, and speeds, m/s, each sample checked as a cycle CSV's rows are; errors name
-    /// the sample relative to `samples`, e.g. `speed_kmh[3]`.
-    pub fn checked(&self) -> Result<(Vec<f64>, Vec<f64>), Invalid> {
-        let ((name, to_m_per_s), speed) = self.speed()?;
+    /// Every sample checked as a cycle CSV's rows are; errors name the sample relative to `samples`,
+    /// e.g. `speed_kmh[3]`.
+    pub fn check(&self) -> Result<(), Invalid> {
+        let (column, speed) = self.speed()?;
+        let name = column.0;
         let n = self.time_s.len();
         if !(2..=MAX_SAMPLES).contains(&n) {
             return Err(Invalid::new(
@@ -131,14 +132,11 @@ impl CycleSamples {
         }
         let mut prev = None;
         for (i, (&t, &v)) in self.time_s.iter().zip(speed).enumerate() {
-            check_sample(prev, t, v, (name, to_m_per_s))
+            check_sample(prev, t, v, column)
                 .map_err(|(column, message)| Invalid::new(format!("{column}[{i}]"), message))?;
             prev = Some(t);
         }
-        Ok((
-            self.time_s.clone(),
-            speed.iter().map(|&v| to_m_per_s(v)).collect(),
-        ))
+        Ok(())
     }
 }
 
@@ -299,7 +297,7 @@ impl CycleSpec {
                 }
             }
             CycleKind::Samples(samples) => {
-                samples.checked().map_err(|e| e.within("samples"))?;
+                samples.check().map_err(|e| e.within("samples"))?;
             }
         }
         if self.repeat < 1 || self.repeat > MAX_REPEAT {

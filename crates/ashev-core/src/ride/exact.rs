@@ -19,8 +19,8 @@
 //! two-point Hermite rule `∫ f = h/2 (f0 + f1) + h²/12 (ḟ0 - ḟ1)` (fourth order, as the RK4 step carries
 //! them): `f` the model's own rates at the start and end states, `ḟ` their time derivatives from the
 //! states and their derivatives (`d/dt c v² = 2 c v a`, `d/dt F v = Ḟ v + F a`, `Ḟ` the linear law on
-//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`; a step across which the rule would
-//! let the positive or negative electrical energy fall, at the kink of `max`, is RK4's). In the steps
+//! the derivative; `max(P, 0)` has the slope of `P` where `P > 0`; where the rule, across the kink of
+//! `max`, would let the positive or negative electrical energy fall, that step's gain is zero). In the steps
 //! this covers, the electrical power is the mechanical one (a powered actuator without copper loss) or
 //! zero (the semi-active damper: it has no supply, its net work `∫ F v` is what it dissipates).
 //!

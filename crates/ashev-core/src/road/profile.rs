@@ -74,8 +74,10 @@ impl Road {
                     let inv = inv.within("samples").within("road");
                     Error::argument(&inv.field, spec.describe(), inv.message)
                 };
-                let (x, z) = p.checked().map_err(misuse)?;
-                Profile::Table(table(x, z).map_err(misuse)?)
+                // Checked by `validate` above: only the tracks are looked up again.
+                let z = p.tracks().map_err(misuse)?;
+                let z = z.into_iter().map(|(_, z)| z.to_vec()).collect();
+                Profile::Table(table(p.distance_m.clone(), z).map_err(misuse)?)
             }
         };
         let same_tracks = match &profile {

@@ -283,19 +283,23 @@ pub struct RoadSamples {
 pub const MAX_POINTS: usize = 1_000_000;
 
 impl RoadSamples {
-    /// The distances and the tracks (one, or left and right), each point checked; errors name the
-    /// point relative to `samples`, e.g. `height_m[3]`.
-    pub fn checked(&self) -> Result<(Vec<f64>, Vec<Vec<f64>>), Invalid> {
-        let tracks: Vec<(&str, &Vec<f64>)> = match (&self.height_m, &self.left_m, &self.right_m) {
-            (Some(h), None, None) => vec![("height_m", h)],
-            (None, Some(l), Some(r)) => vec![("left_m", l), ("right_m", r)],
-            _ => {
-                return Err(Invalid::new(
-                    "height_m",
-                    "needs height_m (both tracks), or left_m and right_m",
-                ))
-            }
-        };
+    /// The tracks given (`height_m`, or `left_m` and `right_m`) by name; else why not (field relative
+    /// to `samples`).
+    pub(super) fn tracks(&self) -> Result<Vec<(&'static str, &[f64])>, Invalid> {
+        match (&self.height_m, &self.left_m, &self.right_m) {
+            (Some(h), None, None) => Ok(vec![("height_m", h)]),
+            (None, Some(l), Some(r)) => Ok(vec![("left_m", l), ("right_m", r)]),
+            _ => Err(Invalid::new(
+                "height_m",
+                "needs height_m (both tracks), or left_m and right_m",
+            )),
+        }
+    }
+
+    /// Every point checked as a road CSV's rows are; errors name the point relative to `samples`,
+    /// e.g. `height_m[3]`.
+    pub fn check(&self) -> Result<(), Invalid> {
+        let tracks = self.tracks()?;
         let n = self.distance_m.len();
         if !(2..=MAX_POINTS).contains(&n) {
             return Err(Invalid::new(
@@ -320,10 +324,7 @@ impl RoadSamples {
                 super::csv::check_height(h).map_err(|m| Invalid::new(format!("{name}[{i}]"), m))?;
             }
         }
-        Ok((
-            self.distance_m.clone(),
-            tracks.into_iter().map(|(_, z)| z.clone()).collect(),
-        ))
+        Ok(())
     }
 }
 
@@ -337,7 +338,7 @@ impl RoadSpec {
     pub fn validate(&self) -> Result<(), Invalid> {
         match self {
             RoadSpec::Flat | RoadSpec::Csv(_) => Ok(()),
-            RoadSpec::Samples(p) => p.checked().map(|_| ()).map_err(|e| e.within("samples")),
+            RoadSpec::Samples(p) => p.check().map_err(|e| e.within("samples")),
             RoadSpec::Bumps(b) => validate_bumps(b).map_err(|e| e.within("bumps")),
             RoadSpec::Sine(s) => validate_sine(s).map_err(|e| e.within("sine")),
             RoadSpec::Iso8608(i) => validate_iso(i).map_err(|e| e.within("iso8608")),
