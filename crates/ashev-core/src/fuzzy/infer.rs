@@ -42,9 +42,10 @@ impl OutputShape {
 }
 
 /// The output variable's sets as inference uses them: each set's [`OutputShape`], and per ordered pair
-/// of sets (p, q) the levels where the lines of their interval ends cross (see [`envelope`]): L_p = L_q,
-/// U_p = U_q, L_p = U_q and U_p = L_q, in that order (NaN or ±∞ where two lines are parallel). They depend
-/// on the sets only, so they are derived once per system.
+/// of sets (p, q) the levels in (0, 1) where the lines of their interval ends cross (see [`envelope`]:
+/// L_p = L_q, U_p = U_q, L_p = U_q, U_p = L_q), ascending, +∞ in the slots left over. Levels outside
+/// (0, 1) and the NaN or ±∞ of parallel lines are left out: a clipped piece's height is at most 1. They
+/// depend on the sets only, so they are derived once per system.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct OutputSets {
     shapes: Vec<OutputShape>,
@@ -56,7 +57,11 @@ impl OutputSets {
         let shapes: Vec<OutputShape> = corners.into_iter().map(OutputShape::new).collect();
         let crossings = shapes
             .iter()
-            .flat_map(|p| shapes.iter().map(move |q| crossing_levels(p, q)))
+            .flat_map(|p| {
+                shapes
+                    .iter()
+                    .map(move |q| crossings_inside(crossing_levels(p, q)))
+            })
             .collect();
         Self { shapes, crossings }
     }
@@ -66,6 +71,20 @@ impl OutputSets {
     fn crossings(&self, p: u8, q: u8) -> &[f64; 4] {
         &self.crossings[p as usize * self.shapes.len() + q as usize]
     }
+}
+
+/// The levels in (0, 1) of `levels`, ascending, then +∞ ([`OutputSets`]).
+fn crossings_inside(levels: [f64; 4]) -> [f64; 4] {
+    let mut inside = [f64::INFINITY; 4];
+    let mut n = 0;
+    for y in levels {
+        if y > 0.0 && y < 1.0 {
+            inside[n] = y;
+            n += 1;
+        }
+    }
+    inside[..n].sort_unstable_by(f64::total_cmp);
+    inside
 }
 
 /// The levels where the interval ends of sets `p` and `q` cross: L_p = L_q, U_p = U_q, L_p = U_q, U_p = L_q
@@ -80,14 +99,15 @@ fn crossing_levels(p: &OutputShape, q: &OutputShape) -> [f64; 4] {
     ]
 }
 
-/// An output set clipped at height `h` (0 < h ≤ 1): clipped corners `[a, b', c', d]` (μ = h on
-/// `[b', c']`) and the edges' widths of [`OutputShape`].
+/// An output set clipped at height `h` (0 < h ≤ 1): its outer corners `a` and `d` and the edges' widths
+/// of [`OutputShape`] (μ = h on `[a + h·rise, d − h·fall]`).
 #[derive(Debug, Clone, Copy, Default)]
 struct Piece {
     /// The output set's index.
     set: u8,
-    corners: [f64; 4],
     h: f64,
+    a: f64,
+    d: f64,
     rise: f64,
     fall: f64,
 }
@@ -97,7 +117,8 @@ impl Piece {
     fn clip(shape: &OutputShape, set: u8, h: f64) -> Self {
         Self {
             set,
-            corners: clipped_corners(&shape.corners, h),
+            a: shape.corners[0],
+            d: shape.corners[3],
             h,
             rise: shape.rise,
             fall: shape.fall,
@@ -107,13 +128,13 @@ impl Piece {
     /// The left end of the piece's interval at level `y` (below `h`).
     #[inline]
     fn left(&self, y: f64) -> f64 {
-        self.corners[0] + y * self.rise
+        self.a + y * self.rise
     }
 
     /// The right end of the piece's interval at level `y` (below `h`).
     #[inline]
     fn right(&self, y: f64) -> f64 {
-        self.corners[3] - y * self.fall
+        self.d - y * self.fall
     }
 }
 
@@ -122,6 +143,7 @@ impl Piece {
 /// `i·n1 + j` the 1-based output set of "input 0 in set i and input 1 in set j", 0 = no rule); `output`
 /// are the output variable's sets ([`OutputSets`]); `C` is room for the sets on per input and for the
 /// fired output sets (see [`FEW`]).
+#[inline(always)]
 pub(super) fn infer<const C: usize>(
     inputs: &[Variable; INPUTS],
     index: &[OnIndex; INPUTS],
@@ -133,7 +155,8 @@ pub(super) fn infer<const C: usize>(
     if x[0].is_nan() || x[1].is_nan() {
         return Outcome::BadInput;
     }
-    let (area, moment) = match aggregation {
+    // The area and 6 × the first moment of the aggregated set.
+    let (area, moment6) = match aggregation {
         Aggregation::Max => {
             // Per fired output set (in the order they first fire) its strongest firing, then clipped
             // there.
@@ -157,16 +180,18 @@ pub(super) fn infer<const C: usize>(
             envelope::<C>(output, &pieces[..n])
         }
         Aggregation::Sum => {
-            let (mut area, mut moment) = (0.0, 0.0);
+            let (mut area, mut moment6) = (0.0, 0.0);
             fire_rules::<C>(inputs, index, rules, x, |k, w| {
                 let (a, m6) = clipped_moments6(&output.shapes[k as usize].corners, w);
                 area += a;
-                moment += m6;
+                moment6 += m6;
             });
-            (area, moment / 6.0)
+            (area, moment6)
         }
     };
-    let value = moment / area;
+    // One division (the factor 6 goes to the area): a second one would lengthen the chain that every
+    // call waits for.
+    let value = moment6 / (6.0 * area);
     if area > 0.0 && value.is_finite() {
         Outcome::Value(value)
     } else {
@@ -265,11 +290,12 @@ pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f
     for (i, (c, &(_, h))) in clipped.iter_mut().zip(&pieces[..n]).enumerate() {
         *c = Piece::clip(&output.shapes[i], i as u8, h);
     }
-    envelope::<C>(&output, &clipped[..n])
+    let (area, moment6) = envelope::<C>(&output, &clipped[..n]);
+    (area, moment6 / 6.0)
 }
 
-/// Area and first moment of the upper envelope of the clipped `pieces` (at most `C`, sets of `output`),
-/// exactly.
+/// Area and 6 × the first moment of the upper envelope of the clipped `pieces` (at most `C`, sets of
+/// `output`), exactly.
 ///
 /// The envelope is the sum of the pieces less the excess Σ_k y_k − max_k y_k where pieces overlap. The
 /// pieces are integrated in closed form ([`clipped_moments`]); the excess is integrated by levels: at
@@ -280,15 +306,16 @@ pub(super) fn envelope_moments<const C: usize>(pieces: &[([f64; 4], f64)]) -> (f
 /// L_k)⁺ dy and its moment ∫ Σ_k (min(U_k, R)² − L_k²)⁺ / 2 dy. Between consecutive levels where two of
 /// the lines cross or a piece ends (its height), which line is which in these terms does not change, so
 /// each term is a straight line in y and integrates in closed form ([`level_moments6`]). The intervals
-/// only shrink as y rises, so once no two overlap, none do above: the walk up the levels stops there (two
-/// overlapping triangles take one or two stretches of levels).
+/// only shrink as y rises, so once no two overlap, none do above: the walk up the levels stops at the
+/// first stretch at whose top no term is left (two overlapping pieces whose rising edges and whose falling
+/// edges do not cross below the lower height take one stretch of levels).
 #[inline]
 fn envelope<const C: usize>(output: &OutputSets, pieces: &[Piece]) -> (f64, f64) {
     let (mut area, mut moment) = (0.0, 0.0);
     // The two largest heights: above the second one at most one piece is on.
     let (mut h_hi, mut h_2nd) = (0.0f64, 0.0f64);
     for p in pieces {
-        let (da, dm) = clipped_moments6_of(&p.corners, p.h);
+        let (da, dm) = clipped_moments6_of(&[p.a, p.left(p.h), p.right(p.h), p.d], p.h);
         area += da;
         moment += dm;
         if p.h > h_hi {
@@ -298,8 +325,6 @@ fn envelope<const C: usize>(output: &OutputSets, pieces: &[Piece]) -> (f64, f64)
         }
     }
     let mut y0 = 0.0;
-    // The pieces on at the current stretch of levels, ordered by their left ends there.
-    let mut order = [0u8; C];
     while y0 < h_2nd {
         // The next level where a piece ends or two of the lines L_i, L_j, U_i, U_j cross.
         let mut y1 = h_2nd;
@@ -311,13 +336,15 @@ fn envelope<const C: usize>(output: &OutputSets, pieces: &[Piece]) -> (f64, f64)
         for (i, p) in pieces.iter().enumerate() {
             take(p.h);
             for q in &pieces[i + 1..] {
-                for &y in output.crossings(p.set, q.set) {
+                // The first crossing above y0 (they are ascending).
+                if let Some(&y) = output.crossings(p.set, q.set).iter().find(|&&y| y > y0) {
                     take(y);
                 }
             }
         }
-        // Order the pieces on in (y0, y1) by their left ends in the middle (insertion).
+        // The pieces on in (y0, y1), ordered by their left ends in the middle (insertion).
         let y = 0.5 * (y0 + y1);
+        let mut order = [0u8; C];
         let mut n_on = 0;
         for (k, p) in pieces.iter().enumerate() {
             if p.h <= y {
@@ -332,8 +359,9 @@ fn envelope<const C: usize>(output: &OutputSets, pieces: &[Piece]) -> (f64, f64)
             order[i] = k as u8;
             n_on += 1;
         }
-        // The terms (min(U_k, R) − L_k)⁺, each with the lines it takes.
-        let mut overlap = false;
+        // The terms (min(U_k, R) − L_k)⁺, each with the lines it takes; `open`: a term is still positive
+        // at the top of the stretch.
+        let mut open = false;
         if let Some((&first, rest)) = order[..n_on].split_first() {
             let mut r = &pieces[first as usize];
             for &k in rest {
@@ -341,27 +369,24 @@ fn envelope<const C: usize>(output: &OutputSets, pieces: &[Piece]) -> (f64, f64)
                 let (u_k, u_r) = (p.right(y), r.right(y));
                 let u = if u_k < u_r { p } else { r };
                 if u.right(y) > p.left(y) {
-                    overlap = true;
-                    let (da, dm) = level_moments6(
-                        y0,
-                        y1,
-                        [u.right(y0), u.right(y1)],
-                        [p.left(y0), p.left(y1)],
-                    );
+                    let (u1, l1) = (u.right(y1), p.left(y1));
+                    let (da, dm) = level_moments6(y0, y1, [u.right(y0), u1], [p.left(y0), l1]);
                     area -= da;
                     moment -= dm;
+                    open |= u1 > l1;
                 }
                 if u_k > u_r {
                     r = p;
                 }
             }
         }
-        if !overlap {
+        // No overlap left at y1: the intervals only shrink above it, so none overlap there either.
+        if !open {
             break;
         }
         y0 = y1;
     }
-    (area, moment / 6.0)
+    (area, moment)
 }
 
 /// Area and 6 × the first moment, over the levels `[y0, y1]`, of the band between two straight lines in
