@@ -9,8 +9,7 @@ use crate::powertrain::AsLoad;
 /// The first non-finite value of `row` (channel `names[i]`) at time `t_s`, as [`Error::Diverged`].
 #[inline]
 pub(super) fn check_row(names: &[&str], row: &[f64], t_s: f64) -> Result<()> {
-    // One test per row: a non-finite entry makes the sum non-finite (inf - inf is NaN).
-    if row.iter().sum::<f64>().is_finite() {
+    if sum_is_finite(row) {
         return Ok(());
     }
     match row.iter().position(|v| !v.is_finite()) {
@@ -21,6 +20,23 @@ pub(super) fn check_row(names: &[&str], row: &[f64], t_s: f64) -> Result<()> {
         // Finite values whose sum overflows: nothing diverged.
         None => Ok(()),
     }
+}
+
+/// Whether the sum of `values` is finite: one test for all of them, since a non-finite entry makes the
+/// sum non-finite (inf − inf is NaN); false also for finite values whose sum overflows, which the caller
+/// tells apart by looking for the entry. Summed in four lanes, so that the test is not one long chain of
+/// dependent additions (it runs on every ride step).
+#[inline]
+pub(super) fn sum_is_finite(values: &[f64]) -> bool {
+    let mut lanes = [0.0f64; 4];
+    let chunks = values.chunks_exact(4);
+    let rest: f64 = chunks.remainder().iter().sum();
+    for c in chunks {
+        for (lane, v) in lanes.iter_mut().zip(c) {
+            *lane += v;
+        }
+    }
+    ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3]) + rest).is_finite()
 }
 
 /// The active suspension's energies handed to the powertrain at `t_s`, finite.

@@ -93,11 +93,11 @@ impl RideRun {
                 &f.road_m,
             ),
         }
-        // A non-finite entry makes the sum non-finite (inf - inf is NaN): one test per step, the search
-        // for the entry only when it fails.
+        // One test per step (finite::sum_is_finite), the search for the entry only when it fails.
         let (x, k) = (&f.state, &f.derivative);
-        let sum: f64 = (0..N_MECH).map(|i| x[i] + k[i]).sum();
-        if !sum.is_finite() {
+        if !(finite::sum_is_finite(&x.as_slice()[..N_MECH])
+            && finite::sum_is_finite(&k.as_slice()[..N_MECH]))
+        {
             let i = (0..N_MECH)
                 .find(|&i| !x[i].is_finite() || !k[i].is_finite())
                 .unwrap_or(0);
