@@ -368,6 +368,7 @@ fn an_unknown_map_or_rule_base_is_refused_at_its_line() {
         "{HEAD}cycle: {{builtin: ece15}}\npowertrain: {{conventional: {{engine: my_engine.yaml}}}}\n"
     );
     assert!(scenario::load_str(&yaml, &d.join("s.yaml")).is_ok());
+    std::fs::remove_dir_all(&d).unwrap();
 }
 
 /// A shift schedule that does not fit its gearbox is refused when the file is loaded, at the upshift

@@ -74,6 +74,7 @@ fn a_cycle_written_as_samples_runs_as_the_same_cycle_from_its_csv() {
     let (a, b) = (run(&builtin), run(&inline));
     assert!(a.powertrain.is_some());
     assert_eq!(numbers(&a), numbers(&b));
+    std::fs::remove_dir_all(&d).unwrap();
 }
 
 /// A road written as points runs as the same points from a road CSV, for one profile on both tracks
@@ -120,6 +121,7 @@ fn a_road_written_as_samples_runs_as_the_same_road_from_a_csv() {
         assert!(a.ride().bounce_acc_rms_m_per_s2 > 0.0, "{file}");
         assert_eq!(numbers(&a), numbers(&b), "{file}");
     }
+    std::fs::remove_dir_all(&d).unwrap();
 }
 
 /// Every bad sample is refused when the file is loaded, at its line and column, naming the sample

@@ -145,6 +145,7 @@ fn report_refuses_a_folder_without_results_naming_it() {
         "{err}"
     );
     assert!(!dir.join("report.html").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]

@@ -7,7 +7,7 @@ use crate::output::{write_result_with, Format};
 use crate::scenario;
 use crate::sim::Prepared;
 
-/// A fresh empty folder under the target directory.
+/// A fresh empty folder under the system's temporary directory (a passing test removes it).
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ashev-report-{name}-{}", std::process::id()));
     let _ = fs::remove_dir_all(&d);
@@ -170,6 +170,7 @@ fn report_of_the_study_has_every_figure_with_labels_and_a_series_per_variant() {
     assert_eq!(html.matches("<svg").count(), w.figures.len());
     // Self-contained: no script, nothing loaded from elsewhere.
     assert!(!html.contains("<script") && !html.contains("src=") && !html.contains("<link"));
+    fs::remove_dir_all(results.parent().unwrap()).unwrap();
 }
 
 #[test]
@@ -204,6 +205,8 @@ fn bad_folders_are_refused_naming_the_file_and_nothing_is_written() {
         .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
         .collect();
     assert!(hidden.is_empty(), "left behind: {hidden:?}");
+    fs::remove_dir_all(&empty).unwrap();
+    fs::remove_dir_all(results.parent().unwrap()).unwrap();
 }
 
 #[test]
@@ -271,4 +274,5 @@ fn a_sweep_gets_each_metric_against_each_swept_value_and_the_pareto_scatter() {
         !html.contains("table3-road_class_sweep"),
         "no Table 3 without variant results"
     );
+    fs::remove_dir_all(&out).unwrap();
 }
