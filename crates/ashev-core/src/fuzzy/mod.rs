@@ -29,7 +29,8 @@
 //!   excess at that level is the length covered more than once, and between the levels where two of those
 //!   lines cross or a piece ends it is a sum of bands between two straight lines, each integrated in
 //!   closed form (area ∫(U − L) dy, moment ∫(U² − L²)/2 dy). The intervals only shrink as y rises, so
-//!   the walk up the levels stops at the first stretch where no two overlap.
+//!   the walk up the levels stops at the first stretch at whose top no two overlap. The levels where two
+//!   output sets' lines cross depend on the sets only and are found once per system.
 //! * **Cost**: only the sets with μ > 0 at an input (usually two) take part: the sorted corners of an
 //!   input's sets cut its universe into cells, and each cell lists the sets that are on there with their
 //!   membership as a line (built once, `index.rs`). So only the rules that can fire are looked at (at
