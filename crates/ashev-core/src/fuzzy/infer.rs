@@ -367,8 +367,8 @@ fn envelope<const C: usize>(output: &OutputSets, pieces: &[Piece]) -> (f64, f64)
             for &k in rest {
                 let p = &pieces[k as usize];
                 let (u_k, u_r) = (p.right(y), r.right(y));
-                let u = if u_k < u_r { p } else { r };
-                if u.right(y) > p.left(y) {
+                let (u, u_y) = if u_k < u_r { (p, u_k) } else { (r, u_r) };
+                if u_y > p.left(y) {
                     let (u1, l1) = (u.right(y1), p.left(y1));
                     let (da, dm) = level_moments6(y0, y1, [u.right(y0), u1], [p.left(y0), l1]);
                     area -= da;
