@@ -66,7 +66,8 @@ def report(
     if isinstance(results, (str, os.PathLike)):
         folder = Path(results)
     else:
-        items = list(results)
+        # Explicitly Any: str is itself an Iterable, and newer mypy keeps it in the narrowed element type.
+        items: list[Any] = list(results)
         if not items:
             raise ValueError("no results to report")
         if path is None:
