@@ -103,7 +103,7 @@ impl OnIndex {
     pub(super) fn on(&self, x: f64) -> &[Term] {
         // The index k of the first cut at or above x (x ≤ the last cut, the universe's upper edge): the
         // bucket's guess, corrected both ways so that rounding in the bucket arithmetic cannot make it
-        // wrong. (Through i32: a saturating f64 → i32 cast is cheaper than f64 → usize.)
+        // wrong. (The cast goes through i32, saturating, then clamps at 0.)
         let g = (((x - self.lo) * self.buckets_per_x) as i32).max(0) as usize;
         let cuts = &self.cuts[..];
         let mut k = self.bucket[g.min(self.bucket.len() - 1)] as usize;

@@ -157,9 +157,8 @@ impl Powertrain {
         Ok(report)
     }
 
-    /// [`Powertrain::step`], writing the step's report into `report` (the run loop keeps one: the report
-    /// is about 0.5 KB, and returned by value it was copied several times per step). On an error
-    /// `report` holds what was computed, not a valid step.
+    /// [`Powertrain::step`], writing the step's report into the caller's `report` (the run loop keeps
+    /// one for the whole run). On an error `report` holds what was computed, not a valid step.
     pub fn step_into(
         &mut self,
         dt_s: f64,
@@ -226,8 +225,7 @@ impl Powertrain {
         let trace_error =
             self.trace
                 .step(dt_s, demand.speed_mean_m_per_s, wheels.shortage_w, spare_w);
-        // Report (built in the caller's slot: the step is ~0.5 KB, and a `Result` built first and
-        // then checked was copied twice more per step).
+        // Report, into the caller's slot.
         self.report_step(
             shaft.gear,
             &demand,
@@ -406,7 +404,7 @@ impl Powertrain {
             Kind::Hev(h) => h.electric.coupler_ratio(),
             Kind::Conventional => 1.0,
         };
-        // Field by field: a struct literal assigned whole is built on the stack and copied.
+        // Field by field into the caller's slot.
         report.time_s = self.totals.time_s;
         report.gear = gear as u32 + 1;
         report.vehicle_speed_m_per_s = demand.speed_mean_m_per_s;
