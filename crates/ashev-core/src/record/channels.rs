@@ -4,8 +4,8 @@
 //! [`Powertrain::channel_names`](crate::powertrain::Powertrain::channel_names).
 
 use crate::ride::{
-    CornerOutputs, State, FL, FR, I_BOUNCE, I_BOUNCE_VEL, I_PITCH, I_PITCH_VEL, I_ROLL, I_ROLL_VEL,
-    RL, RR,
+    ActuatorStep, CornerOutputs, State, FL, FR, I_BOUNCE, I_BOUNCE_VEL, I_PITCH, I_PITCH_VEL,
+    I_ROLL, I_ROLL_VEL, RL, RR,
 };
 
 /// One channel of a subsystem whose quantities at a step are an `F`: its name (ending in its unit, see
@@ -51,10 +51,9 @@ pub struct RideFrame {
     pub corners: [CornerOutputs; 4],
     /// ISO 2631-1 Wk-weighted bounce acceleration at the CG, m/s².
     pub bounce_acc_wk_m_per_s2: f64,
-    /// Active-suspension supply power `Σ max(P_el,i, 0) / η`, W.
-    pub as_supply_power_w: f64,
-    /// Power the actuators return, `η_regen Σ max(-P_el,i, 0)`, W.
-    pub as_regenerated_power_w: f64,
+    /// The actuators' supply powers and force limit at the end of the step, as the ride side
+    /// accounts them ([`crate::ride::ActuatorAccounting::step`]).
+    pub actuator: ActuatorStep,
 }
 
 /// The ride channels, in row order after [`BASE_CHANNELS`].
@@ -110,8 +109,8 @@ pub const RIDE_CHANNELS: &[Channel<RideFrame>] = &[
     ("actuator_electrical_power_rr_w", |f| {
         f.corners[RR].actuator_electrical_power_w
     }),
-    ("as_supply_power_w", |f| f.as_supply_power_w),
-    ("as_regenerated_power_w", |f| f.as_regenerated_power_w),
+    ("as_supply_power_w", |f| f.actuator.supply_power_w),
+    ("as_regenerated_power_w", |f| f.actuator.regenerated_power_w),
 ];
 
 /// Unit suffixes of channel names and how they are written for people, longest first.

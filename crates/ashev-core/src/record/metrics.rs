@@ -4,10 +4,7 @@
 use super::channels::RideFrame;
 use super::iso2631::WkFilter;
 use crate::error::Invalid;
-use crate::ride::{
-    I_ACT_NEG_J, I_ACT_NET_J, I_ACT_POS_J, I_BOUNCE_VEL, I_COPPER_J, I_DAMPER_J, I_PITCH_VEL,
-    I_ROLL_VEL,
-};
+use crate::ride::{ActuatorEnergy, I_BOUNCE_VEL, I_DAMPER_J, I_PITCH_VEL, I_ROLL_VEL};
 use serde::Serialize;
 
 /// Running mean square and peak magnitude of a sampled signal (equal sample weights).
@@ -100,28 +97,6 @@ pub struct ActiveSuspensionMetrics {
     pub force_limited_s: f64,
 }
 
-/// What the recorder needs to know of the actuators.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RecorderActuator {
-    /// Supply efficiency η: the supply delivers `max(P_el, 0) / η`, in (0, 1].
-    pub supply_efficiency: f64,
-    /// Share of the negative electrical power returned, in [0, 1].
-    pub regeneration_efficiency: f64,
-    /// Force limit per corner, N (infinite without one).
-    pub force_max_n: f64,
-}
-
-impl RecorderActuator {
-    /// The study's actuator: η = 1, no regeneration, no limit.
-    pub fn ideal() -> Self {
-        Self {
-            supply_efficiency: 1.0,
-            regeneration_efficiency: 0.0,
-            force_max_n: f64::INFINITY,
-        }
-    }
-}
-
 /// Mean of a time integral over a duration (0 for an empty run).
 pub fn mean_over(integral: f64, duration_s: f64) -> f64 {
     if duration_s > 0.0 {
@@ -131,23 +106,16 @@ pub fn mean_over(integral: f64, duration_s: f64) -> f64 {
     }
 }
 
-/// The ride's recorder: fed the [`RideFrame`] of every step, it fills the frame's derived channels
-/// (Wk-weighted bounce acceleration, supply power) and keeps the statistics behind [`RideMetrics`] and
-/// [`ActiveSuspensionMetrics`].
+/// The ride's recorder: fed the [`RideFrame`] of every step, it fills the frame's Wk-weighted bounce
+/// acceleration and keeps the statistics behind [`RideMetrics`] and [`ActiveSuspensionMetrics`]. It
+/// reads the actuators' energies, powers and time limited as the ride side accounted them
+/// ([`crate::ride::ActuatorAccounting`]).
 #[derive(Debug, Clone)]
 pub struct RideRecorder {
     wk: WkFilter,
-    /// Actuator efficiency η: the supply delivers `max(P, 0) / η`.
-    actuator_efficiency: f64,
-    /// Regeneration efficiency: `η_regen` of the negative electrical power is returned.
-    regeneration_efficiency: f64,
-    /// Force limit per corner, N (infinite without one).
-    force_max_n: f64,
     /// Static tyre force per corner, N.
     static_tyre_n: [f64; 4],
     tyre_dynamic: Stat,
-    /// Time with a corner at its force limit, s.
-    limited_s: f64,
     bounce: Stat,
     pitch: Stat,
     roll: Stat,
@@ -162,22 +130,13 @@ pub struct RideRecorder {
 }
 
 impl RideRecorder {
-    /// A recorder for steps of `dt_s` (the Wk filter's sample interval) of a car whose actuators have
-    /// the supply efficiency, regeneration efficiency and force limit of `actuator`, and whose static
-    /// tyre forces are `static_tyre_n` (N, corner order).
-    pub fn new(
-        dt_s: f64,
-        actuator: RecorderActuator,
-        static_tyre_n: [f64; 4],
-    ) -> Result<Self, Invalid> {
+    /// A recorder for steps of `dt_s` (the Wk filter's sample interval) of a car whose static tyre
+    /// forces are `static_tyre_n` (N, corner order).
+    pub fn new(dt_s: f64, static_tyre_n: [f64; 4]) -> Result<Self, Invalid> {
         Ok(Self {
             wk: WkFilter::new(dt_s)?,
-            actuator_efficiency: actuator.supply_efficiency,
-            regeneration_efficiency: actuator.regeneration_efficiency,
-            force_max_n: actuator.force_max_n,
             static_tyre_n,
             tyre_dynamic: Stat::default(),
-            limited_s: 0.0,
             bounce: Stat::default(),
             pitch: Stat::default(),
             roll: Stat::default(),
@@ -189,33 +148,18 @@ impl RideRecorder {
         })
     }
 
-    /// Supply energy drawn up to `frame`, `∫ Σ max(P_i, 0) dt / η`, J.
-    pub fn supply_energy_j(&self, frame: &RideFrame) -> f64 {
-        frame.state[I_ACT_POS_J] / self.actuator_efficiency
-    }
-
-    /// Energy returned by the actuators up to `frame`, `η_regen ∫ Σ max(-P_el,i, 0) dt`, J.
-    pub fn regenerated_energy_j(&self, frame: &RideFrame) -> f64 {
-        frame.state[I_ACT_NEG_J] * self.regeneration_efficiency
-    }
-
-    /// Record the step of length `h_s` that ended in `frame`, filling its Wk-weighted acceleration and
-    /// supply power first.
+    /// Record the step of length `h_s` that ended in `frame` (its actuators already accounted:
+    /// [`RideFrame::actuator`]), filling its Wk-weighted acceleration first.
     #[inline]
     pub fn record(&mut self, frame: &mut RideFrame, h_s: f64) {
         let acc = &frame.derivative;
         frame.bounce_acc_wk_m_per_s2 = self.wk.step(acc[I_BOUNCE_VEL]);
-        // The derivative's positive-work entry is Σ max(P_i, 0) at the end of the step.
-        frame.as_supply_power_w = acc[I_ACT_POS_J] / self.actuator_efficiency;
-        frame.as_regenerated_power_w = acc[I_ACT_NEG_J] * self.regeneration_efficiency;
         self.bounce.push(acc[I_BOUNCE_VEL]);
         self.pitch.push(acc[I_PITCH_VEL]);
         self.roll.push(acc[I_ROLL_VEL]);
         self.wk_stat.push(frame.bounce_acc_wk_m_per_s2);
-        let mut limited = false;
         for (c, n0) in frame.corners.iter().zip(self.static_tyre_n) {
             self.tyre_dynamic.push(c.tyre_force_n - n0);
-            limited |= c.actuator_force_asked_n.abs() >= self.force_max_n;
             self.travel.push(c.travel_m);
             if c.tyre_force_n < self.tyre_min_n {
                 self.tyre_min_n = c.tyre_force_n;
@@ -224,16 +168,15 @@ impl RideRecorder {
         if frame.corners.iter().any(|c| c.tyre_force_n <= 0.0) {
             self.lift_s += h_s;
         }
-        if limited {
-            self.limited_s += h_s;
-        }
-        self.peak_supply_w = self.peak_supply_w.max(frame.as_supply_power_w);
+        self.peak_supply_w = self.peak_supply_w.max(frame.actuator.supply_power_w);
     }
 
-    /// The metrics of a run of `duration_s` that ended in `frame`.
+    /// The metrics of a run of `duration_s` that ended in `frame`, with the actuators' energies
+    /// `energy` at its end.
     pub fn metrics(
         &self,
         frame: &RideFrame,
+        energy: &ActuatorEnergy,
         duration_s: f64,
     ) -> (RideMetrics, ActiveSuspensionMetrics) {
         let x = &frame.state;
@@ -258,14 +201,14 @@ impl RideRecorder {
                 tyre_force_rms_n: self.tyre_dynamic.rms(),
             },
             ActiveSuspensionMetrics {
-                energy_j: self.supply_energy_j(frame),
-                mean_power_w: mean_over(x[I_ACT_NET_J], duration_s),
-                mean_positive_power_w: mean_over(x[I_ACT_POS_J], duration_s),
+                energy_j: energy.supply_energy_j,
+                mean_power_w: mean_over(energy.net_work_j, duration_s),
+                mean_positive_power_w: mean_over(energy.positive_electrical_energy_j, duration_s),
                 peak_power_w: self.peak_supply_w,
-                regenerated_energy_j: self.regenerated_energy_j(frame),
-                net_energy_j: self.supply_energy_j(frame) - self.regenerated_energy_j(frame),
-                copper_loss_j: x[I_COPPER_J],
-                force_limited_s: self.limited_s,
+                regenerated_energy_j: energy.regenerated_energy_j,
+                net_energy_j: energy.supply_energy_j - energy.regenerated_energy_j,
+                copper_loss_j: energy.copper_loss_j,
+                force_limited_s: frame.actuator.limited_s,
             },
         )
     }

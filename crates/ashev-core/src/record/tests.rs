@@ -207,6 +207,42 @@ mod metrics {
         assert!((s.peak() - 3.0).abs() < 1e-12);
         assert_eq!(Stat::default().rms(), 0.0);
     }
+
+    #[test]
+    fn the_active_suspension_metrics_are_the_accounted_figures_read_back() {
+        use crate::record::RideFrame;
+        use crate::ride::{ActuatorEnergy, ActuatorStep};
+        // The figures the ride side accounted, arbitrary but distinct: the recorder passes them on
+        // (the peak is the largest supply power seen), whatever the asked forces say.
+        let mut rec = RideRecorder::new(1e-3, [3000.0; 4]).unwrap();
+        let mut frame = RideFrame::default();
+        for (p, limited_s) in [(70.0, 0.25), (90.0, 0.5), (20.0, 0.5)] {
+            frame.actuator = ActuatorStep {
+                supply_power_w: p,
+                regenerated_power_w: 1.0,
+                limited: false,
+                limited_s,
+            };
+            frame.corners[0].actuator_force_asked_n = 1e9;
+            rec.record(&mut frame, 1e-3);
+        }
+        let energy = ActuatorEnergy {
+            supply_energy_j: 12.0,
+            regenerated_energy_j: 5.0,
+            copper_loss_j: 3.0,
+            net_work_j: -8.0,
+            positive_electrical_energy_j: 9.0,
+        };
+        let (_, a) = rec.metrics(&frame, &energy, 4.0);
+        assert_eq!(a.energy_j, 12.0);
+        assert_eq!(a.regenerated_energy_j, 5.0);
+        assert_eq!(a.net_energy_j, 7.0);
+        assert_eq!(a.copper_loss_j, 3.0);
+        assert_eq!(a.mean_power_w, -2.0);
+        assert_eq!(a.mean_positive_power_w, 2.25);
+        assert_eq!(a.peak_power_w, 90.0);
+        assert_eq!(a.force_limited_s, 0.5);
+    }
 }
 
 #[test]

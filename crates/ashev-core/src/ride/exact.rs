@@ -31,14 +31,15 @@
 //! the desired law in force, not the semi-active model's own (which linearises at `c_max`).
 //!
 //! A step is taken exactly only if at its start and end every tyre force is positive and, with a
-//! force limit, every asked force within it (for the semi-active damper: every delivered force the
+//! force limit, every asked force below it (not at the limit, as the time limited counts it:
+//! [`super::energy`]; for the semi-active damper: every delivered force the
 //! asked one, the clip and the limit not active); otherwise the same step is taken by
 //! [`RideModel::rk4_step`] from the same state (the hand-over needs nothing else: both steps start from
 //! the state and its derivative, and both end with the new state's derivative and corner outputs). A
 //! variant whose actuator has a lag or copper loss runs RK4 throughout ([`ExactStep::new`] gives
 //! `None`).
 
-use super::law::{Ask, Law};
+use super::law::{at_limit, Ask, Law};
 use super::layout::{Corners, State, StateExtent, I_WHEEL_VEL, N_IDEAL, N_MECH, N_PASSIVE};
 use super::model::{prefix, CornerOutputs, RideModel};
 use nalgebra::{DMatrix, SMatrix, SVector};
@@ -226,17 +227,17 @@ fn discretise(
     Some(out)
 }
 
-/// `true` if a state's corner outputs allow the linear model: every tyre on the ground and, with a
-/// limit `f_max`, every asked force within it; `SEMI` (the semi-active damper, no lag): every
-/// delivered force the asked one (neither the band's clip nor the limit active).
+/// `true` if a state's corner outputs allow the linear model: every tyre on the ground and no asked
+/// force at the limit `f_max` ([`at_limit`]; infinite without one); `SEMI` (the semi-active damper, no
+/// lag): every delivered force the asked one (neither the band's clip nor the limit active).
 #[inline(always)]
-fn linear_at<const SEMI: bool>(corners: &[CornerOutputs; 4], limited: bool, f_max: f64) -> bool {
+fn linear_at<const SEMI: bool>(corners: &[CornerOutputs; 4], f_max: f64) -> bool {
     corners.iter().all(|c| {
         c.tyre_force_n > 0.0
             && if SEMI {
                 c.actuator_force_n == c.actuator_force_asked_n
             } else {
-                !limited || c.actuator_force_asked_n.abs() <= f_max
+                !at_limit(c.actuator_force_asked_n, f_max)
             }
     })
 }
@@ -314,8 +315,8 @@ impl RideModel {
         corners: &mut [CornerOutputs; 4],
         (r0, rm, re): (&[f64; 4], &[f64; 4], &[f64; 4]),
     ) -> bool {
-        let (limited, f_max) = (self.act.limited, self.act.force_max_n);
-        if !linear_at::<SEMI>(corners, limited, f_max) {
+        let f_max = self.act.force_max_n;
+        if !linear_at::<SEMI>(corners, f_max) {
             return false;
         }
         let x0: SVector<f64, N> = prefix(x);
@@ -323,7 +324,7 @@ impl RideModel {
         let mut x_end = x0;
         x_end.as_mut_slice()[..N_MECH].copy_from_slice(&exact.apply(x0.as_slice(), [r0, rm, re]));
         let (d_end, c_end) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, &x_end, re);
-        if !linear_at::<SEMI>(&c_end, limited, f_max) {
+        if !linear_at::<SEMI>(&c_end, f_max) {
             return false;
         }
         // The two-point Hermite rule on the energy rates.

@@ -160,6 +160,14 @@ impl Ask for Law {
     }
 }
 
+/// `true` if the force limit acts on an asked force: `|asked_n| ≥ force_max_n` (N; never with no
+/// limit, `force_max_n` infinite, and a finite force). The one test of "limited": the time limited of
+/// [`super::energy`] and the exact step's linear regime ([`super::exact`]) both ask it.
+#[inline(always)]
+pub(crate) fn at_limit(asked_n: f64, force_max_n: f64) -> bool {
+    asked_n.abs() >= force_max_n
+}
+
 /// The law with its actuator.
 #[derive(Debug, Clone)]
 pub(crate) struct Actuation {

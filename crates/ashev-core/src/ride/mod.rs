@@ -36,7 +36,11 @@
 //!   [`RegenerationSpec`]).
 //! - `layout`: the state's layout (named indices, corner order, `State`, `Corners`).
 //! - `law`: the law and actuator as the model runs them (force asked, limited, delivered); each law its
-//!   own type, so the RK4 step picks the law once per step.
+//!   own type, so the RK4 step picks the law once per step; `at_limit`, the one test of a force
+//!   at its limit.
+//! - `energy`: [`ActuatorAccounting`], the actuators' energy accounting: the supply and regeneration
+//!   efficiencies applied to the state's electrical energies and powers ([`ActuatorEnergy`], handed to
+//!   the powertrain and read by the recorder) and the time the force limit acts ([`ActuatorStep`]).
 //! - `build`: [`RideModel::build`], the model from its spec (the LQR designed on the open loop).
 //! - `lqr`: the Riccati equation ([`lqr::solve_care`]), the LQR cost and gain, the closed-loop check.
 //! - `model`: [`RideModel`], its state layout and derivative, stepped by [`crate::numerics::rk4`].
@@ -47,6 +51,7 @@
 mod actuator;
 mod build;
 mod control;
+mod energy;
 mod exact;
 mod law;
 mod layout;
@@ -62,6 +67,7 @@ pub use control::{
     ControlSpec, DesiredLaw, GroundhookSpec, HybridSpec, LqrSpec, LqrWeights, RawControlSpec,
     SemiActiveSpec, SkyhookSpec, CONTROL_KINDS,
 };
+pub use energy::{ActuatorAccounting, ActuatorEnergy, ActuatorStep};
 pub use exact::{Carry, ExactStep, StepKind};
 pub use layout::state_name;
 pub use layout::{

@@ -306,6 +306,100 @@ fn the_force_limit_and_the_copper_loss_follow_the_actuator_spec() {
     }
 }
 
+/// The energy rows of the ride state integrated for `n` steps of `h` (s) with the mechanical state
+/// frozen at `x` (so every rate is constant), each step accounted by `acc`: the energies at the end and
+/// what the last step left.
+fn frozen_energies(
+    m: &RideModel,
+    acc: &ActuatorAccounting,
+    x: &State,
+    n: usize,
+    h: f64,
+) -> (ActuatorEnergy, ActuatorStep) {
+    let zr = [0.0; 4];
+    let (d, corners) = m.derivative_and_corners(x, &zr);
+    let mut s = *x;
+    let mut step = ActuatorStep::default();
+    for _ in 0..n {
+        for i in [
+            I_DAMPER_J,
+            I_ACT_NET_J,
+            I_ACT_POS_J,
+            I_ACT_NEG_J,
+            I_COPPER_J,
+        ] {
+            s[i] += d[i] * h;
+        }
+        step = acc.step(&step, &d, &corners, h);
+    }
+    (acc.energy(&s), step)
+}
+
+/// Body moving up at 0.2 m/s, the front wheels up at 0.5 m/s, the rear wheels still: skyhook
+/// `c_sky = 2500 N s/m` asks -500 N at every corner; `v_rel` is -0.3 m/s at the front, +0.2 m/s at the
+/// rear.
+fn frozen_motion() -> State {
+    let mut x = State::zeros();
+    x[I_BOUNCE_VEL] = 0.2;
+    x[I_WHEEL_VEL[FL]] = 0.5;
+    x[I_WHEEL_VEL[FR]] = 0.5;
+    x
+}
+
+#[test]
+fn the_accounting_of_a_constant_force_at_constant_velocity_is_the_hand_formula() {
+    let (n, h) = (2000, 1e-3); // T = 2 s
+    let close = |got: f64, want: f64, what: &str| {
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{what}: {got} vs {want}"
+        );
+    };
+    // Ideal actuator, η = 0.8, η_regen = 0.6, limited to 400 N: F = -400 N at every corner, so
+    // P = 120 W at each front corner, -80 W at each rear one.
+    let spec = with_control(
+        "control: {skyhook: {c_sky_n_s_per_m: 2500}}\nactuator: {force_max_n: 400, ideal: {efficiency: 0.8}}\nregeneration: {efficiency: 0.6}",
+    );
+    let m = RideModel::new(&params(), &spec);
+    let acc = ActuatorAccounting::new(&m, &spec);
+    let (e, step) = frozen_energies(&m, &acc, &frozen_motion(), n, h);
+    close(e.positive_electrical_energy_j, 240.0 * 2.0, "E_el+");
+    close(e.supply_energy_j, 240.0 * 2.0 / 0.8, "supply");
+    close(e.regenerated_energy_j, 0.6 * 160.0 * 2.0, "regenerated");
+    close(e.net_work_j, (240.0 - 160.0) * 2.0, "net work");
+    assert_eq!(e.copper_loss_j, 0.0);
+    close(step.supply_power_w, 240.0 / 0.8, "supply power");
+    close(step.regenerated_power_w, 0.6 * 160.0, "regenerated power");
+    assert!(step.limited);
+    close(step.limited_s, 2.0, "time limited");
+
+    // Electromagnetic, k_F = 50 N/A, R = 0.5 Ω, no limit: F = -500 N, copper (500/50)² 0.5 = 50 W per
+    // corner; P_el = 150 + 50 W at the front, -100 + 50 W at the rear; the supply delivers P_el+
+    // (η = 1).
+    let spec = with_control(
+        "control: {skyhook: {c_sky_n_s_per_m: 2500}}\nactuator: {electromagnetic: {force_constant_n_per_a: 50, resistance_ohm: 0.5}}\nregeneration: {efficiency: 0.6}",
+    );
+    let m = RideModel::new(&params(), &spec);
+    let acc = ActuatorAccounting::new(&m, &spec);
+    let (e, step) = frozen_energies(&m, &acc, &frozen_motion(), n, h);
+    close(e.supply_energy_j, 400.0 * 2.0, "supply");
+    close(e.regenerated_energy_j, 0.6 * 100.0 * 2.0, "regenerated");
+    close(e.copper_loss_j, 200.0 * 2.0, "copper");
+    close(e.net_work_j, (300.0 - 200.0) * 2.0, "net work");
+    close(step.supply_power_w, 400.0, "supply power");
+    assert!(!step.limited);
+    assert_eq!(step.limited_s, 0.0);
+}
+
+#[test]
+fn a_force_at_its_limit_counts_as_limited() {
+    // `|F| ≥ F_max` is limited (the documented "at or beyond"); just below is not.
+    assert!(super::law::at_limit(-400.0, 400.0));
+    assert!(super::law::at_limit(400.0, 400.0));
+    assert!(!super::law::at_limit(399.999, 400.0));
+    assert!(!super::law::at_limit(1e300, f64::INFINITY));
+}
+
 /// A fixture of tests/fixtures/lqr: the 4 x 14 gain and the closed-loop eigenvalues.
 fn lqr_fixture(text: &str) -> (Vec<Vec<f64>>, Vec<(f64, f64)>) {
     let rows: Vec<Vec<f64>> = text

@@ -4,8 +4,7 @@
 use crate::cycle::DriveCycle;
 use crate::error::{Error, Result};
 use crate::powertrain::Powertrain;
-use crate::record::metrics::RecorderActuator;
-use crate::ride::{ExactStep, RideModel};
+use crate::ride::{ActuatorAccounting, ExactStep, RideModel};
 use crate::road::Road;
 use crate::scenario::{Integrator, SocBalanceSpec, Variant};
 use std::path::Path;
@@ -18,8 +17,8 @@ pub(super) struct RidePart {
     pub(super) exact: Option<ExactStep>,
     road: Road,
     wheelbase_m: f64,
-    /// Supply and regeneration efficiency and force limit of the actuators, for the recorder.
-    pub(super) actuator: RecorderActuator,
+    /// The actuators' energy accounting (supply and regeneration efficiency, force limit).
+    pub(super) actuator: ActuatorAccounting,
 }
 
 impl RidePart {
@@ -87,11 +86,7 @@ impl Prepared {
                     },
                     road: Road::build(road_spec, reach, base_dir)?,
                     wheelbase_m: wheelbase,
-                    actuator: RecorderActuator {
-                        supply_efficiency: spec.suspension.supply_efficiency(),
-                        regeneration_efficiency: spec.suspension.regeneration.efficiency,
-                        force_max_n: model.force_max_n(),
-                    },
+                    actuator: ActuatorAccounting::new(model, &spec.suspension),
                 })
             }
             (Some(_), None) => return Err(Error::argument(

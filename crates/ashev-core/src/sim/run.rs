@@ -1,7 +1,9 @@
 //! The run loop of a [`Prepared`] variant: each base step advances the ride by one step (RK4, or the
-//! exact discretisation with `simulation.integrator: exact`) and hands
-//! it to the recorder, steps the powertrain every n ride steps with the supply energy of those steps,
-//! and streams every `decimation`-th row to the sink.
+//! exact discretisation with `simulation.integrator: exact`), accounts its actuators
+//! ([`ActuatorAccounting`](crate::ride::ActuatorAccounting): supply and regenerated power, time
+//! limited) and hands it to the recorder, steps the powertrain every n ride steps with the actuators'
+//! energies of those steps (from the same accounting, not from the recorder), and streams every
+//! `decimation`-th row to the sink.
 //!
 //! The coupling is one way (the ride hands the powertrain its energies and takes nothing back), so a
 //! run of the same variant from another initial SOC has the same ride: the zero-ΔSOC iteration records
@@ -19,10 +21,11 @@ use crate::record::{
     write_channels, BaseFrame, NullSink, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS,
     RIDE_CHANNELS,
 };
-use crate::ride::{Carry, State, I_COPPER_J, N_MECH};
+use crate::ride::{Carry, State, N_MECH};
 use std::sync::atomic::AtomicU64;
 
-/// The ride's running state during a run: the frame of the last step and its recorder.
+/// The ride's running state during a run: the frame of the last step (with its actuators accounted)
+/// and its recorder.
 struct RideRun {
     frame: RideFrame,
     recorder: RideRecorder,
@@ -54,7 +57,7 @@ impl RideRun {
             },
             // The scenario loader refuses a step the comfort filter cannot take; a variant built
             // around it is API misuse, not a divergence.
-            recorder: RideRecorder::new(dt_s, part.actuator, part.model.static_tyre_force_n())
+            recorder: RideRecorder::new(dt_s, part.model.static_tyre_force_n())
                 .map_err(|inv| Error::argument("dt_s", dt_s, inv.to_string()))?,
             supply_handed_j: 0.0,
             regen_handed_j: 0.0,
@@ -111,16 +114,21 @@ impl RideRun {
                 },
             });
         }
+        f.actuator = part
+            .actuator
+            .step(&f.actuator, &f.derivative, &f.corners, h);
         self.recorder.record(f, h);
         Ok(())
     }
 
-    /// The supply energy drawn and the energy regenerated since the last hand-over, J (nothing lost or
-    /// invented between two: each is the difference of its running integral).
-    fn hand_over(&mut self) -> AsLoad {
-        let now = self.recorder.supply_energy_j(&self.frame);
-        let regen = self.recorder.regenerated_energy_j(&self.frame);
-        let copper = self.frame.state[I_COPPER_J];
+    /// The supply energy drawn, the energy regenerated and the copper loss since the last hand-over,
+    /// J, as `part`'s accounting gives them (nothing lost or invented between two: each is the
+    /// difference of its running integral).
+    fn hand_over(&mut self, part: &RidePart) -> AsLoad {
+        let energy = part.actuator.energy(&self.frame.state);
+        let now = energy.supply_energy_j;
+        let regen = energy.regenerated_energy_j;
+        let copper = energy.copper_loss_j;
         let load = AsLoad {
             supply_energy_j: now - self.supply_handed_j,
             regenerated_energy_j: regen - self.regen_handed_j,
@@ -158,7 +166,7 @@ impl RideSource<'_> {
     /// The energies of the ride steps since the last hand-over.
     fn hand_over(&mut self) -> AsLoad {
         match self {
-            RideSource::Live(_, run) => run.hand_over(),
+            RideSource::Live(part, run) => run.hand_over(part),
             RideSource::Taped { tape, next } => {
                 let load = tape.loads.get(*next).copied().unwrap_or_default();
                 *next += 1;
@@ -349,8 +357,9 @@ impl Prepared {
         progress.done(self.steps);
         let duration = self.steps as f64 * h;
         let (ride_m, as_m) = match &ride {
-            Some(RideSource::Live(_, run)) => {
-                let (r, a) = run.recorder.metrics(&run.frame, duration);
+            Some(RideSource::Live(part, run)) => {
+                let energy = part.actuator.energy(&run.frame.state);
+                let (r, a) = run.recorder.metrics(&run.frame, &energy, duration);
                 finite::check_section("ride", &r, duration)?;
                 finite::check_section("active_suspension", &a, duration)?;
                 (Some(r), Some(a))
