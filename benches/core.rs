@@ -173,7 +173,12 @@ fn ride_law_step(c: &mut Criterion) {
         "skyhook_limited",
     ] {
         let v = s.variants.iter().find(|v| v.name == name).unwrap();
-        let model = v.ride_model.clone().unwrap();
+        let model = ashev_core::ride::RideModel::build(
+            &v.vehicle.ride,
+            &v.spec.suspension,
+            v.vehicle.road_load.gravity_m_per_s2,
+        )
+        .unwrap();
         let road = [0.01, -0.005, 0.002, 0.0];
         let mut x = State::zeros();
         x[0] = 0.01;

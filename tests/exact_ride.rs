@@ -199,6 +199,16 @@ fn differences(a: &Figures, b: &Figures) -> (f64, f64) {
     (motion, energy)
 }
 
+/// The variant's ride model, built as its run builds it.
+fn model_of(v: &Variant) -> RideModel {
+    RideModel::build(
+        &v.vehicle.ride,
+        &v.spec.suspension,
+        v.vehicle.road_load.gravity_m_per_s2,
+    )
+    .unwrap()
+}
+
 fn load(file: &str) -> Vec<Variant> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../scenarios")
@@ -223,7 +233,7 @@ fn exact_agrees_with_fine_rk4_on_the_shipped_ride_cases() {
         ("as_laws.yaml", 30.0),
     ] {
         for v in load(file) {
-            let model = v.ride_model.as_ref().unwrap();
+            let model = &model_of(&v);
             let Some(exact) = ExactStep::new(model, 1e-3) else {
                 continue;
             };
@@ -276,7 +286,7 @@ fn exact_agrees_with_fine_rk4_on_the_shipped_ride_cases() {
 #[test]
 fn exact_converges_on_the_bump_road() {
     let v = &load("ride_bump.yaml")[0];
-    let model = v.ride_model.as_ref().unwrap();
+    let model = &model_of(v);
     let duration = 6.0;
     let track = Track::new(v, duration);
     let (fine, _) = run(model, &track, duration, 4e-3, 80, None);
@@ -361,7 +371,7 @@ fn exact_hands_over_to_rk4_at_a_force_limit_and_at_lift_off() {
         ),
         ("lift-off", bump_variant("", 0.12, 60.0)),
     ] {
-        let model = v.ride_model.as_ref().unwrap();
+        let model = &model_of(&v);
         let duration = 8.0;
         let track = Track::new(&v, duration);
         let exact = ExactStep::new(model, 1e-3).unwrap();
@@ -394,7 +404,7 @@ fn exact_agrees_with_fine_rk4_on_the_semi_active_cases() {
             continue;
         }
         let duration = 30.0;
-        let model = v.ride_model.as_ref().unwrap();
+        let model = &model_of(&v);
         let exact = ExactStep::new(model, 1e-3).unwrap();
         let held = Track::new(&v, duration).held(1e-3);
         let (ex, counts) = run(model, &held, duration, 1e-3, 1, Some(&exact));
@@ -443,7 +453,7 @@ fn exact_takes_no_step_where_the_semi_active_clip_is_active() {
             c.actuator_force_asked_n < lo || c.actuator_force_asked_n > hi
         })
     };
-    let model = v.ride_model.as_ref().unwrap();
+    let model = &model_of(&v);
     let exact = ExactStep::new(model, 1e-3).unwrap();
     let (duration, dt) = (30.0, 1e-3);
     let track = Track::new(&v, duration);
@@ -485,7 +495,7 @@ fn exact_takes_no_step_where_the_semi_active_clip_is_active() {
 #[test]
 fn exact_is_not_built_for_lag_or_copper_loss() {
     for v in load("as_laws.yaml") {
-        let model = v.ride_model.as_ref().unwrap();
+        let model = &model_of(&v);
         let uncovered = v.name.contains("limited") || v.name.contains("regen");
         assert_eq!(
             ExactStep::new(model, 1e-3).is_none(),
@@ -559,7 +569,7 @@ fn the_carry_changes_no_bit() {
             .into_iter()
             .find(|v| v.name == name)
             .unwrap();
-        let model = v.ride_model.as_ref().unwrap();
+        let model = &model_of(&v);
         let exact = ExactStep::new(model, 1e-3).unwrap();
         let (duration, dt) = (20.0, 1e-3);
         let track = Track::new(&v, duration);

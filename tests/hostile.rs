@@ -2,6 +2,7 @@
 //! finding. Each input is built here; the expected figures are the limits the issue names.
 
 use ashev_core::scenario;
+use ashev_core::sim::Prepared;
 use ashev_core::Error;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -14,8 +15,27 @@ fn dir(tag: &str) -> PathBuf {
     d
 }
 
+/// Load and build (what a run needs, nothing run): the scenario, or the first refusal of its load or
+/// of a variant's build.
+fn checked(yaml: &str, path: &Path) -> Result<scenario::Scenario, Error> {
+    let s = scenario::load_str(yaml, path)?;
+    Prepared::all(&s)?;
+    Ok(s)
+}
+
+/// Every variant refused, at load or when built: (name, error).
+fn failures(yaml: &str, path: &Path) -> Vec<(String, Error)> {
+    let (s, mut failed) = scenario::load_str_lenient(yaml, path).unwrap();
+    for v in &s.variants {
+        if let Err(e) = Prepared::new(&s.name, v, &s.base_dir) {
+            failed.push((v.name.clone(), e));
+        }
+    }
+    failed
+}
+
 fn refused(yaml: &str) -> String {
-    scenario::load_str(yaml, Path::new("s.yaml"))
+    checked(yaml, Path::new("s.yaml"))
         .expect_err("must be refused")
         .to_string()
 }
@@ -90,7 +110,7 @@ fn a_tiny_step_without_a_road_is_refused_by_the_step_budget() {
     );
     // Raised by the file, it passes.
     let ok = format!("{HEAD}cycle: {{builtin: ece15}}\npowertrain: {{conventional: {{}}}}\nsimulation: {{dt_s: 0.001, max_steps: 195000}}\n");
-    assert!(scenario::load_str(&ok, Path::new("s.yaml")).is_ok());
+    assert!(checked(&ok, Path::new("s.yaml")).is_ok());
     let over = ok.replace("195000", "194999");
     assert!(refused(&over).contains("step budget of 194999"));
 }
@@ -113,9 +133,7 @@ fn a_road_csv_step_of_1000_m_is_out_of_range() {
     )
     .unwrap();
     let yaml = format!("{HEAD}road: {{csv: {{path: step.csv}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 3}}}}\n");
-    let e = scenario::load_str(&yaml, &d.join("s.yaml"))
-        .unwrap_err()
-        .to_string();
+    let e = checked(&yaml, &d.join("s.yaml")).unwrap_err().to_string();
     assert!(
         e.ends_with("step.csv: line 4, column height_m: must be in [-0.5, 0.5] m (as a bump's height or a sine's amplitude), got 1000"),
         "{e}"
@@ -129,9 +147,7 @@ fn a_cycle_csv_faster_than_300_kmh_is_out_of_range() {
     std::fs::write(d.join("c.csv"), "time_s,speed_kmh\n0,0\n10,301\n").unwrap();
     let yaml =
         format!("{HEAD}cycle: {{csv: {{path: c.csv}}}}\npowertrain: {{conventional: {{}}}}\n");
-    let e = scenario::load_str(&yaml, &d.join("s.yaml"))
-        .unwrap_err()
-        .to_string();
+    let e = checked(&yaml, &d.join("s.yaml")).unwrap_err().to_string();
     assert!(
         e.contains("line 3, column speed_kmh: must be at most 300 km/h"),
         "{e}"
@@ -166,8 +182,7 @@ fn an_empty_csv_path_names_the_field() {
 #[test]
 fn a_variant_naming_a_missing_csv_fails_alone() {
     let yaml = format!("{HEAD}road: {{flat: {{}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\nvariants:\n  - name: good\n  - name: bad\n    road: {{csv: {{path: missing.csv}}}}\n");
-    let (s, failed) = scenario::load_str_lenient(&yaml, Path::new("s.yaml")).unwrap();
-    assert_eq!(s.variants.len(), 1);
+    let failed = failures(&yaml, Path::new("s.yaml"));
     assert_eq!(failed.len(), 1);
     assert_eq!(failed[0].0, "bad");
     let e = failed[0].1.to_string();
@@ -188,7 +203,7 @@ fn the_t0_row_holds_the_initial_soc() {
         .iter()
         .find(|v| v.spec.powertrain.as_ref().is_some_and(|p| p.is_hev()));
     let Some(v) = v else { return };
-    let p = ashev_core::sim::Prepared::new(&s.name, v, &s.base_dir).unwrap();
+    let p = Prepared::new(&s.name, v, &s.base_dir).unwrap();
     let mut sink = ashev_core::record::MemorySink::default();
     p.run(&mut sink).unwrap();
     let soc = sink.names.iter().position(|n| n == "soc").unwrap();
@@ -224,14 +239,16 @@ fn a_ride_only_divergence_is_diverged_not_a_result() {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/ride_bump.yaml"),
     )
     .unwrap();
-    let mut v = s.variants[0].clone();
+    let v = &s.variants[0];
     assert!(v.spec.powertrain.is_none(), "ride_bump is ride only");
-    v.vehicle.ride.damper_front_n_s_per_m = 1.0e9;
+    let mut ride = v.vehicle.ride.clone();
+    ride.damper_front_n_s_per_m = 1.0e9;
     let g = v.vehicle.road_load.gravity_m_per_s2;
-    let model = ashev_core::ride::RideModel::build(&v.vehicle.ride, &v.spec.suspension, g).unwrap();
+    let model = ashev_core::ride::RideModel::build(&ride, &v.spec.suspension, g).unwrap();
     assert!(model.max_step_s() < 1e-6, "{}", model.max_step_s());
-    v.ride_model = Some(model);
-    let p = ashev_core::sim::Prepared::new(&s.name, &v, &s.base_dir).unwrap();
+    let p = Prepared::new(&s.name, v, &s.base_dir)
+        .unwrap()
+        .with_ride_model(model);
     let mut sink = ashev_core::record::MemorySink::default();
     match p.run(&mut sink) {
         Err(e @ Error::Diverged { .. }) => {
@@ -371,14 +388,14 @@ fn an_unknown_map_or_rule_base_is_refused_at_its_line() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// A shift schedule that does not fit its gearbox is refused when the file is loaded, at the upshift
-/// speeds' line and naming the gearbox (it was found only when the variant was built, with no location).
+/// A shift schedule that does not fit its gearbox is refused when the variant is built, at the upshift
+/// speeds' line and naming the gearbox (before issue 16 it was found with no location).
 #[test]
 fn a_shift_schedule_that_does_not_fit_the_gearbox_is_refused_at_its_line() {
     let yaml = format!(
         "{HEAD}cycle: {{builtin: ece15}}\npowertrain:\n  conventional:\n    shift:\n      upshift_kmh: [20, 40]\n"
     );
-    match scenario::load_str(&yaml, Path::new("s.yaml")) {
+    match checked(&yaml, Path::new("s.yaml")) {
         Err(Error::Scenario {
             line,
             column,
@@ -511,9 +528,14 @@ proptest! {
         let doc = mutate(text, kind, at, EXTREMES[x]);
         match scenario::load_str_lenient(&doc, Path::new(path)) {
             Err(e) => prop_assert!(names_a_place(&e), "{e}"),
-            Ok((_, failed)) => {
+            Ok((s, failed)) => {
                 for (_, e) in failed {
                     prop_assert!(names_a_place(&e), "{e}");
+                }
+                for v in &s.variants {
+                    if let Err(e) = Prepared::new(&s.name, v, &s.base_dir) {
+                        prop_assert!(names_a_place(&e), "{e}");
+                    }
                 }
             }
         }
@@ -539,15 +561,15 @@ proptest! {
             "{HEAD}road: {road}\ncycle: {{constant: {{speed_kmh: {speed}, duration_s: 1}}}}\n\
              suspension: {{mode: {mode}, c_sky_n_s_per_m: {c_sky}}}\nsimulation: {{dt_s: {dt}, duration_s: {duration}}}\n"
         );
-        let s = match scenario::load_str(&yaml, Path::new("s.yaml")) {
-            Ok(s) => s,
+        let s = scenario::load_str(&yaml, Path::new("s.yaml")).unwrap();
+        let p = match Prepared::new(&s.name, &s.variants[0], &s.base_dir) {
+            Ok(p) => p,
             // A step too large for the model is refused by a check naming it, not run.
             Err(e) => {
                 prop_assert!(names_a_place(&e) && e.to_string().contains("simulation.dt_s"), "{e}");
                 return Ok(());
             }
         };
-        let p = ashev_core::sim::Prepared::new(&s.name, &s.variants[0], &s.base_dir).unwrap();
         let mut sink = ashev_core::record::MemorySink::default();
         match p.run(&mut sink) {
             Ok(summary) => {
@@ -573,9 +595,7 @@ fn a_csv_that_is_another_file_is_not_echoed() {
     let _ = std::fs::remove_file(d.join("road.csv"));
     std::os::unix::fs::symlink(d.join("secret.txt"), d.join("road.csv")).unwrap();
     let yaml = format!("{HEAD}road: {{csv: {{path: road.csv}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\n");
-    let e = scenario::load_str(&yaml, &d.join("s.yaml"))
-        .unwrap_err()
-        .to_string();
+    let e = checked(&yaml, &d.join("s.yaml")).unwrap_err().to_string();
     assert!(!e.contains("root:x"), "{e}");
     assert!(
         e.contains(
@@ -614,7 +634,7 @@ fn a_step_limit_caused_by_a_variants_override_is_reported_at_the_override() {
     let yaml = format!(
         "{HEAD}road: {{bumps: {{}}}}\ncycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\nvariants:\n  - name: passive\n  - name: lqr\n    suspension: {{control: {{lqr: {{weights: {{force: 1e-12}}}}}}}}\n"
     );
-    let (_, failed) = scenario::load_str_lenient(&yaml, Path::new("s.yaml")).unwrap();
+    let failed = failures(&yaml, Path::new("s.yaml"));
     assert_eq!(failed.len(), 1);
     let e = failed[0].1.to_string();
     assert!(

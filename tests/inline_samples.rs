@@ -167,7 +167,9 @@ fn bad_samples_are_refused_at_their_line() {
     for (yaml, (line, field, hint)) in cases {
         // A cycle alone simulates nothing: the conventional car, after the lines counted.
         let yaml = format!("{yaml}powertrain: {{conventional: {{}}}}\n");
-        match scenario::load_str(&yaml, Path::new("s.yaml")) {
+        let built = scenario::load_str(&yaml, Path::new("s.yaml"))
+            .and_then(|s| Prepared::all(&s).map(|_| ()));
+        match built {
             Err(Error::Scenario {
                 line: l,
                 field: f,

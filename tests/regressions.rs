@@ -1,11 +1,15 @@
 //! One test per bug found and fixed (first found by the Python suite).
 
 use ashev_core::scenario;
+use ashev_core::sim::Prepared;
 use ashev_core::Error;
 use std::path::Path;
 
+/// The refusal of loading `yaml` and building its variants (what a run needs).
 fn error_of(yaml: &str, dir: &Path) -> Error {
-    scenario::load_str(yaml, &dir.join("s.yaml")).expect_err("must be refused")
+    scenario::load_str(yaml, &dir.join("s.yaml"))
+        .and_then(|s| Prepared::all(&s).map(|_| ()))
+        .expect_err("must be refused")
 }
 
 #[test]

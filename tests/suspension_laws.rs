@@ -192,7 +192,9 @@ variants:\n  - name: hev\n    powertrain: {parallel_hev: {thermal: {start: hot}}
 /// The error of loading `suspension` (a YAML flow mapping) as the only variant's override.
 fn error_of(suspension: &str) -> String {
     let yaml = format!("{BASE}variants:\n  - name: v\n    suspension: {suspension}\n");
-    match scenario::load_str(&yaml, Path::new("inline.yaml")) {
+    let built = scenario::load_str(&yaml, Path::new("inline.yaml"))
+        .and_then(|s| Prepared::all(&s).map(|_| ()));
+    match built {
         Ok(_) => panic!("{suspension}: loaded"),
         Err(e) => e.to_string(),
     }

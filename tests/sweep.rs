@@ -26,8 +26,11 @@ sweep:
     )
 }
 
+/// Load the sweep and build every run (what running it needs).
 fn load(sweep: &str) -> Result<Scenario, Error> {
-    scenario::load_str(&doc(sweep), Path::new("sw.yaml"))
+    let s = scenario::load_str(&doc(sweep), Path::new("sw.yaml"))?;
+    ashev_core::sim::Prepared::all(&s)?;
+    Ok(s)
 }
 
 /// (line, column, field, message) of a refusal.

@@ -172,7 +172,13 @@ fn main() -> ExitCode {
         Command::Modes { files } => match load_all(&files, None) {
             Ok(scenarios) => {
                 for s in &scenarios {
-                    say!("{}", (modes::render(s)).trim_end_matches('\n'));
+                    match modes::render(s) {
+                        Ok(text) => say!("{}", text.trim_end_matches('\n')),
+                        Err(e) => {
+                            eprintln!("error: {e}");
+                            return ExitCode::from(EXIT_BAD_INPUT);
+                        }
+                    }
                 }
                 ExitCode::SUCCESS
             }
@@ -303,47 +309,70 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
         })
         .max(1);
     // Build every variant (in parallel: an ISO 8608 road or a map build is not free) before writing
-    // anything: bad data files stop the run with nothing written.
+    // anything. A variant that cannot be built is reported and the others still run, as one refused at
+    // load; a scenario none of whose variants can be built, or a sweep with a point that cannot, stops
+    // the run with nothing written.
     let todo: Vec<(usize, &Scenario, &Variant)> = scenarios
         .iter()
         .enumerate()
         .flat_map(|(i, s)| s.variants.iter().map(move |v| (i, s, v)))
         .collect();
-    let built = batch::map(&todo, n_threads, |(_, s, v)| {
+    let built: Vec<Result<Prepared, String>> = batch::map(&todo, n_threads, |(_, s, v)| {
         Prepared::new(&s.name, v, &s.base_dir)
-    });
+    })
+    .into_iter()
+    .map(|slot| match slot {
+        Ok(Ok(p)) => Ok(p),
+        Ok(Err(e)) => Err(e.to_string()),
+        Err(_) => Err("building the variant did not finish".to_string()),
+    })
+    .collect();
+    let mut stop = false;
+    for (i, s) in scenarios.iter().enumerate() {
+        let mine: Vec<(&Variant, &Result<Prepared, String>)> = todo
+            .iter()
+            .zip(&built)
+            .filter(|((file, _, _), _)| *file == i)
+            .map(|((_, _, v), p)| (*v, p))
+            .collect();
+        let failed: Vec<(&Variant, &String)> = mine
+            .iter()
+            .filter_map(|(v, p)| p.as_ref().err().map(|e| (*v, e)))
+            .collect();
+        match failed.first() {
+            None => {}
+            Some((_, e)) if s.sweep.is_some() || failed.len() == mine.len() => {
+                eprintln!("error: {e}");
+                stop = true;
+            }
+            Some(_) => {
+                for (v, e) in failed {
+                    eprintln!("error: variant `{}` of {}: {e}", v.name, s.path.display());
+                    bad_variants += 1;
+                }
+            }
+        }
+    }
+    if stop {
+        return ExitCode::from(EXIT_BAD_INPUT);
+    }
     let no_channels = formats.iter().all(|f| *f == ChannelFormat::None);
     let mut jobs = Vec::new();
     for ((file, s, v), p) in todo.iter().zip(built) {
-        match p {
-            Ok(Ok(mut p)) => {
-                if let Some(n) = decimate {
-                    p.set_decimation(n);
-                }
-                jobs.push(Job {
-                    scenario: s.name.clone(),
-                    file: *file,
-                    writes_folder: !(s.sweep.is_some() && no_channels),
-                    variant: v.name.clone(),
-                    spec_yaml: output::variant_yaml(v),
-                    prepared: p,
-                    dir: out.join(&s.name).join(&v.name),
-                    progress: AtomicU64::new(0),
-                });
-            }
-            Ok(Err(e)) => {
-                eprintln!("error: {} [{}]: {e}", s.path.display(), v.name);
-                return ExitCode::from(EXIT_BAD_INPUT);
-            }
-            Err(_) => {
-                eprintln!(
-                    "error: {} [{}]: building the variant did not finish",
-                    s.path.display(),
-                    v.name
-                );
-                return ExitCode::from(EXIT_BAD_INPUT);
-            }
+        let Ok(mut p) = p else { continue };
+        if let Some(n) = decimate {
+            p.set_decimation(n);
         }
+        jobs.push(Job {
+            scenario: s.name.clone(),
+            file: *file,
+            writes_folder: !(s.sweep.is_some() && no_channels),
+            variant: v.name.clone(),
+            spec_yaml: output::variant_yaml(v),
+            prepared: p,
+            dir: out.join(&s.name).join(&v.name),
+            progress: AtomicU64::new(0),
+        });
     }
     // Two jobs writing one folder would overwrite each other: refuse before anything runs.
     for (i, a) in jobs.iter().enumerate() {

@@ -1,10 +1,12 @@
 //! `ashev modes FILE...`: each variant's ride modes (natural frequency |λ|/2π, damped frequency Im λ/2π,
 //! damping ratio, shape label), from the core's eigen-analysis of the linearised model
-//! (`ashev_core::scenario::modes`).
-use ashev_core::scenario::{modes, Scenario};
+//! (`ashev_core::sim::modes`, which builds each variant's ride model).
+use ashev_core::scenario::Scenario;
+use ashev_core::sim::modes;
 
-/// The modes of every variant of `s` as text; a scenario without a road says it has no ride model.
-pub fn render(s: &Scenario) -> String {
+/// The modes of every variant of `s` as text; a scenario without a road says it has no ride model. A
+/// variant whose ride model cannot be built (a step too large for it) is its located error.
+pub fn render(s: &Scenario) -> Result<String, ashev_core::Error> {
     let mut out = String::new();
     for v in &s.variants {
         out.push_str(&format!(
@@ -13,7 +15,7 @@ pub fn render(s: &Scenario) -> String {
             v.name,
             v.spec.suspension.describe()
         ));
-        match modes::modes(v) {
+        match modes::modes(v)? {
             None => out.push_str("  no ride model (the scenario has no road)\n"),
             Some(m) if m.is_empty() => {
                 out.push_str("  the eigenvalue iteration did not converge: no modes\n")
@@ -39,5 +41,5 @@ pub fn render(s: &Scenario) -> String {
             }
         }
     }
-    out
+    Ok(out)
 }

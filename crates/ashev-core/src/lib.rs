@@ -9,6 +9,8 @@
 #![warn(missing_docs)]
 
 pub mod batch;
+#[cfg(test)]
+pub(crate) mod build_count;
 pub mod check;
 pub(crate) mod csv_table;
 pub mod cycle;

@@ -393,6 +393,10 @@ pub fn check_named(
 /// a bare name that is neither a built-in nor an existing file is [`Error::Data`] listing the built-ins;
 /// bad content is [`Error::Data`] naming the file and the field.
 pub fn load<T: ComponentMap>(name_or_path: &str, base_dir: &Path) -> Result<T> {
+    #[cfg(test)]
+    if T::KIND == ResourceKind::Gearbox {
+        crate::build_count::note(crate::build_count::Build::GearboxMap);
+    }
     match resolve(T::KIND, name_or_path, base_dir)? {
         Found::Builtin(r) => parse_builtin(r),
         Found::File(path) => {

@@ -1,12 +1,13 @@
 //! `ashev.Scenario`: a scenario file held as its YAML document, inspected and edited by dotted field
-//! path, and re-checked by the core's loader after every edit (so an edited scenario is always runnable).
+//! path, and re-checked by the core's loader and every variant built after every edit (so an edited
+//! scenario is always runnable).
 
 use crate::errors::{Failure, ShadowedSettingWarning};
 use crate::yaml;
-use ashev_core::scenario::modes;
 use ashev_core::scenario::path::{FieldPath, Segment};
 use ashev_core::scenario::shadow::{self, Shadowed};
 use ashev_core::scenario::{self, Scenario as CoreScenario};
+use ashev_core::sim::{modes, Prepared};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -35,7 +36,7 @@ impl ScenarioData {
 
     /// Check scenario text that is taken to come from `path`.
     pub fn from_text(text: String, path: PathBuf) -> Result<Self, Failure> {
-        let core = crate::errors::guarded(None, || scenario::load_str(&text, &path))?;
+        let core = crate::errors::guarded(None, || load_checked(&text, &path))?;
         // The loader parsed the same text, so this cannot fail; say so plainly if it ever does.
         let doc: Value = serde_yaml::from_str(&text).map_err(|e| {
             Failure::scenario(&path, "", format!("the YAML could not be read again: {e}"))
@@ -60,7 +61,7 @@ impl ScenarioData {
         let text = serde_yaml::to_string(&doc).map_err(|e| {
             Failure::scenario(&self.path, "", format!("cannot be written as YAML: {e}"))
         })?;
-        let core = crate::errors::guarded(None, || scenario::load_str(&text, &self.path))
+        let core = crate::errors::guarded(None, || load_checked(&text, &self.path))
             .map_err(|f| f.edited(&self.path))?;
         Ok(Self {
             path: self.path.clone(),
@@ -73,10 +74,10 @@ impl ScenarioData {
     /// Check again, now (files the scenario names may have changed on disk since it was loaded).
     pub fn recheck(&self) -> Result<CoreScenario, Failure> {
         match &self.original {
-            Some(text) => crate::errors::guarded(None, || scenario::load_str(text, &self.path)),
+            Some(text) => crate::errors::guarded(None, || load_checked(text, &self.path)),
             None => {
                 let text = self.to_yaml()?;
-                crate::errors::guarded(None, || scenario::load_str(&text, &self.path))
+                crate::errors::guarded(None, || load_checked(&text, &self.path))
                     .map_err(|f| f.edited(&self.path))
             }
         }
@@ -112,6 +113,14 @@ impl ScenarioData {
         }
         doc
     }
+}
+
+/// Load scenario text taken to come from `path` and build every variant (nothing is run): the loaded
+/// scenario if it can run, else the first refusal, located in the text.
+pub fn load_checked(text: &str, path: &Path) -> Result<CoreScenario, ashev_core::Error> {
+    let core = scenario::load_str(text, path)?;
+    Prepared::all(&core)?;
+    Ok(core)
 }
 
 /// The index of variant `name` in `core`, or a scenario error listing the names.
@@ -406,7 +415,8 @@ impl PyScenario {
     fn modes<'py>(&self, py: Python<'py>, variant: &str) -> PyResult<Bound<'py, PyList>> {
         let d = &self.data;
         let i = d.variant_index(variant).map_err(|f| f.into_py(py))?;
-        let Some(found) = modes::modes(&d.core.variants[i]) else {
+        let found = modes::modes(&d.core.variants[i]).map_err(|e| Failure::core(e).into_py(py))?;
+        let Some(found) = found else {
             return Err(Failure::scenario(
                 &d.path,
                 "road",

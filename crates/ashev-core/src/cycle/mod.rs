@@ -64,6 +64,8 @@ impl DriveCycle {
     /// unreadable file gives [`Error::Io`]. A spec that did not come through the scenario loader and
     /// fails [`CycleSpec::validate`] is API misuse: [`Error::Argument`] naming the field (`cycle.builtin`).
     pub fn build(spec: &CycleSpec, base_dir: &Path) -> Result<DriveCycle> {
+        #[cfg(test)]
+        crate::build_count::note(crate::build_count::Build::Cycle);
         let misuse = |inv: Invalid| {
             let inv = inv.within("cycle");
             Error::argument(&inv.field, spec.describe(), inv.message)

@@ -61,6 +61,23 @@ impl Powertrain {
         base_dir: &Path,
         manager: Option<Box<dyn EnergyManager>>,
     ) -> Result<Powertrain> {
+        let side = match spec.get() {
+            PowertrainSpec::Conventional(c) => &c.engine_side,
+            PowertrainSpec::ParallelHev(h) => &h.engine_side,
+        };
+        let gearbox: Gearbox = map_file::load(&side.gearbox, base_dir)?;
+        Self::build_with_gearbox(spec, vehicle, gearbox, base_dir, manager)
+    }
+
+    /// As [`Powertrain::build`], with the gearbox the spec names already read (`gearbox`; the other maps
+    /// are read here).
+    pub fn build_with_gearbox(
+        spec: Checked<'_, PowertrainSpec>,
+        vehicle: &Vehicle,
+        gearbox: Gearbox,
+        base_dir: &Path,
+        manager: Option<Box<dyn EnergyManager>>,
+    ) -> Result<Powertrain> {
         let (side, parent) = match spec.get() {
             PowertrainSpec::Conventional(c) => (&c.engine_side, "conventional"),
             PowertrainSpec::ParallelHev(h) => (&h.engine_side, "parallel_hev"),
@@ -72,7 +89,6 @@ impl Powertrain {
                 .map_err(|e| e.in_file(&side.engine))?;
         }
         let catalyst: CatalystMap = map_file::load(&side.catalyst, base_dir)?;
-        let gearbox: Gearbox = map_file::load(&side.gearbox, base_dir)?;
         let upshift = side
             .shift
             .upshift_for(gearbox.gear_count())

@@ -51,11 +51,6 @@ const MAX_DISTANCE_M: f64 = 1e7;
 /// What a road CSV's header must hold, for messages.
 const ROAD_COLUMNS: &str = "columns distance_m and either height_m or left_m, right_m";
 
-/// Reads the CSV road profile at `path` only to check it (when its variant is loaded).
-pub(crate) fn check_csv(path: &Path) -> Result<()> {
-    read_profile(path).map(|_| ())
-}
-
 /// Reads a CSV road profile.
 pub(crate) fn read_profile(path: &Path) -> Result<Table> {
     let csv = CsvTable::read(path)?;

@@ -14,7 +14,6 @@ mod profile;
 mod shape;
 mod spec;
 
-pub(crate) use csv::check_csv;
 pub use profile::Road;
 pub use spec::{
     BumpTracks, BumpsSpec, CsvRoadSpec, FlatSpec, Iso8608Spec, IsoClass, IsoTracks, RawRoadSpec,

@@ -51,6 +51,8 @@ impl Road {
     /// 2^19 (26.2 km at 0.05 m spacing): a longer road is that tile repeated, in bounded memory. Linear
     /// interpolation scales the PSD by sinc⁴(n·spacing_m) (-6 % at 2 cycle/m with 0.05 m).
     pub fn build(spec: &RoadSpec, length_m: f64, base_dir: &Path) -> Result<Road> {
+        #[cfg(test)]
+        crate::build_count::note(crate::build_count::Build::Road);
         spec.validate().map_err(|inv: Invalid| {
             let inv = inv.within("road");
             Error::argument(&inv.field, spec.describe(), inv.message)

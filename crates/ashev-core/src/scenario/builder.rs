@@ -2,7 +2,7 @@
 //! code as a loaded file (the builder writes the document the loader would read and loads it).
 
 use super::load::{first_failure, load_document};
-use super::source::Source;
+use super::source::Document;
 use super::spec::{Scenario, ScenarioSpec, SimulationSpec, VehicleSelection, SCENARIO_VERSION};
 use crate::cycle::CycleSpec;
 use crate::error::{Error, Result};
@@ -11,6 +11,7 @@ use crate::ride::SuspensionSpec;
 use crate::road::RoadSpec;
 use serde_yaml::{Mapping, Value};
 use std::path::PathBuf;
+use std::sync::Arc;
 
 /// A scenario with one variant, made from Rust values:
 ///
@@ -129,11 +130,11 @@ impl ScenarioBuilder {
                 Value::Sequence(vec![Value::Mapping(named)]),
             );
         }
-        let src = Source {
-            path: &path,
+        let kept = Document {
+            path,
             positions: Default::default(),
-            root: &root,
+            root,
         };
-        first_failure(load_document(&src, self.base_dir)?)
+        first_failure(load_document(Arc::new(kept), self.base_dir)?)
     }
 }

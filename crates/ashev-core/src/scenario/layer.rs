@@ -1,7 +1,8 @@
 //! Layering: the base scenario and its variants' overrides merged into one document per variant, the
-//! vehicle resolved with the scenario's overrides, and the checks that span sections or need the model.
+//! vehicle resolved with the scenario's overrides, and the checks that span sections.
 
 use super::locate::locate_path;
+use super::origin::{locate, Origin, Place};
 use super::path::FieldPath;
 use super::refused::Refused;
 use super::source::{invalid_path, serde_failure, short, strip_location, valid_name, Source};
@@ -9,7 +10,7 @@ use super::spec::{ScenarioSpec, Variant, VehicleSelection};
 use crate::cycle::CYCLE_KINDS;
 use crate::error::{Error, Invalid, Result};
 use crate::resources::{self, ResourceKind};
-use crate::ride::{RideModel, CONTROL_KINDS, ELECTRICAL_KINDS};
+use crate::ride::{CONTROL_KINDS, ELECTRICAL_KINDS};
 use crate::road::ROAD_KINDS;
 use crate::vehicle::Vehicle;
 use serde_yaml::{Mapping, Value};
@@ -96,61 +97,39 @@ pub(super) fn load_variant(
 ) -> Result<Variant> {
     let mut doc = Value::Mapping(base.clone());
     deep_merge(&mut doc, overlay, "");
-    build_variant(src, vi, doc, name, base_dir).map_err(|f| match f {
-        Refused::At(segs, msg) => match step_limit_from_override(&segs, &msg, overlay) {
-            // The base's dt_s is fine for the base; the variant's override is what needs a smaller step.
-            Some(cause) => src.error(
-                vi,
-                &cause,
-                format!("with this variant's `{cause}`, simulation.dt_s {msg}"),
-            ),
-            None => src.error(vi, &segs, msg),
-        },
-        Refused::Vehicle(e) => e,
-    })
+    build_variant(src, Place::Declared(vi), doc, name, base_dir)
 }
 
-/// The variant's `suspension` override, when it set the control-law mode that makes
-/// `simulation.dt_s` too large (a mode faster than the car's wheel hop) and the variant does not set
-/// dt_s itself: that override, not the base's dt_s, is what needs the smaller step.
-fn step_limit_from_override(field: &FieldPath, msg: &str, overlay: &Value) -> Option<FieldPath> {
-    let dt = FieldPath::root().key("simulation").key("dt_s");
-    let suspension = FieldPath::root().key("suspension");
-    let from_control = msg.contains("a mode of the suspension's control law");
-    (*field == dt && from_control && dt.get(overlay).is_none() && suspension.get(overlay).is_some())
-        .then_some(suspension)
-}
-
-/// Deserialise and check one layered document as the variant `name`.
+/// Deserialise and check one layered document as the variant `name` at `place` of the document; its
+/// refusal located there.
 pub(super) fn build_variant(
     src: &Source<'_>,
-    vi: Option<usize>,
+    place: Place,
     doc: Value,
     name: &str,
     base_dir: &Path,
-) -> std::result::Result<Variant, Refused> {
-    let spec: ScenarioSpec = serde_path_to_error::deserialize(doc.clone()).map_err(|e| {
-        let (segs, msg) = serde_failure(e);
-        let msg = with_alternatives(&doc, &segs, msg);
-        Refused::At(segs, msg)
-    })?;
-    let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi).map_err(Refused::Vehicle)?;
-    let ride_model =
-        check_spec(&spec, &vehicle).map_err(|inv| Refused::At(invalid_path(&inv), inv.message))?;
-    super::run_length::check(&spec, base_dir)?;
-    super::named_files::check(&spec, base_dir)?;
-    if let Some(crate::road::RoadSpec::Csv(c)) = &spec.road {
-        // Read when the variant is loaded, so a bad profile is this variant's error.
-        let field = FieldPath::root().key("road").key("csv").key("path");
-        crate::road::check_csv(&base_dir.join(&c.path))
-            .map_err(|e| super::run_length::data_file(field, e))?;
+) -> Result<Variant> {
+    let checked = (|| -> Result<(ScenarioSpec, Vehicle), Refused> {
+        let spec: ScenarioSpec = serde_path_to_error::deserialize(doc.clone()).map_err(|e| {
+            let (segs, msg) = serde_failure(e);
+            let msg = with_alternatives(&doc, &segs, msg);
+            Refused::At(segs, msg)
+        })?;
+        let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, place.declared())
+            .map_err(Refused::Located)?;
+        check_spec(&spec).map_err(|inv| Refused::At(invalid_path(&inv), inv.message))?;
+        super::named_files::check(&spec, base_dir)?;
+        Ok((spec, vehicle))
+    })();
+    match checked {
+        Ok((spec, vehicle)) => Ok(Variant {
+            name: name.to_string(),
+            spec,
+            vehicle,
+            origin: Origin::new(src.kept.clone(), place),
+        }),
+        Err(refused) => Err(locate(src, &place, refused)),
     }
-    Ok(Variant {
-        name: name.to_string(),
-        spec,
-        vehicle,
-        ride_model,
-    })
 }
 
 /// A value of the wrong type where one of a list of names belongs (`suspension: {mode: 1}`): serde
@@ -179,11 +158,8 @@ fn with_alternatives(doc: &Value, at: &FieldPath, msg: String) -> String {
     }
 }
 
-/// The checks that span sections or need the model; returns the ride model (built here, once).
-pub(super) fn check_spec(
-    spec: &ScenarioSpec,
-    vehicle: &Vehicle,
-) -> Result<Option<RideModel>, Invalid> {
+/// The checks that span sections (the ones that need the model are the build's, `sim/build.rs`).
+pub(super) fn check_spec(spec: &ScenarioSpec) -> Result<(), Invalid> {
     if let Some(n) = &spec.name {
         if !valid_name(n) {
             return Err(Invalid::new(
@@ -233,42 +209,8 @@ pub(super) fn check_spec(
                 ));
             }
         }
-        let model = RideModel::build(
-            &vehicle.ride,
-            &spec.suspension,
-            vehicle.road_load.gravity_m_per_s2,
-        )
-        .map_err(|e| e.within("suspension"))?;
-        let max_dt = model.max_step_s();
-        if spec.simulation.dt_s > max_dt {
-            let two_pi = 2.0 * std::f64::consts::PI;
-            let f_max = model.max_eigen_rad_per_s() / two_pi;
-            // The passive car's fastest mode is its wheel hop; a faster one is the control law's.
-            let passive = RideModel::build(
-                &vehicle.ride,
-                &crate::ride::SuspensionSpec::default(),
-                vehicle.road_load.gravity_m_per_s2,
-            )
-            .map(|m| m.max_eigen_rad_per_s() / two_pi)
-            .unwrap_or(f_max);
-            let mode = if f_max > 1.5 * passive {
-                format!("a mode of the suspension's control law at {f_max:.2} Hz (the passive car's wheel hop is at {passive:.2} Hz)")
-            } else {
-                format!("the fastest (wheel-hop) mode at {f_max:.2} Hz")
-            };
-            return Err(Invalid::new(
-                "simulation.dt_s",
-                format!(
-                    "must be in (0, {max_dt:.6}] s to resolve {mode}, got {}",
-                    spec.simulation.dt_s
-                ),
-            ));
-        }
-        crate::record::iso2631::WkFilter::new(spec.simulation.dt_s)
-            .map_err(|e| e.within("simulation"))?;
-        return Ok(Some(model));
     }
-    Ok(None)
+    Ok(())
 }
 
 fn resolve_vehicle(

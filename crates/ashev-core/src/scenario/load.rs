@@ -4,12 +4,13 @@
 use super::layer;
 use super::locate::{NotIndexed, Positions, MAX_DEPTH};
 use super::path::FieldPath;
-use super::source::{plain, short, strip_location, Source};
+use super::source::{plain, short, strip_location, Document, Source};
 use super::spec::{Scenario, SCENARIO_VERSION};
 use super::sweep::{self, Sweep};
 use crate::error::{Error, Result};
 use serde_yaml::Value;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Load, layer and check a scenario file.
 pub fn load(path: impl AsRef<Path>) -> Result<Scenario> {
@@ -118,21 +119,23 @@ fn load_text(
     }
     let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     load_document(
-        &Source {
-            path,
+        Arc::new(Document {
+            path: path.to_path_buf(),
             positions,
-            root: &root,
-        },
+            root,
+        }),
         base_dir,
     )
 }
 
-/// Layer and check every variant of the document `src.root`; relative paths resolve against `base_dir`.
+/// Layer and check every variant of the document `kept.root`; relative paths resolve against
+/// `base_dir`. The document is kept with the variants, to locate what their build refuses.
 pub(super) fn load_document(
-    src: &Source<'_>,
+    kept: Arc<Document>,
     base_dir: PathBuf,
 ) -> Result<(Scenario, Vec<(String, Error)>)> {
-    let Value::Mapping(map) = src.root else {
+    let src = &Source { kept: &kept };
+    let Value::Mapping(map) = &src.root else {
         return Err(src.error(
             None,
             &FieldPath::root(),

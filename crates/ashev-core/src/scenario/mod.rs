@@ -7,12 +7,18 @@
 //!
 //! Every mistake becomes [`Error::Scenario`](crate::error::Error::Scenario) naming the file, the dotted field path, the line and column
 //! of the field (in the scenario, or in the vehicle file when the value came from there) and the allowed
-//! values. Checks that need the model (the step against the wheel-hop mode) run here too, so a scenario
-//! that loads is one that can run.
+//! values. Loading builds nothing physical: the checks that need the model, the cycle, the road or a
+//! component map's contents are the build's (`sim::Prepared`), which hands back a field path
+//! (`Refused`) that the variant's kept `Origin` locates in the file as a load-time
+//! refusal is. A scenario that loads and builds is one that can run.
 //!
 //! `spec.rs` holds the types, `load.rs` reads a file and its variant list, `layer.rs` merges a variant
 //! over the base and resolves its vehicle, `source.rs` points an error at its line and column (with
-//! `locate.rs`), `path.rs` is the one dotted field path, `builtin.rs` reads `builtin:NAME` (a shipped scenario), `modes.rs` labels a variant's ride modes, `shadow.rs` finds settings that take no effect, `schema.rs` is the JSON Schema of the files (schemars), `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`: the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
+//! `locate.rs`), `origin.rs` keeps where each variant came from and `refused.rs` is why one is refused,
+//! `path.rs` is the one dotted field path, `builtin.rs` reads `builtin:NAME` (a shipped scenario),
+//! `shadow.rs` finds settings that take no effect, `schema.rs` is the JSON Schema of the files
+//! (schemars), `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`:
+//! the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
 //! through the same checks.
 
 mod axes;
@@ -21,11 +27,10 @@ mod builtin;
 mod layer;
 mod load;
 pub mod locate;
-pub mod modes;
 mod named_files;
+mod origin;
 pub mod path;
 mod refused;
-mod run_length;
 pub mod schema;
 pub mod shadow;
 mod source;
@@ -39,6 +44,7 @@ pub use builtin::{
 pub use load::{
     load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,
 };
+pub(crate) use refused::{Refused, StepLimit};
 pub use spec::{
     Integrator, Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
     DEFAULT_MAX_STEPS, SCENARIO_VERSION,

@@ -6,7 +6,8 @@ use super::locate::Positions;
 use super::path::{FieldPath, Segment};
 use crate::error::{Error, Invalid};
 use serde_yaml::Value;
-use std::path::Path;
+use std::path::PathBuf;
+use std::sync::Arc;
 
 /// Turn a serde_path_to_error failure into (field path, message).
 pub(super) fn serde_failure(
@@ -45,12 +46,27 @@ pub(super) fn invalid_path(inv: &Invalid) -> FieldPath {
     FieldPath::parse(&inv.field).unwrap_or_default()
 }
 
-/// What the scenario's text is, for locating fields.
-pub(super) struct Source<'a> {
-    pub(super) path: &'a Path,
+/// The scenario's text as loaded, kept with its variants (through [`super::origin::Origin`]) so that a
+/// refusal found when a variant is built is located as one found when it is loaded.
+#[derive(Debug)]
+pub(crate) struct Document {
+    pub(super) path: PathBuf,
     /// Where each field of the text is (one pass over the text, for every error).
     pub(super) positions: Positions,
-    pub(super) root: &'a Value,
+    /// The document as parsed (before layering).
+    pub(super) root: Value,
+}
+
+/// What the scenario's text is, for locating fields.
+pub(super) struct Source<'a> {
+    pub(super) kept: &'a Arc<Document>,
+}
+
+impl std::ops::Deref for Source<'_> {
+    type Target = Document;
+    fn deref(&self) -> &Document {
+        self.kept
+    }
 }
 
 impl Source<'_> {
@@ -67,10 +83,10 @@ impl Source<'_> {
         let in_variant = variant
             .filter(|_| !scenario_name)
             .map(|i| FieldPath::root().key("variants").index(i).join(field));
-        let d_base = field.depth_in(self.root);
+        let d_base = field.depth_in(&self.root);
         let d_var = in_variant
             .as_ref()
-            .map_or(0, |p| p.depth_in(self.root).saturating_sub(2));
+            .map_or(0, |p| p.depth_in(&self.root).saturating_sub(2));
         let shown = match in_variant {
             Some(p) if d_var > 0 && d_var >= d_base => p,
             _ => field.clone(),

@@ -2,11 +2,12 @@
 //! suspension, road, cycle, powertrain, simulation), a checked runnable [`Variant`], the [`Scenario`]
 //! with all its variants and, for a sweep, its expanded points ([`Sweep`]; the expansion is `sweep.rs`).
 
+use super::origin::Origin;
 use crate::check;
 use crate::cycle::CycleSpec;
 use crate::error::Invalid;
 use crate::powertrain::PowertrainSpec;
-use crate::ride::{RideModel, SuspensionSpec};
+use crate::ride::SuspensionSpec;
 use crate::road::RoadSpec;
 use crate::vehicle::Vehicle;
 use serde::{Deserialize, Serialize};
@@ -224,7 +225,8 @@ pub struct ScenarioSpec {
     pub simulation: SimulationSpec,
 }
 
-/// One runnable variant: its name, its checked spec and its resolved vehicle.
+/// One loaded variant: its name, its checked spec and its resolved vehicle (nothing built: the
+/// cycle, road, ride model and powertrain are built by `sim::Prepared`).
 #[derive(Debug, Clone)]
 pub struct Variant {
     /// Variant name (`base` when the file declares no variants).
@@ -233,9 +235,8 @@ pub struct Variant {
     pub spec: ScenarioSpec,
     /// The vehicle with the scenario's overrides applied.
     pub vehicle: Vehicle,
-    /// The ride model of `vehicle.ride` and `spec.suspension`, built once when the variant was checked
-    /// (None without a road). A caller that edits those fields afterwards builds it again.
-    pub ride_model: Option<RideModel>,
+    /// Where it came from in its file, to locate a refusal found when it is built (`sim::Prepared`).
+    pub(crate) origin: Origin,
 }
 
 /// A loaded scenario file.

@@ -32,8 +32,8 @@ use super::axes::{
     at, grid, latin_hypercube, point_name, read_axis, read_combine, short_names, zip, RawCombine,
 };
 use super::layer::{build_variant, deep_merge};
+use super::origin::Place;
 use super::path::{FieldPath, Segment};
-use super::refused::Refused;
 use super::source::{serde_failure, short, Source};
 use super::spec::Variant;
 use crate::error::Result;
@@ -41,6 +41,7 @@ use crate::record::headline::HEADLINE_METRICS;
 use serde::Deserialize;
 use serde_yaml::{Mapping, Value};
 use std::path::Path;
+use std::sync::Arc;
 
 /// The summary values `sweep.csv` holds when the section names no `metrics:`: the
 /// [headline metrics](crate::record::headline) (the study's Table 3 and the SOC at both ends).
@@ -240,6 +241,7 @@ pub(super) fn apply(
         }
         layered.push(doc);
     }
+    let swept: Arc<[String]> = keys.into();
     let mut variants = Vec::with_capacity(points.len() * declared.len());
     let mut runs = Vec::with_capacity(variants.capacity());
     for (pi, point) in points.iter().enumerate() {
@@ -255,30 +257,12 @@ pub(super) fn apply(
                 true => format!("{}--{}", v.name, point.name),
                 false => point.name.clone(),
             };
-            let built = build_variant(src, None, doc, &name, base_dir).map_err(|f| {
-                let (field, msg) = match f {
-                    Refused::At(field, msg) => {
-                        let shown = match field.is_empty() {
-                            true => msg,
-                            false => format!("{field}: {msg}"),
-                        };
-                        (field, shown)
-                    }
-                    Refused::Vehicle(e) => (FieldPath::root().key("vehicle"), e.to_string()),
-                };
-                let axis = keys
-                    .iter()
-                    .zip(&paths)
-                    .find(|(_, p)| {
-                        !field.is_empty() && (field.starts_with(p) || p.starts_with(&field))
-                    })
-                    .map_or_else(|| keys[0].as_str(), |(k, _)| k.as_str());
-                src.error(
-                    None,
-                    &at(&["axes", axis]),
-                    format!("variant `{}` at point `{}`: {msg}", v.name, point.name),
-                )
-            })?;
+            let place = Place::SweepRun {
+                variant: v.name.clone(),
+                point: point.name.clone(),
+                keys: swept.clone(),
+            };
+            let built = build_variant(src, place, doc, &name, base_dir)?;
             variants.push(built);
             runs.push(SweepRun {
                 variant: v.name.clone(),

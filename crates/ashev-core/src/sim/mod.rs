@@ -3,16 +3,22 @@
 //! steps as its load (DESIGN §7). Every step is recorded into the metrics and every n-th step streamed to
 //! a [`Sink`](crate::record::Sink). Either part may be absent: a ride-only or a powertrain-only run.
 //!
-//! The flow is one way: a checked [`Variant`](crate::scenario::Variant) is built into a [`Prepared`] run
-//! (`prepare`), which the loop (`run`) steps, handing each step to the recorder ([`crate::record`]).
+//! The flow is one way: a loaded [`Variant`](crate::scenario::Variant) (checked, nothing built) is built
+//! into a [`Prepared`] run (`build`: cycle, road, ride model and powertrain, each once, its refusals
+//! located by the variant's origin in the scenario file; `run_length`: the run's steps; `prepare`: the
+//! run's parts together), which the loop (`run`) steps, handing each step to the recorder
+//! ([`crate::record`]). `modes` is the eigen-analysis of a variant's ride model, built for it.
 //! `balance` is the zero-ΔSOC iteration of an HEV (DESIGN §9): runs of the loop from other initial
 //! SOCs until the SOC ends where it started. `observe` is how another thread follows a run and cancels it.
 
 mod balance;
+mod build;
 mod finite;
+pub mod modes;
 mod observe;
 mod prepare;
 mod run;
+mod run_length;
 
 pub use observe::{Observer, CHECK_EVERY};
 pub use prepare::Prepared;

@@ -2,12 +2,12 @@
 //! state, and the step counts.
 
 use crate::cycle::DriveCycle;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::powertrain::Powertrain;
 use crate::record::metrics::RecorderActuator;
 use crate::ride::{ExactStep, RideModel};
 use crate::road::Road;
-use crate::scenario::{Integrator, SocBalanceSpec, Variant};
+use crate::scenario::{Integrator, Scenario, SocBalanceSpec, Variant};
 use std::path::Path;
 
 /// The ride half of a prepared run.
@@ -50,61 +50,36 @@ pub struct Prepared {
     pub(super) powertrain_desc: String,
     /// The zero-ΔSOC iteration asked for (an HEV only; the loader checks that).
     pub(super) soc_balance: Option<SocBalanceSpec>,
+    /// How the ride is stepped.
+    integrator: Integrator,
 }
 
 impl Prepared {
-    /// Build the road, cycle and powertrain of a loaded variant (its ride model was built when it was
-    /// checked); `base_dir` resolves relative data paths.
+    /// Build a loaded variant (its cycle, road, ride model and powertrain, each once: `build.rs`);
+    /// `base_dir` resolves relative data paths. What cannot be built is refused at the variant's field
+    /// in its scenario file (line and column), as a refusal at load is.
     pub fn new(scenario: &str, v: &Variant, base_dir: &Path) -> Result<Self> {
         let spec = &v.spec;
-        let cycle = DriveCycle::build(&spec.cycle, base_dir)?;
-        let duration = spec
-            .simulation
-            .duration_s
-            .unwrap_or_else(|| cycle.duration_s());
-        if duration > cycle.duration_s() + 1e-9 {
-            return Err(Error::Data {
-                file: format!("scenario {scenario}, variant {}", v.name),
-                field: "simulation.duration_s".into(),
-                message: format!(
-                    "must be in (0, {}] s, the drive cycle's duration (repeat the cycle for longer runs), got {duration}",
-                    cycle.duration_s()
-                ),
-            });
-        }
+        let built = super::build::build(v, base_dir).map_err(|r| v.origin.locate(r))?;
+        let cycle = built.cycle;
         let dt = spec.simulation.dt_s;
-        let steps = (duration / dt).round().max(1.0) as u64;
+        let steps = built.steps;
         let wheelbase = v.vehicle.wheelbase_m();
-        let ride = match (&spec.road, &v.ride_model) {
-            (Some(road_spec), Some(model)) => {
-                // The front wheels reach at most the cycle's distance (a constant cycle run longer goes on).
-                let reach = cycle.distance_m(steps as f64 * dt) + wheelbase + 10.0;
-                Some(RidePart {
-                    model: model.clone(),
-                    exact: match spec.simulation.integrator {
-                        Integrator::Exact => ExactStep::new(model, dt),
-                        Integrator::Rk4 => None,
-                    },
-                    road: Road::build(road_spec, reach, base_dir)?,
-                    wheelbase_m: wheelbase,
-                    actuator: RecorderActuator {
-                        supply_efficiency: spec.suspension.supply_efficiency(),
-                        regeneration_efficiency: spec.suspension.regeneration.efficiency,
-                        force_max_n: model.force_max_n(),
-                    },
-                })
-            }
-            (Some(_), None) => return Err(Error::argument(
-                "variant.ride_model",
-                "None",
-                "the ride model built when the variant was checked (a variant with a road has one)",
-            )),
-            (None, _) => None,
-        };
-        let powertrain = match &spec.powertrain {
-            Some(p) => Some(Powertrain::new(p, &v.vehicle, base_dir)?),
-            None => None,
-        };
+        let ride = built.ride.map(|(model, road)| RidePart {
+            exact: match spec.simulation.integrator {
+                Integrator::Exact => ExactStep::new(&model, dt),
+                Integrator::Rk4 => None,
+            },
+            road,
+            wheelbase_m: wheelbase,
+            actuator: RecorderActuator {
+                supply_efficiency: spec.suspension.supply_efficiency(),
+                regeneration_efficiency: spec.suspension.regeneration.efficiency,
+                force_max_n: model.force_max_n(),
+            },
+            model,
+        });
+        let powertrain = built.powertrain;
         let none = || "none".to_string();
         Ok(Self {
             scenario: scenario.to_string(),
@@ -130,7 +105,31 @@ impl Prepared {
             },
             powertrain_desc: spec.powertrain.as_ref().map_or_else(none, |p| p.describe()),
             soc_balance: spec.simulation.soc_balance,
+            integrator: spec.simulation.integrator,
         })
+    }
+
+    /// Every variant of `s` built (load + build: what a scenario needs to run, nothing run), in order;
+    /// the first variant's refusal otherwise.
+    pub fn all(s: &Scenario) -> Result<Vec<Prepared>> {
+        s.variants
+            .iter()
+            .map(|v| Prepared::new(&s.name, v, &s.base_dir))
+            .collect()
+    }
+
+    /// Run `model` instead of the variant's ride model, unchecked: its step limit is the caller's
+    /// concern (a study of a model edited after the checks; a run that diverges stops as
+    /// [`Error::Diverged`](crate::error::Error::Diverged)). Without a road it changes nothing.
+    pub fn with_ride_model(mut self, model: RideModel) -> Self {
+        if let Some(ride) = &mut self.ride {
+            ride.exact = match self.integrator {
+                Integrator::Exact => ExactStep::new(&model, self.dt_s),
+                Integrator::Rk4 => None,
+            };
+            ride.model = model;
+        }
+        self
     }
 
     /// The ride model, if the run simulates the ride.

@@ -1,31 +1,15 @@
-//! How long a variant runs, checked when it is loaded (so `validate` and `run` refuse alike, and the
-//! message points at the line): the drive cycle is built (a CSV cycle read) for its duration, the
-//! duration must hold at least one step and not outlast the cycle, and the number of steps must stay
-//! within the step budget (`simulation.max_steps`, or the command line's).
+//! How long a variant runs, checked once when it is built (so `validate` and `run` refuse alike, and the
+//! message points at the line): the duration must hold at least one step and not outlast the drive
+//! cycle, and the number of steps must stay within the step budget (`simulation.max_steps`, or the
+//! command line's).
 
-use super::path::FieldPath;
-use super::refused::Refused;
-use super::spec::{ScenarioSpec, DEFAULT_MAX_STEPS};
 use crate::check::num;
-use crate::cycle::{CycleKind, DriveCycle};
-use crate::error::Error;
-use std::path::Path;
+use crate::cycle::DriveCycle;
+use crate::scenario::path::FieldPath;
+use crate::scenario::{Refused, ScenarioSpec, DEFAULT_MAX_STEPS};
 
-/// The field of the cycle's file (for a CSV cycle) or of the cycle, to blame for a cycle that cannot
-/// be built.
-fn cycle_field(spec: &ScenarioSpec) -> FieldPath {
-    match spec.cycle.kind {
-        CycleKind::Csv { .. } => FieldPath::root().key("cycle").key("csv").key("path"),
-        CycleKind::Samples(_) => FieldPath::root().key("cycle").key("samples"),
-        _ => FieldPath::root().key("cycle"),
-    }
-}
-
-/// The run's number of base steps, or why not: a field to blame and the message, or the error of the
-/// cycle's data file (which names its file, line and column).
-pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, Refused> {
-    let cycle =
-        DriveCycle::build(&spec.cycle, base_dir).map_err(|e| data_file(cycle_field(spec), e))?;
+/// The run's number of base steps along `cycle` (the variant's, built), or the field to blame and why.
+pub(super) fn steps(spec: &ScenarioSpec, cycle: &DriveCycle) -> Result<u64, Refused> {
     let sim = &spec.simulation;
     let dt = sim.dt_s;
     let duration = sim.duration_s.unwrap_or_else(|| cycle.duration_s());
@@ -72,15 +56,6 @@ pub(super) fn check(spec: &ScenarioSpec, base_dir: &Path) -> Result<u64, Refused
         ));
     }
     Ok(steps.max(1.0) as u64)
-}
-
-/// A data file named at `field` that failed: one that cannot be read (missing, empty path, not a
-/// regular file, too large) is the field's error, at its line; bad content is the file's own error.
-pub(super) fn data_file(field: FieldPath, e: Error) -> Refused {
-    match e {
-        Error::Io { .. } => Refused::At(field, e.to_string()),
-        other => Refused::Vehicle(other),
-    }
 }
 
 fn human_hours(h: f64) -> String {

@@ -5,13 +5,16 @@
 //! (passive, semi-active) give the passive car's modes; the actuator's lag is left out (the modes are
 //! those of the mechanical state).
 
-use super::spec::Variant;
+use crate::error::Result;
 use crate::ride::{Mode, CORNERS, I_WHEEL};
+use crate::scenario::Variant;
 
-/// The modes of `variant`'s ride model, lowest natural frequency first; `None` without a road (no
-/// ride model), empty if the eigenvalue iteration did not converge.
-pub fn modes(variant: &Variant) -> Option<Vec<Mode>> {
-    variant.ride_model.as_ref().map(|m| m.modes())
+/// The modes of `variant`'s ride model (built here, and checked against the step as a run's is),
+/// lowest natural frequency first; `None` without a road (no ride model), empty if the eigenvalue
+/// iteration did not converge. A model that cannot be built is the variant's located error.
+pub fn modes(variant: &Variant) -> Result<Option<Vec<Mode>>> {
+    let model = super::build::ride_model(variant).map_err(|r| variant.origin.locate(r))?;
+    Ok(model.map(|m| m.modes()))
 }
 
 /// The mode's shape label: `bounce`, `pitch`, `roll`, or for a wheel-hop mode its axle and whether the
@@ -57,7 +60,7 @@ mod tests {
     fn the_passive_car_has_three_body_modes_and_two_wheel_hops_per_axle() {
         let s = load_any("builtin:ride_bump").unwrap();
         let passive = &s.variants[0];
-        let m = modes(passive).unwrap();
+        let m = modes(passive).unwrap().unwrap();
         let mut labels: Vec<String> = m.iter().map(label).collect();
         labels.sort();
         assert_eq!(
@@ -109,7 +112,7 @@ mod tests {
     #[test]
     fn the_skyhook_car_over_damps_some_body_modes() {
         let s = load_any("builtin:ride_bump").unwrap();
-        let m = modes(&s.variants[1]).unwrap();
+        let m = modes(&s.variants[1]).unwrap().unwrap();
         let missing = not_oscillating(&m);
         let shown = m.iter().filter(|x| x.kind != "wheel hop").count();
         assert_eq!(missing.len() + shown, 3, "{m:?}");
@@ -118,6 +121,6 @@ mod tests {
     #[test]
     fn a_powertrain_only_scenario_has_no_modes() {
         let s = load_any("builtin:pt_udds_hot").unwrap();
-        assert!(s.variants.iter().all(|v| modes(v).is_none()));
+        assert!(s.variants.iter().all(|v| modes(v).unwrap().is_none()));
     }
 }

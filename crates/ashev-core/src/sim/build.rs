@@ -1,0 +1,211 @@
+//! Building a loaded variant, each part once: its drive cycle (a CSV cycle read) and the run's length,
+//! its ride model (the LQR design and the eigen-analysis) and the step that model allows, its road (a
+//! CSV road read, an ISO 8608 road synthesised) and its powertrain (the gearbox map read once, the shift
+//! schedule fitted to its gear count). What cannot be built is refused as a field of the variant's
+//! layered document ([`Refused`]); [`super::Prepared::new`] has the variant's origin locate it in the
+//! file, at the line and column a refusal at load would have.
+
+use super::run_length;
+use crate::cycle::{CycleKind, DriveCycle};
+use crate::error::{Error, Invalid};
+use crate::map_file;
+use crate::powertrain::gearbox::Gearbox;
+use crate::powertrain::{Powertrain, PowertrainSpec};
+use crate::record::iso2631::WkFilter;
+use crate::ride::{RideModel, SuspensionSpec};
+use crate::road::{Road, RoadSpec};
+use crate::scenario::path::FieldPath;
+use crate::scenario::{Refused, ScenarioSpec, StepLimit, Variant};
+use crate::vehicle::Vehicle;
+use std::path::Path;
+
+/// A variant's parts, built.
+pub(super) struct Built {
+    pub(super) cycle: DriveCycle,
+    /// Base steps of the run (at least 1).
+    pub(super) steps: u64,
+    /// The ride model and the road (None without a road).
+    pub(super) ride: Option<(RideModel, Road)>,
+    /// The powertrain at its initial state (None without one).
+    pub(super) powertrain: Option<Powertrain>,
+}
+
+/// Build every part of `v`; relative data paths resolve against `base_dir`. The checks run in the
+/// order a load ran them before the build was its own phase: the ride model and its step, the cycle
+/// and the run's length, the shift schedule against the gearbox, the road, the powertrain's maps.
+pub(super) fn build(v: &Variant, base_dir: &Path) -> Result<Built, Refused> {
+    let spec = &v.spec;
+    let model = ride_model(v)?;
+    let cycle =
+        DriveCycle::build(&spec.cycle, base_dir).map_err(|e| data_file(cycle_field(spec), e))?;
+    let steps = run_length::steps(spec, &cycle)?;
+    let gearbox = match &spec.powertrain {
+        Some(p) => Some(gearbox(p, base_dir)?),
+        None => None,
+    };
+    let ride = match (model, &spec.road) {
+        (Some(model), Some(road_spec)) => {
+            let wheelbase = v.vehicle.wheelbase_m();
+            // The front wheels reach at most the cycle's distance (a constant cycle run longer goes on).
+            let reach = cycle.distance_m(steps as f64 * spec.simulation.dt_s) + wheelbase + 10.0;
+            let road = Road::build(road_spec, reach, base_dir).map_err(|e| match road_spec {
+                RoadSpec::Csv(_) => {
+                    data_file(FieldPath::root().key("road").key("csv").key("path"), e)
+                }
+                _ => Refused::Located(e),
+            })?;
+            Some((model, road))
+        }
+        _ => None,
+    };
+    let powertrain = match (&spec.powertrain, gearbox) {
+        (Some(p), Some(gearbox)) => Some(powertrain(p, &v.vehicle, gearbox, base_dir)?),
+        _ => None,
+    };
+    Ok(Built {
+        cycle,
+        steps,
+        ride,
+        powertrain,
+    })
+}
+
+/// The ride model of `v` (None without a road), checked against the step: `simulation.dt_s` must
+/// resolve the model's fastest mode and suit the ISO 2631 filter.
+pub(crate) fn ride_model(v: &Variant) -> Result<Option<RideModel>, Refused> {
+    let spec = &v.spec;
+    if spec.road.is_none() {
+        return Ok(None);
+    }
+    let g = v.vehicle.road_load.gravity_m_per_s2;
+    let model = RideModel::build(&v.vehicle.ride, &spec.suspension, g)
+        .map_err(|e| at(e.within("suspension")))?;
+    let dt = spec.simulation.dt_s;
+    let max_dt = model.max_step_s();
+    if dt > max_dt {
+        let two_pi = 2.0 * std::f64::consts::PI;
+        let f_max = model.max_eigen_rad_per_s() / two_pi;
+        // The passive car's fastest mode is its wheel hop; a faster one is the control law's.
+        let passive = RideModel::build(&v.vehicle.ride, &SuspensionSpec::default(), g)
+            .map(|m| m.max_eigen_rad_per_s() / two_pi)
+            .unwrap_or(f_max);
+        let (limit, mode) = if f_max > 1.5 * passive {
+            (StepLimit::ControlLaw, format!("a mode of the suspension's control law at {f_max:.2} Hz (the passive car's wheel hop is at {passive:.2} Hz)"))
+        } else {
+            (
+                StepLimit::WheelHop,
+                format!("the fastest (wheel-hop) mode at {f_max:.2} Hz"),
+            )
+        };
+        return Err(Refused::StepTooLarge {
+            message: format!("must be in (0, {max_dt:.6}] s to resolve {mode}, got {dt}"),
+            limit,
+        });
+    }
+    WkFilter::new(dt).map_err(|e| at(e.within("simulation")))?;
+    Ok(Some(model))
+}
+
+/// The gearbox map `p` names, read once, and the shift schedule checked against its gear count (refused
+/// at `shift.upshift_kmh` or `shift`). A map that cannot be read names its own file, line and column.
+fn gearbox(p: &PowertrainSpec, base_dir: &Path) -> Result<Gearbox, Refused> {
+    let (car, side) = match p {
+        PowertrainSpec::Conventional(c) => ("conventional", &c.engine_side),
+        PowertrainSpec::ParallelHev(h) => ("parallel_hev", &h.engine_side),
+    };
+    let gearbox: Gearbox = map_file::load(&side.gearbox, base_dir).map_err(Refused::Located)?;
+    if let Err(inv) = side.shift.upshift_for(gearbox.gear_count()) {
+        let shift = FieldPath::root().key("powertrain").key(car).key("shift");
+        return Err(Refused::At(
+            shift.key(&inv.field),
+            format!("{} (gearbox {})", inv.message, side.gearbox),
+        ));
+    }
+    Ok(gearbox)
+}
+
+/// The powertrain of `p` for `vehicle` with its `gearbox` (read by [`gearbox`]).
+fn powertrain(
+    p: &PowertrainSpec,
+    vehicle: &Vehicle,
+    gearbox: Gearbox,
+    base_dir: &Path,
+) -> Result<Powertrain, Refused> {
+    let checked = p
+        .check()
+        .map_err(|e| Refused::Located(e.in_file("powertrain")))?;
+    vehicle
+        .validate()
+        .map_err(|e| Refused::Located(e.within("vehicle").in_file("powertrain")))?;
+    Powertrain::build_with_gearbox(checked, vehicle, gearbox, base_dir, None)
+        .map_err(Refused::Located)
+}
+
+/// The field of the cycle's file (for a CSV cycle) or of the cycle, to blame for a cycle that cannot
+/// be built.
+fn cycle_field(spec: &ScenarioSpec) -> FieldPath {
+    match spec.cycle.kind {
+        CycleKind::Csv { .. } => FieldPath::root().key("cycle").key("csv").key("path"),
+        CycleKind::Samples(_) => FieldPath::root().key("cycle").key("samples"),
+        _ => FieldPath::root().key("cycle"),
+    }
+}
+
+/// A data file named at `field` that failed: one that cannot be read (missing, empty path, not a
+/// regular file, too large) is the field's error, at its line; bad content is the file's own error.
+fn data_file(field: FieldPath, e: Error) -> Refused {
+    match e {
+        Error::Io { .. } => Refused::At(field, e.to_string()),
+        other => Refused::Located(other),
+    }
+}
+
+/// A check's refusal at the field it names (a path from the document's root).
+fn at(inv: Invalid) -> Refused {
+    Refused::At(
+        FieldPath::parse(&inv.field).unwrap_or_default(),
+        inv.message,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::build_count::{count, Build};
+    use crate::record::NullSink;
+    use crate::scenario::load_str;
+    use crate::sim::Prepared;
+
+    /// A coupled variant with a CSV road and a CSV cycle: loading reads neither file nor the gearbox
+    /// map, and building and running it reads each once.
+    #[test]
+    fn a_run_builds_its_cycle_road_and_gearbox_once() {
+        let d = std::env::temp_dir().join(format!("ashev-build-count-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(
+            d.join("road.csv"),
+            "distance_m,height_m\n0,0\n50,0.01\n100,0\n",
+        )
+        .unwrap();
+        std::fs::write(d.join("cycle.csv"), "time_s,speed_kmh\n0,0\n2,20\n4,20\n").unwrap();
+        let yaml = "version: 1\nvehicle: {base: small_car}\nroad: {csv: {path: road.csv}}\n\
+                    cycle: {csv: {path: cycle.csv}}\npowertrain: {conventional: {}}\n\
+                    variants:\n  - name: a\n  - name: b\n    suspension: {mode: skyhook}\n";
+        let before = [Build::Cycle, Build::Road, Build::GearboxMap].map(count);
+        let s = load_str(yaml, &d.join("s.yaml")).unwrap();
+        let after_load = [Build::Cycle, Build::Road, Build::GearboxMap].map(count);
+        assert_eq!(after_load, before, "loading builds nothing");
+        for (i, v) in s.variants.iter().enumerate() {
+            let p = Prepared::new(&s.name, v, &s.base_dir).unwrap();
+            p.run(&mut NullSink).unwrap();
+            let n = (i + 1) as u32;
+            let now = [Build::Cycle, Build::Road, Build::GearboxMap].map(count);
+            assert_eq!(
+                now,
+                [before[0] + n, before[1] + n, before[2] + n],
+                "after variant {}",
+                v.name
+            );
+        }
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+}
