@@ -208,7 +208,8 @@ fn a_scenario_built_in_rust_runs_as_the_same_scenario_loaded_from_yaml() {
     assert_eq!(from_rust, from_yaml);
 }
 
-/// The builder goes through the loader's checks: a bad value is a scenario error naming its field.
+/// The builder goes through the loader's checks (and its variant through the build's): a bad value is a
+/// scenario error naming its field.
 #[test]
 fn a_scenario_built_in_rust_is_checked_as_a_loaded_one() {
     use ashev_core::cycle::CycleSpec;
@@ -223,7 +224,8 @@ fn a_scenario_built_in_rust_is_checked_as_a_loaded_one() {
             dt_s: 0.05,
             ..SimulationSpec::default()
         })
-        .build();
+        .build()
+        .and_then(|s| Prepared::all(&s).map(|_| s));
     match bad_dt {
         Err(Error::Scenario {
             field,

@@ -32,7 +32,8 @@ use std::sync::Arc;
 /// # Ok::<(), ashev_core::Error>(())
 /// ```
 ///
-/// [`ScenarioBuilder::build`] runs every check of [`super::load`]; a bad value is an
+/// [`ScenarioBuilder::build`] runs every check of [`super::load`] (the ones that need the built model,
+/// cycle or road are [`Prepared::new`](crate::sim::Prepared::new)'s); a bad value is an
 /// [`Error::Scenario`] naming its field (the file is `<scenario NAME built in Rust>`, without a line).
 #[derive(Debug, Clone)]
 pub struct ScenarioBuilder {
