@@ -51,7 +51,7 @@ pub fn performance(
         // A Scenario object is checked again (files it names may have changed); a path is loaded.
         let core = match source {
             Source::Data(data) => data.recheck()?,
-            Source::File(path) => ScenarioData::load(&path)?.core,
+            Source::File(path) => ScenarioData::load_unbuilt(&path)?,
         };
         let i = variant_index(&core, &variant)?;
         let p = guarded(None, || evaluate(&core, i))?;

@@ -75,7 +75,7 @@ fn request_of(item: &Bound<'_, PyAny>) -> PyResult<Request> {
 fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
     let core = match &req.source {
         Source::Data(d) => d.recheck()?,
-        Source::Path(p) => ScenarioData::load(p)?.core,
+        Source::Path(p) => ScenarioData::load_unbuilt(p)?,
     };
     let picked: Vec<usize> = match &req.variant {
         Some(name) => vec![variant_index(&core, name)?],

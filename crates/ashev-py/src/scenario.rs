@@ -71,16 +71,24 @@ impl ScenarioData {
         })
     }
 
-    /// Check again, now (files the scenario names may have changed on disk since it was loaded).
+    /// Load again, now (files the scenario names may have changed on disk since it was loaded), without
+    /// building: the caller builds the variants it runs (`sim::Prepared::new`), once.
     pub fn recheck(&self) -> Result<CoreScenario, Failure> {
         match &self.original {
-            Some(text) => crate::errors::guarded(None, || load_checked(text, &self.path)),
+            Some(text) => crate::errors::guarded(None, || scenario::load_str(text, &self.path)),
             None => {
                 let text = self.to_yaml()?;
-                crate::errors::guarded(None, || load_checked(&text, &self.path))
+                crate::errors::guarded(None, || scenario::load_str(&text, &self.path))
                     .map_err(|f| f.edited(&self.path))
             }
         }
+    }
+
+    /// Load a scenario file, or the shipped scenario `builtin:NAME`, without building its variants (for
+    /// a caller that builds the ones it runs, once).
+    pub fn load_unbuilt(path: &Path) -> Result<CoreScenario, Failure> {
+        let text = scenario::read_text(path).map_err(Failure::core)?;
+        crate::errors::guarded(None, || scenario::load_str(&text, path))
     }
 
     /// Whether the file declares `variants:` (else it has the one variant `base`).

@@ -33,7 +33,7 @@ use std::sync::Arc;
 /// ```
 ///
 /// [`ScenarioBuilder::build`] runs every check of [`super::load`] (the ones that need the built model,
-/// cycle or road are [`Prepared::new`](crate::sim::Prepared::new)'s); a bad value is an
+/// cycle or road are `sim::Prepared::new`'s); a bad value is an
 /// [`Error::Scenario`] naming its field (the file is `<scenario NAME built in Rust>`, without a line).
 #[derive(Debug, Clone)]
 pub struct ScenarioBuilder {
