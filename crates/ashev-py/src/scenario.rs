@@ -123,6 +123,19 @@ impl ScenarioData {
     }
 }
 
+/// The value holding the last segment of `at` in `doc` (the mapping or list it is in).
+fn parent_mut<'a>(doc: &'a mut Value, at: &FieldPath) -> Option<&'a mut Value> {
+    let segs = at.segments();
+    let mut cur = doc;
+    for seg in &segs[..segs.len().saturating_sub(1)] {
+        cur = match seg {
+            Segment::Key(k) => cur.get_mut(k.as_str())?,
+            Segment::Index(i) => cur.get_mut(*i)?,
+        };
+    }
+    Some(cur)
+}
+
 /// Load scenario text taken to come from `path` and build every variant (nothing is run): the loaded
 /// scenario if it can run, else the first refusal, located in the text.
 pub fn load_checked(text: &str, path: &Path) -> Result<CoreScenario, ashev_core::Error> {
@@ -237,11 +250,60 @@ impl PyScenario {
                 segs = FieldPath::root().key("variants").index(i).join(&segs);
             }
         }
-        let mut doc = d.doc.clone();
-        segs.set(&mut doc, value)
-            .map_err(|m| Failure::scenario(&d.path, &segs.to_string(), m))?;
-        self.data = d.with_doc(doc)?;
+        if !self.set_in_place(&segs, &value) {
+            let d = &self.data;
+            let mut doc = d.doc.clone();
+            segs.set(&mut doc, value)
+                .map_err(|m| Failure::scenario(&d.path, &segs.to_string(), m))?;
+            self.data = d.with_doc(doc)?;
+        }
         Ok(self.shadowed(&segs))
+    }
+
+    /// `value` set at `at` in place: the document edited where it is and the core's scenario changed in
+    /// the one section of the variants the setting reaches, the parts of their build it reaches
+    /// checked (`Scenario::edit_in_place`); nothing is reloaded or written out. False, with nothing
+    /// changed, where that cannot be done (a setting that is a whole mapping or list, or under one not
+    /// yet written; a sweep; the vehicle) or a check refuses the value: the caller then loads the edited
+    /// document as a whole, which also words the refusal.
+    fn set_in_place(&mut self, at: &FieldPath, value: &Value) -> bool {
+        let d = &mut self.data;
+        let old = at.get(&d.doc).cloned();
+        let fits = match &old {
+            Some(v) => !matches!(v, Value::Mapping(_) | Value::Sequence(_)),
+            None => {
+                !at.is_empty()
+                    && matches!(at.prefix(at.len() - 1).get(&d.doc), Some(Value::Mapping(_)))
+            }
+        };
+        if !fits || at.set(&mut d.doc, value.clone()).is_err() {
+            return false;
+        }
+        let base_dir = d.core.base_dir.clone();
+        let (doc, core) = (&d.doc, &mut d.core);
+        let done = crate::errors::guarded(None, || {
+            Ok(core.edit_in_place(doc, at, |v, section| {
+                Prepared::check_section(v, &base_dir, section).is_ok()
+            }))
+        });
+        if matches!(done, Ok(Some(_))) {
+            d.original = None;
+            return true;
+        }
+        // Undo the document's edit.
+        match old {
+            Some(v) => {
+                let _ = at.set(&mut d.doc, v);
+            }
+            None => {
+                if let (Some(Value::Mapping(m)), Some(Segment::Key(k))) =
+                    (parent_mut(&mut d.doc, at), at.segments().last())
+                {
+                    m.remove(k.as_str());
+                }
+            }
+        }
+        false
     }
 
     /// Whether the setting at `at` (a path into the document) takes no effect.
@@ -359,7 +421,9 @@ impl PyScenario {
     /// Without `variant` the value is written into the base scenario at `path` (missing mappings on
     /// the way are created); note that a variant which sets the same key keeps its own value. With
     /// `variant` it is written into that variant's overrides (`variants[i].<path>`). The changed
-    /// scenario is checked by the core's loader; if it is not valid nothing changes and
+    /// scenario is checked by the core (a scalar setting in place: the section of the variants it
+    /// reaches and the parts of their build it reaches; else the whole document is loaded and every
+    /// variant built); if it is not valid nothing changes and
     /// `ScenarioError` is raised (its line and column are None: the edited scenario has no file).
     ///
     /// Args:

@@ -160,6 +160,13 @@ fn with_alternatives(doc: &Value, at: &FieldPath, msg: String) -> String {
 
 /// The checks that span sections (the ones that need the model are the build's, `sim/build.rs`).
 pub(super) fn check_spec(spec: &ScenarioSpec) -> Result<(), Invalid> {
+    check_sections(spec, None)
+}
+
+/// As [`check_spec`], with the range checks of one section only (`only`, e.g. `suspension`: the one
+/// an edit in place changed; the others passed when they were loaded); the checks across sections all.
+pub(super) fn check_sections(spec: &ScenarioSpec, only: Option<&str>) -> Result<(), Invalid> {
+    let this = |section: &str| only.is_none_or(|o| o == section);
     if let Some(n) = &spec.name {
         if !valid_name(n) {
             return Err(Invalid::new(
@@ -168,22 +175,26 @@ pub(super) fn check_spec(spec: &ScenarioSpec) -> Result<(), Invalid> {
             ));
         }
     }
-    spec.suspension
-        .validate()
-        .map_err(|e| e.within("suspension"))?;
+    if this("suspension") {
+        spec.suspension
+            .validate()
+            .map_err(|e| e.within("suspension"))?;
+    }
     if spec.road.is_none() && spec.powertrain.is_none() {
         return Err(Invalid::new(
             "road",
             "a scenario needs a `road` (to simulate the ride), a `powertrain`, or both; it has neither",
         ));
     }
-    if let Some(road) = &spec.road {
+    if let Some(road) = spec.road.as_ref().filter(|_| this("road")) {
         road.validate().map_err(|e| e.within("road"))?;
     }
-    if let Some(p) = &spec.powertrain {
+    if let Some(p) = spec.powertrain.as_ref().filter(|_| this("powertrain")) {
         p.validate().map_err(|e| e.within("powertrain"))?;
     }
-    spec.cycle.validate().map_err(|e| e.within("cycle"))?;
+    if this("cycle") {
+        spec.cycle.validate().map_err(|e| e.within("cycle"))?;
+    }
     if spec.simulation.soc_balance.is_some()
         && !spec.powertrain.as_ref().is_some_and(|p| p.is_hev())
     {
@@ -192,9 +203,11 @@ pub(super) fn check_spec(spec: &ScenarioSpec) -> Result<(), Invalid> {
             "balances the SOC of a parallel HEV; this variant has no battery (a conventional car, or no powertrain): set it on the HEV variants only",
         ));
     }
-    spec.simulation
-        .validate()
-        .map_err(|e| e.within("simulation"))?;
+    if this("simulation") {
+        spec.simulation
+            .validate()
+            .map_err(|e| e.within("simulation"))?;
+    }
     if spec.road.is_some() {
         if let Some(b) = spec.suspension.actuator.bandwidth_hz {
             // The lag must be resolved by the step (h ≤ τ): then each RK4 step of the lag is a convex

@@ -18,12 +18,13 @@
 //! `path.rs` is the one dotted field path, `builtin.rs` reads `builtin:NAME` (a shipped scenario),
 //! `shadow.rs` finds settings that take no effect, `schema.rs` is the JSON Schema of the files
 //! (schemars), `sweep.rs` reads a `sweep:` section and applies its points to the variants (`axes.rs`:
-//! the axes and how they combine into points) and `builder.rs` makes a scenario from Rust values
-//! through the same checks.
+//! the axes and how they combine into points), `builder.rs` makes a scenario from Rust values
+//! through the same checks and `edit.rs` changes one setting of a loaded scenario in place.
 
 mod axes;
 mod builder;
 mod builtin;
+mod edit;
 mod layer;
 mod load;
 pub mod locate;
@@ -41,6 +42,7 @@ pub use builder::ScenarioBuilder;
 pub use builtin::{
     builtin_text, load_any, load_any_lenient, load_any_lenient_with, read_text, BUILTIN_PREFIX,
 };
+pub use edit::Edited;
 pub use load::{
     load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,
 };

@@ -70,6 +70,27 @@ pub(super) fn build(v: &Variant, base_dir: &Path) -> Result<Built, Refused> {
     })
 }
 
+/// Build the parts of `v` that a change in its `section` reaches and check them as [`build`] does:
+/// the ride model and its step (`suspension`), with the cycle and the run's length (`simulation`), the
+/// cycle and the run's length (`cycle`); for `road`, `powertrain` or any other section, every part.
+pub(super) fn check_section(v: &Variant, base_dir: &Path, section: &str) -> Result<(), Refused> {
+    let spec = &v.spec;
+    let run_length = || -> Result<(), Refused> {
+        let cycle = DriveCycle::build(&spec.cycle, base_dir)
+            .map_err(|e| data_file(cycle_field(spec), e))?;
+        run_length::steps(spec, &cycle).map(|_| ())
+    };
+    match section {
+        "suspension" => ride_model(v).map(|_| ()),
+        "simulation" => {
+            ride_model(v)?;
+            run_length()
+        }
+        "cycle" => run_length(),
+        _ => build(v, base_dir).map(|_| ()),
+    }
+}
+
 /// The ride model of `v` (None without a road), checked against the step: `simulation.dt_s` must
 /// resolve the model's fastest mode and suit the ISO 2631 filter.
 pub(crate) fn ride_model(v: &Variant) -> Result<Option<RideModel>, Refused> {
@@ -173,6 +194,8 @@ mod tests {
     use crate::build_count::{count, Build};
     use crate::record::NullSink;
     use crate::scenario::load_str;
+    use crate::scenario::path::FieldPath;
+    use crate::scenario::Variant;
     use crate::sim::Prepared;
 
     /// A coupled variant with a CSV road and a CSV cycle: loading reads neither file nor the gearbox
@@ -207,5 +230,63 @@ mod tests {
             );
         }
         std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// A scalar change of a scenario with a 200 000-sample road written in it is made in place: the
+    /// variant it reaches gets the value, the same spec as a reload of the edited document gives, and
+    /// no road is built; a refused value leaves the scenario as it was.
+    #[test]
+    fn a_scalar_edit_is_made_in_place_without_building_the_road() {
+        let n = 200_000;
+        let distance: Vec<String> = (0..n).map(|i| format!("{}", i as f64 * 0.05)).collect();
+        let height: Vec<String> = (0..n)
+            .map(|i| format!("{}", 0.01 * (i as f64 * 0.01).sin()))
+            .collect();
+        let yaml = format!(
+            "version: 1\nvehicle: {{base: small_car}}\n\
+             road: {{samples: {{distance_m: [{}], height_m: [{}]}}}}\n\
+             cycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\n\
+             suspension: {{mode: skyhook, c_sky_n_s_per_m: 2500}}\n\
+             variants:\n  - name: a\n  - name: b\n    suspension: {{c_sky_n_s_per_m: 1000}}\n",
+            distance.join(", "),
+            height.join(", ")
+        );
+        let path = std::path::Path::new("edit.yaml");
+        let s = load_str(&yaml, path).unwrap();
+        let doc: serde_yaml::Value = serde_yaml::from_str(&yaml).unwrap();
+        let at = FieldPath::parse("suspension.c_sky_n_s_per_m").unwrap();
+        let roads = count(Build::Road);
+        let base_dir = s.base_dir.clone();
+        let built =
+            |v: &Variant, section: &str| Prepared::check_section(v, &base_dir, section).is_ok();
+        let mut edited = doc.clone();
+        let mut fast = s.clone();
+        let start = std::time::Instant::now();
+        at.set(&mut edited, 3000.0.into()).unwrap();
+        let done = fast.edit_in_place(&edited, &at, built).unwrap();
+        let took = start.elapsed();
+        println!("in-place scalar edit with a {n}-sample road: {took:?}");
+        assert_eq!(done.section, "suspension");
+        assert_eq!(done.variants, [0, 1]);
+        assert_eq!(count(Build::Road), roads, "no road is built");
+        // Not a timing check of the machine: a reload of the document takes over a second here.
+        assert!(took.as_secs_f64() < 0.5, "{took:?}");
+        let reloaded = load_str(&serde_yaml::to_string(&edited).unwrap(), path).unwrap();
+        for (a, b) in fast.variants.iter().zip(&reloaded.variants) {
+            assert_eq!(a.spec, b.spec, "{}", a.name);
+        }
+        // Variant a runs with the new gain; b keeps its own.
+        assert_ne!(fast.variants[0].spec, s.variants[0].spec);
+        assert_eq!(fast.variants[1].spec, s.variants[1].spec);
+        // A value the checks refuse is not made in place, and nothing changes.
+        let mut bad = doc.clone();
+        at.set(&mut bad, (-1.0).into()).unwrap();
+        let mut kept = s.clone();
+        assert!(kept.edit_in_place(&bad, &at, built).is_none());
+        // Nor is one the build's checks refuse.
+        assert!(kept.edit_in_place(&edited, &at, |_, _| false).is_none());
+        for (a, b) in kept.variants.iter().zip(&s.variants) {
+            assert_eq!(a.spec, b.spec);
+        }
     }
 }

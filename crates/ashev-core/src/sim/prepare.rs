@@ -118,6 +118,13 @@ impl Prepared {
             .collect()
     }
 
+    /// Check `v` after a change in its `section` (a scenario edited in place,
+    /// [`Scenario::edit_in_place`]): the parts the change reaches built and checked as [`Prepared::new`]
+    /// checks them, the others not built (a road not touched is not read or made again).
+    pub fn check_section(v: &Variant, base_dir: &Path, section: &str) -> Result<()> {
+        super::build::check_section(v, base_dir, section).map_err(|r| v.origin.locate(r))
+    }
+
     /// Run `model` instead of the variant's ride model, unchecked: its step limit is the caller's
     /// concern (a study of a model edited after the checks; a run that diverges stops as
     /// [`Error::Diverged`](crate::error::Error::Diverged)). Without a road it changes nothing.
