@@ -1,12 +1,13 @@
 //! `ashev.Scenario`: a scenario file held as its YAML document, inspected and edited by dotted field
-//! path, and re-checked by the core's loader after every edit (so an edited scenario is always runnable).
+//! path, and re-checked by the core's loader and every variant built after every edit (so an edited
+//! scenario is always runnable).
 
 use crate::errors::{Failure, ShadowedSettingWarning};
 use crate::yaml;
-use ashev_core::scenario::modes;
 use ashev_core::scenario::path::{FieldPath, Segment};
 use ashev_core::scenario::shadow::{self, Shadowed};
 use ashev_core::scenario::{self, Scenario as CoreScenario};
+use ashev_core::sim::{modes, Prepared};
 use pyo3::exceptions::PyKeyError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -35,7 +36,7 @@ impl ScenarioData {
 
     /// Check scenario text that is taken to come from `path`.
     pub fn from_text(text: String, path: PathBuf) -> Result<Self, Failure> {
-        let core = crate::errors::guarded(None, || scenario::load_str(&text, &path))?;
+        let core = crate::errors::guarded(None, || load_checked(&text, &path))?;
         // The loader parsed the same text, so this cannot fail; say so plainly if it ever does.
         let doc: Value = serde_yaml::from_str(&text).map_err(|e| {
             Failure::scenario(&path, "", format!("the YAML could not be read again: {e}"))
@@ -60,7 +61,7 @@ impl ScenarioData {
         let text = serde_yaml::to_string(&doc).map_err(|e| {
             Failure::scenario(&self.path, "", format!("cannot be written as YAML: {e}"))
         })?;
-        let core = crate::errors::guarded(None, || scenario::load_str(&text, &self.path))
+        let core = crate::errors::guarded(None, || load_checked(&text, &self.path))
             .map_err(|f| f.edited(&self.path))?;
         Ok(Self {
             path: self.path.clone(),
@@ -70,7 +71,8 @@ impl ScenarioData {
         })
     }
 
-    /// Check again, now (files the scenario names may have changed on disk since it was loaded).
+    /// Load again, now (files the scenario names may have changed on disk since it was loaded), without
+    /// building: the caller builds the variants it runs (`sim::Prepared::new`), once.
     pub fn recheck(&self) -> Result<CoreScenario, Failure> {
         match &self.original {
             Some(text) => crate::errors::guarded(None, || scenario::load_str(text, &self.path)),
@@ -80,6 +82,13 @@ impl ScenarioData {
                     .map_err(|f| f.edited(&self.path))
             }
         }
+    }
+
+    /// Load a scenario file, or the shipped scenario `builtin:NAME`, without building its variants (for
+    /// a caller that builds the ones it runs, once).
+    pub fn load_unbuilt(path: &Path) -> Result<CoreScenario, Failure> {
+        let text = scenario::read_text(path).map_err(Failure::core)?;
+        crate::errors::guarded(None, || scenario::load_str(&text, path))
     }
 
     /// Whether the file declares `variants:` (else it has the one variant `base`).
@@ -112,6 +121,27 @@ impl ScenarioData {
         }
         doc
     }
+}
+
+/// The value holding the last segment of `at` in `doc` (the mapping or list it is in).
+fn parent_mut<'a>(doc: &'a mut Value, at: &FieldPath) -> Option<&'a mut Value> {
+    let segs = at.segments();
+    let mut cur = doc;
+    for seg in &segs[..segs.len().saturating_sub(1)] {
+        cur = match seg {
+            Segment::Key(k) => cur.get_mut(k.as_str())?,
+            Segment::Index(i) => cur.get_mut(*i)?,
+        };
+    }
+    Some(cur)
+}
+
+/// Load scenario text taken to come from `path` and build every variant (nothing is run): the loaded
+/// scenario if it can run, else the first refusal, located in the text.
+pub fn load_checked(text: &str, path: &Path) -> Result<CoreScenario, ashev_core::Error> {
+    let core = scenario::load_str(text, path)?;
+    Prepared::all(&core)?;
+    Ok(core)
 }
 
 /// The index of variant `name` in `core`, or a scenario error listing the names.
@@ -220,11 +250,60 @@ impl PyScenario {
                 segs = FieldPath::root().key("variants").index(i).join(&segs);
             }
         }
-        let mut doc = d.doc.clone();
-        segs.set(&mut doc, value)
-            .map_err(|m| Failure::scenario(&d.path, &segs.to_string(), m))?;
-        self.data = d.with_doc(doc)?;
+        if !self.set_in_place(&segs, &value) {
+            let d = &self.data;
+            let mut doc = d.doc.clone();
+            segs.set(&mut doc, value)
+                .map_err(|m| Failure::scenario(&d.path, &segs.to_string(), m))?;
+            self.data = d.with_doc(doc)?;
+        }
         Ok(self.shadowed(&segs))
+    }
+
+    /// `value` set at `at` in place: the document edited where it is and the core's scenario changed in
+    /// the one section of the variants the setting reaches, the parts of their build it reaches
+    /// checked (`Scenario::edit_in_place`); nothing is reloaded or written out. False, with nothing
+    /// changed, where that cannot be done (a setting that is a whole mapping or list, or under one not
+    /// yet written; a sweep; the vehicle) or a check refuses the value: the caller then loads the edited
+    /// document as a whole, which also words the refusal.
+    fn set_in_place(&mut self, at: &FieldPath, value: &Value) -> bool {
+        let d = &mut self.data;
+        let old = at.get(&d.doc).cloned();
+        let fits = match &old {
+            Some(v) => !matches!(v, Value::Mapping(_) | Value::Sequence(_)),
+            None => {
+                !at.is_empty()
+                    && matches!(at.prefix(at.len() - 1).get(&d.doc), Some(Value::Mapping(_)))
+            }
+        };
+        if !fits || at.set(&mut d.doc, value.clone()).is_err() {
+            return false;
+        }
+        let base_dir = d.core.base_dir.clone();
+        let (doc, core) = (&d.doc, &mut d.core);
+        let done = crate::errors::guarded(None, || {
+            Ok(core.edit_in_place(doc, at, |v, section| {
+                Prepared::check_section(v, &base_dir, section).is_ok()
+            }))
+        });
+        if matches!(done, Ok(Some(_))) {
+            d.original = None;
+            return true;
+        }
+        // Undo the document's edit.
+        match old {
+            Some(v) => {
+                let _ = at.set(&mut d.doc, v);
+            }
+            None => {
+                if let (Some(Value::Mapping(m)), Some(Segment::Key(k))) =
+                    (parent_mut(&mut d.doc, at), at.segments().last())
+                {
+                    m.remove(k.as_str());
+                }
+            }
+        }
+        false
     }
 
     /// Whether the setting at `at` (a path into the document) takes no effect.
@@ -342,7 +421,9 @@ impl PyScenario {
     /// Without `variant` the value is written into the base scenario at `path` (missing mappings on
     /// the way are created); note that a variant which sets the same key keeps its own value. With
     /// `variant` it is written into that variant's overrides (`variants[i].<path>`). The changed
-    /// scenario is checked by the core's loader; if it is not valid nothing changes and
+    /// scenario is checked by the core (a scalar setting in place: the section of the variants it
+    /// reaches and the parts of their build it reaches; else the whole document is loaded and every
+    /// variant built); if it is not valid nothing changes and
     /// `ScenarioError` is raised (its line and column are None: the edited scenario has no file).
     ///
     /// Args:
@@ -406,7 +487,16 @@ impl PyScenario {
     fn modes<'py>(&self, py: Python<'py>, variant: &str) -> PyResult<Bound<'py, PyList>> {
         let d = &self.data;
         let i = d.variant_index(variant).map_err(|f| f.into_py(py))?;
-        let Some(found) = modes::modes(&d.core.variants[i]) else {
+        let found = modes::modes(&d.core.variants[i]).map_err(|e| {
+            let f = Failure::core(e);
+            // An edited scenario's lines are not the file's.
+            match d.original {
+                Some(_) => f,
+                None => f.edited(&d.path),
+            }
+            .into_py(py)
+        })?;
+        let Some(found) = found else {
             return Err(Failure::scenario(
                 &d.path,
                 "road",
