@@ -11,6 +11,16 @@ use crate::powertrain::driveline::ShiftSpec;
 use crate::powertrain::engine::thermal_spec::ThermalSpec;
 use crate::powertrain::strategy::spec::StrategySpec;
 
+/// The allowed state of charge at the start of an HEV run, `[low, high]`: the range of
+/// `parallel_hev.soc_initial`, which the zero-ΔSOC iteration keeps its guesses in.
+pub const SOC_INITIAL_RANGE: [f64; 2] = [0.05, 0.95];
+
+/// `soc` checked against [`SOC_INITIAL_RANGE`], as the key `soc_initial`.
+pub fn check_soc_initial(soc: f64) -> check::Check {
+    let [low, high] = SOC_INITIAL_RANGE;
+    check::in_range("soc_initial", soc, low, high, "")
+}
+
 fn default_engine() -> String {
     "fc_si41_emis".to_string()
 }
@@ -235,7 +245,7 @@ impl HevSpec {
                 format!("must be an integer in [1, 1000], got {}", self.modules),
             ));
         }
-        check::in_range("soc_initial", self.soc_initial, 0.05, 0.95, "")?;
+        check_soc_initial(self.soc_initial)?;
         self.strategy.validate().map_err(|e| e.within("strategy"))
     }
 }

@@ -77,10 +77,10 @@ impl Powertrain {
     }
 
     /// The HEV at t = 0 with its battery at `soc` instead of the spec's initial SOC (the zero-ΔSOC
-    /// iteration's handle). `soc` must be in [0.05, 0.95], the range of `soc_initial`; the
+    /// iteration's handle). `soc` must be in [`SOC_INITIAL_RANGE`](super::cars::SOC_INITIAL_RANGE), the range of `soc_initial`; the
     /// conventional car and a powertrain that has stepped are refused.
     pub fn restarted_at_soc(&self, soc: f64) -> Result<Powertrain, crate::error::Invalid> {
-        crate::check::in_range("soc_initial", soc, 0.05, 0.95, "")?;
+        super::cars::check_soc_initial(soc)?;
         if self.totals.time_s != 0.0 {
             return Err(crate::error::Invalid::new(
                 "soc_initial",

@@ -4,7 +4,8 @@
 //! Run 1 starts at the spec's `soc_initial` s₀. Run 2 starts at s₁ = s₀ + f(s₀), the SOC run 1 ended
 //! at (one fixed-point step). From then on the secant through the last two runs,
 //! s_{k+1} = s_k - f(s_k) (s_k - s_{k-1}) / (f(s_k) - f(s_{k-1})), falling back to the fixed-point step
-//! where the two f are equal, every guess clamped to the allowed [0.05, 0.95]. The first run with
+//! where the two f are equal, every guess clamped to the allowed range of `soc_initial`
+//! ([`SOC_INITIAL_RANGE`]). The first run with
 //! |f| <= tolerance is the result, run once more to stream it to a sink that keeps rows (the search
 //! runs stream nothing, and all but the first replay the ride's hand-overs from the first instead of
 //! simulating the ride again: `run.rs`; for a sink that keeps nothing the search run's summary is the result); none within
@@ -13,12 +14,10 @@
 use super::observe::Observer;
 use super::prepare::Prepared;
 use crate::error::{Error, Result};
+use crate::powertrain::cars::SOC_INITIAL_RANGE;
 use crate::powertrain::SocBalance;
 use crate::record::{Sink, Summary};
 use crate::scenario::SocBalanceSpec;
-
-/// The range of an initial SOC (`parallel_hev.soc_initial`).
-const SOC_RANGE: (f64, f64) = (0.05, 0.95);
 
 impl Prepared {
     /// The balanced run (see the module docs).
@@ -97,7 +96,7 @@ impl Prepared {
                 _ => s + f,
             };
             last = Some((s, f));
-            s = next.clamp(SOC_RANGE.0, SOC_RANGE.1);
+            s = next.clamp(SOC_INITIAL_RANGE[0], SOC_INITIAL_RANGE[1]);
         }
         unreachable!("the loop returns on its last run (max_runs >= 2)")
     }
