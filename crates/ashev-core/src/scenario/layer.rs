@@ -4,7 +4,10 @@
 use super::locate::locate_path;
 use super::path::FieldPath;
 use super::refused::Refused;
-use super::source::{invalid_path, serde_failure, short, strip_location, valid_name, Source};
+use super::serde_message::{SerdeMessage, NAMES_WITHHELD};
+use super::source::{
+    invalid_path, read_serde_failure, serde_failure, short, strip_location, valid_name, Source,
+};
 use super::spec::{ScenarioSpec, Variant, VehicleSelection};
 use crate::cycle::CYCLE_KINDS;
 use crate::error::{Error, Invalid, Result};
@@ -130,8 +133,8 @@ pub(super) fn build_variant(
     base_dir: &Path,
 ) -> std::result::Result<Variant, Refused> {
     let spec: ScenarioSpec = serde_path_to_error::deserialize(doc.clone()).map_err(|e| {
-        let (segs, msg) = serde_failure(e);
-        let msg = with_alternatives(&doc, &segs, msg);
+        let (segs, msg, kind) = read_serde_failure(e);
+        let msg = with_alternatives(&doc, &segs, msg, &kind);
         Refused::At(segs, msg)
     })?;
     let vehicle = resolve_vehicle(&spec.vehicle, base_dir, src, vi).map_err(Refused::Vehicle)?;
@@ -154,28 +157,27 @@ pub(super) fn build_variant(
 }
 
 /// A value of the wrong type where one of a list of names belongs (`suspension: {mode: 1}`): serde
-/// names no alternatives then, so the document is read once more with a name that is none of them at
-/// that field, and the list serde gives for it is added.
-fn with_alternatives(doc: &Value, at: &FieldPath, msg: String) -> String {
-    if !msg.ends_with("expected one of the allowed names") {
+/// names no alternatives then ([`SerdeMessage::names_withheld`]), so the document is read once more
+/// with a name that is none of them at that field, and the list serde gives for it
+/// ([`SerdeMessage::UnknownVariant`]) is added.
+fn with_alternatives(doc: &Value, at: &FieldPath, msg: String, kind: &SerdeMessage) -> String {
+    if !kind.names_withheld() {
         return msg;
     }
     let mut probe = doc.clone();
     if at.set(&mut probe, Value::String("\u{1}".into())).is_err() {
         return msg;
     }
-    match serde_path_to_error::deserialize::<_, ScenarioSpec>(probe) {
-        Err(e) => {
-            let (_, again) = serde_failure(e);
-            // `unknown variant `\u{1}`, expected `a` or `b`` (or `expected one of `a`, `b`, `c``).
-            match again.split_once("`, expected ") {
-                Some((head, list)) if head.starts_with("unknown variant") => {
-                    format!("{}{list}", msg.trim_end_matches("one of the allowed names"))
-                }
-                _ => msg,
-            }
-        }
-        Ok(_) => msg,
+    let Err(e) = serde_path_to_error::deserialize::<_, ScenarioSpec>(probe) else {
+        return msg;
+    };
+    let SerdeMessage::UnknownVariant { names } = read_serde_failure(e).2 else {
+        return msg;
+    };
+    // `invalid type: integer `1`, expected ` and `` `passive` or `skyhook` ``.
+    match msg.strip_suffix(NAMES_WITHHELD) {
+        Some(head) => format!("{head}{names}"),
+        None => msg,
     }
 }
 

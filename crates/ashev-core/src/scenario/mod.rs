@@ -27,6 +27,7 @@ pub mod path;
 mod refused;
 mod run_length;
 pub mod schema;
+mod serde_message;
 pub mod shadow;
 mod source;
 mod spec;

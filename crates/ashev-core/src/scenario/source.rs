@@ -1,9 +1,11 @@
 //! The text being loaded and how an error points into it: a field path from a serde failure or a check,
 //! the field's line and column (in the variant's override when the value came from there), and the small
-//! text helpers of the messages.
+//! text helpers of the messages (serde's own wording is read in [`super::serde_message`]).
 
 use super::locate::Positions;
 use super::path::{FieldPath, Segment};
+pub(super) use super::serde_message::{plain, strip_location};
+use super::serde_message::{split_path, SerdeMessage};
 use crate::error::{Error, Invalid};
 use serde_yaml::Value;
 use std::path::Path;
@@ -12,6 +14,14 @@ use std::path::Path;
 pub(super) fn serde_failure(
     e: serde_path_to_error::Error<serde_yaml::Error>,
 ) -> (FieldPath, String) {
+    let (segs, msg, _) = read_serde_failure(e);
+    (segs, msg)
+}
+
+/// A serde_path_to_error failure as (field path, message in the YAML's terms, the message's kind).
+pub(super) fn read_serde_failure(
+    e: serde_path_to_error::Error<serde_yaml::Error>,
+) -> (FieldPath, String, SerdeMessage) {
     let mut segs = Vec::new();
     for s in e.path().iter() {
         match s {
@@ -23,21 +33,20 @@ pub(super) fn serde_failure(
             serde_path_to_error::Segment::Unknown => {}
         }
     }
-    let msg = plain(&strip_location(&e.into_inner().to_string()));
+    let text = strip_location(&e.into_inner().to_string());
+    let (node, body) = split_path(&text);
+    let kind = SerdeMessage::read(body);
     // The unknown (or missing) key itself is the field to point at.
-    if let Some(rest) = msg
-        .strip_prefix("unknown field `")
-        .or_else(|| msg.strip_prefix("missing field `"))
+    if let (None, SerdeMessage::UnknownField { key } | SerdeMessage::MissingField { key }) =
+        (node, &kind)
     {
-        if let Some(end) = rest.find('`') {
-            let key = Segment::Key(rest[..end].to_string());
-            // Paths through a `try_from` section already end at the key.
-            if segs.last() != Some(&key) {
-                segs.push(key);
-            }
+        let key = Segment::Key(key.clone());
+        // Paths through a `try_from` section already end at the key.
+        if segs.last() != Some(&key) {
+            segs.push(key);
         }
     }
-    (segs.into(), msg)
+    (segs.into(), plain(&text), kind)
 }
 
 /// The field an [`Invalid`] names, as a path (the root if it names none).
@@ -100,74 +109,4 @@ pub(super) fn short(v: &Value) -> String {
     serde_yaml::to_string(v)
         .map(|s| s.trim().to_string())
         .unwrap_or_default()
-}
-
-/// serde_yaml appends " at line L column C" of the value it was reading; ours is better placed.
-pub(super) fn strip_location(msg: &str) -> String {
-    match msg.find(" at line ") {
-        Some(p) => msg[..p].to_string(),
-        None => msg.to_string(),
-    }
-}
-
-/// serde's wording without the Rust internals it leaks (type names, `u128`, `Value::Tagged`), in terms
-/// of the YAML the user wrote.
-pub(super) fn plain(msg: &str) -> String {
-    // serde_yaml may put the node's path in front (`simulation.dt_s: invalid type: ...`).
-    if let Some((path, rest)) = msg.split_once(": ") {
-        if !path.is_empty()
-            && path
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c))
-        {
-            return format!("{path}: {}", plain_message(rest));
-        }
-    }
-    plain_message(msg)
-}
-
-fn plain_message(msg: &str) -> String {
-    // `invalid type: integer `1e30...` as u128, expected any YAML value`: too large for any number.
-    if let Some(rest) = msg.strip_prefix("invalid type: integer `") {
-        if let Some((n, _)) = rest.split_once("` as u128") {
-            return format!("the integer {n} is out of range (integers up to 2^64 - 1 are read)");
-        }
-    }
-    // `invalid type: string "1e400", expected f64`: a number beyond the largest f64 reads as text.
-    if let Some(rest) = msg.strip_prefix("invalid type: string \"") {
-        if let Some((text, expected)) = rest.split_once("\", expected ") {
-            if text.parse::<f64>().is_ok_and(f64::is_infinite) {
-                return format!(
-                    "the number {text} is out of range (a number must be at most 1.8e308 in magnitude)"
-                );
-            }
-            if let Some(what) = expected_in_yaml(expected) {
-                return format!("invalid type: string \"{text}\", expected {what}");
-            }
-        }
-    }
-    // `..., expected struct RawRoadSpec` / `expected a Value::Tagged enum` / `expected f64`.
-    if let Some((head, expected)) = msg.rsplit_once(", expected ") {
-        if let Some(what) = expected_in_yaml(expected) {
-            return format!("{head}, expected {what}");
-        }
-    }
-    msg.to_string()
-}
-
-/// What serde's `expected ...` of a Rust type means in YAML; None when it already reads as YAML.
-fn expected_in_yaml(expected: &str) -> Option<&'static str> {
-    if expected.starts_with("struct ") || expected == "a map" {
-        Some("a mapping (key: value)")
-    } else if expected.contains("Value::Tagged") || expected.starts_with("enum ") {
-        Some("one of the allowed names")
-    } else if expected == "f64" || expected == "f32" {
-        Some("a number")
-    } else if ["u8", "u16", "u32", "u64", "usize"].contains(&expected) {
-        Some("a non-negative integer")
-    } else if ["i8", "i16", "i32", "i64", "isize"].contains(&expected) {
-        Some("an integer")
-    } else {
-        None
-    }
 }
