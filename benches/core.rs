@@ -15,9 +15,7 @@ use ashev_core::numerics::table::{Extrapolation, Table1, Table2};
 use ashev_core::output::{CsvSink, McapSink, TeeSink};
 use ashev_core::powertrain::{AsLoad, Powertrain};
 use ashev_core::record::{NullSink, Sink};
-use ashev_core::ride::{
-    Carry, CornerOutputs, ExactStep, RideModel, State, SuspensionMode, SuspensionSpec,
-};
+use ashev_core::ride::{Carry, CornerOutputs, ExactStep, RideModel, State, SuspensionSpec};
 use ashev_core::scenario::{self, Integrator, Scenario};
 use ashev_core::sim::Prepared;
 use ashev_core::vehicle::Vehicle;
@@ -104,10 +102,7 @@ fn ride_step(c: &mut Criterion) {
             .text,
     )
     .unwrap();
-    let spec = SuspensionSpec {
-        mode: SuspensionMode::Skyhook,
-        ..SuspensionSpec::default()
-    };
+    let spec = SuspensionSpec::skyhook(2500.0);
     let model = RideModel::new(&v.ride, &spec);
     let road = [0.01, -0.005, 0.002, 0.0];
     let mut x = State::zeros();

@@ -2,9 +2,7 @@
 //! the eigen-analysis of the model's own matrices (free response), and energy conservation.
 
 use ashev_core::numerics::rk4;
-use ashev_core::ride::{
-    Mode, RideModel, State, SuspensionMode, SuspensionSpec, I_ACT_NET_J, I_DAMPER_J, N_MECH,
-};
+use ashev_core::ride::{Mode, RideModel, State, SuspensionSpec, I_ACT_NET_J, I_DAMPER_J, N_MECH};
 use ashev_core::vehicle::{RideParams, Vehicle};
 use nalgebra::{Matrix4, Vector4};
 
@@ -19,10 +17,7 @@ fn car() -> RideParams {
 }
 
 fn skyhook() -> SuspensionSpec {
-    SuspensionSpec {
-        mode: SuspensionMode::Skyhook,
-        ..SuspensionSpec::default()
-    }
+    SuspensionSpec::skyhook(2500.0)
 }
 
 /// Linear quarter car (body quarter mass over one front wheel): x = [z_s, z_u, ż_s, ż_u].
@@ -159,10 +154,7 @@ fn check_free_response(model: &RideModel, mode: &Mode) {
 /// A skyhook gain low enough that every body mode still oscillates (at the default 2500 N s/m pitch and
 /// roll are over-damped, so there is no frequency to compare).
 fn light_skyhook() -> SuspensionSpec {
-    SuspensionSpec {
-        c_sky_n_s_per_m: 800.0,
-        ..skyhook()
-    }
+    SuspensionSpec::skyhook(800.0)
 }
 
 #[test]

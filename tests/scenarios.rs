@@ -173,7 +173,7 @@ fn the_channels_end_with_the_last_step_whatever_the_decimation() {
 #[test]
 fn a_scenario_built_in_rust_runs_as_the_same_scenario_loaded_from_yaml() {
     use ashev_core::cycle::CycleSpec;
-    use ashev_core::ride::{SuspensionMode, SuspensionSpec};
+    use ashev_core::ride::SuspensionSpec;
     use ashev_core::road::{BumpTracks, BumpsSpec, RoadSpec};
     use ashev_core::scenario::{ScenarioBuilder, SimulationSpec, VehicleSelection};
 
@@ -188,10 +188,7 @@ fn a_scenario_built_in_rust_runs_as_the_same_scenario_loaded_from_yaml() {
             tracks: BumpTracks::Both,
         }))
         .cycle(CycleSpec::constant(40.0, 30.0))
-        .suspension(SuspensionSpec {
-            mode: SuspensionMode::Passive,
-            ..SuspensionSpec::default()
-        })
+        .suspension(SuspensionSpec::default())
         .simulation(SimulationSpec {
             dt_s: 0.001,
             output_decimation: 10,

@@ -93,7 +93,7 @@ fn grid_is_the_product_point_major_with_names_from_the_values() {
     // The swept value is the last layer: variant b's own 1234 N s/m is replaced.
     for (v, run) in s.variants.iter().zip(&sw.runs) {
         let c = sw.points[run.point].values[0].as_f64().unwrap();
-        assert_eq!(v.spec.suspension.c_sky_n_s_per_m, c, "{}", v.name);
+        assert_eq!(v.spec.suspension.c_sky_as_written(), c, "{}", v.name);
         let k = sw.points[run.point].values[1].as_f64().unwrap();
         assert_eq!(v.spec.suspension.active_spring_scale, k, "{}", v.name);
     }

@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 /// The keys naming a control law: `control:` holds exactly one of them.
 pub const CONTROL_KINDS: [&str; 5] = ["skyhook", "groundhook", "hybrid", "semi_active", "lqr"];
 
-/// Largest gain accepted for any law, N s/m (the limit `c_sky_n_s_per_m` had already).
+/// Largest gain accepted for any law, N s/m (the shorthand's `c_sky_n_s_per_m` too).
 const GAIN_MAX: f64 = 1e6;
 
 /// The control law under `suspension.control`.
@@ -226,7 +226,8 @@ impl From<ControlSpec> for RawControlSpec {
     }
 }
 
-fn gain(field: &str, v: f64) -> Result<(), Invalid> {
+/// A gain checked against [0, [`GAIN_MAX`]] N s/m as the key `field`.
+pub(super) fn gain(field: &str, v: f64) -> Result<(), Invalid> {
     check::in_range(field, v, 0.0, GAIN_MAX, "N s/m")
 }
 
@@ -345,16 +346,24 @@ impl ControlSpec {
         r.map_err(|e| e.within(self.kind()))
     }
 
-    /// `(a, b)` of a linear velocity law `F = -a ż_b + b ż_w` (skyhook, groundhook, hybrid), N s/m.
-    pub fn velocity_gains(&self) -> Option<(f64, f64)> {
+    /// `true` for a fully active law (an actuator beside the passive damper, the springs scaled by
+    /// `active_spring_scale`); `false` for the semi-active damper, which replaces the passive one.
+    pub fn fully_active(&self) -> bool {
         match self {
-            ControlSpec::Skyhook(s) => Some((s.c_sky_n_s_per_m, 0.0)),
-            ControlSpec::Groundhook(s) => Some((0.0, s.c_gnd_n_s_per_m)),
-            ControlSpec::Hybrid(s) => Some((
-                s.alpha * s.c_sky_n_s_per_m,
-                (1.0 - s.alpha) * s.c_gnd_n_s_per_m,
-            )),
-            ControlSpec::SemiActive(_) | ControlSpec::Lqr(_) => None,
+            ControlSpec::Skyhook(_)
+            | ControlSpec::Groundhook(_)
+            | ControlSpec::Hybrid(_)
+            | ControlSpec::Lqr(_) => true,
+            ControlSpec::SemiActive(_) => false,
+        }
+    }
+
+    /// `true` if the law's section has a skyhook gain `c_sky_n_s_per_m`.
+    pub fn has_skyhook_gain(&self) -> bool {
+        match self {
+            ControlSpec::Skyhook(_) | ControlSpec::Hybrid(_) => true,
+            ControlSpec::SemiActive(s) => s.c_sky_n_s_per_m.is_some(),
+            ControlSpec::Groundhook(_) | ControlSpec::Lqr(_) => false,
         }
     }
 

@@ -149,7 +149,7 @@ impl ExactStep {
                 unclipped.act.law = Law::Velocity(sa.desired.clone());
                 unclipped.state_matrix()
             }
-            _ => model.state_matrix(),
+            Law::Passive | Law::Velocity(_) | Law::Lqr(_) => model.state_matrix(),
         };
         let mut e = SMatrix::<f64, N_MECH, 4>::zeros();
         for c in 0..4 {

@@ -80,7 +80,7 @@ impl RideModel {
         m[(I_ROLL, I_ROLL)] = self.i_x;
         let c_semi = match self.act.law {
             Law::SemiActive(ref l) => l.c_max,
-            _ => 0.0,
+            Law::Passive | Law::Velocity(_) | Law::Lqr(_) => 0.0,
         };
         for (corner, &w) in I_WHEEL.iter().enumerate() {
             m[(w, w)] = self.m_u[corner];

@@ -71,7 +71,7 @@ pub use layout::{
 };
 pub use linear::{DofMatrix, Mode};
 pub use model::{CornerOutputs, RideModel};
-pub use spec::{SuspensionMode, SuspensionSpec};
+pub use spec::{RawSuspensionSpec, Shorthand, SuspensionMode, SuspensionSpec};
 
 #[cfg(test)]
 mod tests;

@@ -172,7 +172,7 @@ impl RideModel {
         };
         let a = &s.actuator;
         model.act = Actuation {
-            law: match &law {
+            law: match law {
                 ControlSpec::SemiActive(sa) => {
                     let (ga, gb) = sa.desired_gains();
                     Law::SemiActive(SemiActive {
@@ -181,11 +181,19 @@ impl RideModel {
                         c_max: sa.c_max_n_s_per_m,
                     })
                 }
-                ControlSpec::Lqr(_) => Law::Passive, // designed below, on the open loop
-                other => {
-                    let (ga, gb) = other.velocity_gains().unwrap_or((0.0, 0.0));
-                    Law::Velocity(Velocity { a: ga, b: gb })
-                }
+                ControlSpec::Lqr(_) => Law::Passive, // designed by `build`, on this open loop
+                ControlSpec::Skyhook(s) => Law::Velocity(Velocity {
+                    a: s.c_sky_n_s_per_m,
+                    b: 0.0,
+                }),
+                ControlSpec::Groundhook(s) => Law::Velocity(Velocity {
+                    a: 0.0,
+                    b: s.c_gnd_n_s_per_m,
+                }),
+                ControlSpec::Hybrid(s) => Law::Velocity(Velocity {
+                    a: s.alpha * s.c_sky_n_s_per_m,
+                    b: (1.0 - s.alpha) * s.c_gnd_n_s_per_m,
+                }),
             },
             force_max_n: a.force_max_n.unwrap_or(f64::INFINITY),
             limited: a.force_max_n.is_some(),
@@ -223,7 +231,7 @@ impl RideModel {
     pub fn lqr_gain(&self) -> Option<SMatrix<f64, 4, N_MECH>> {
         match &self.act.law {
             Law::Lqr(k) => Some(k.k),
-            _ => None,
+            Law::Passive | Law::Velocity(_) | Law::SemiActive(_) => None,
         }
     }
 

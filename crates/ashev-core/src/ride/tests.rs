@@ -64,13 +64,7 @@ fn busy_state(seed: u64) -> (State, [f64; 4]) {
 
 #[test]
 fn derivative_and_rk4_step_equal_the_formulas_of_the_module_docs() {
-    for spec in [
-        SuspensionSpec::default(),
-        SuspensionSpec {
-            mode: SuspensionMode::Skyhook,
-            ..SuspensionSpec::default()
-        },
-    ] {
+    for spec in [SuspensionSpec::default(), SuspensionSpec::skyhook(2500.0)] {
         let m = RideModel::new(&params(), &spec);
         for seed in 0..50 {
             let (x, zr) = busy_state(seed);
@@ -391,4 +385,111 @@ fn an_lqr_whose_lagged_closed_loop_is_unstable_is_refused_at_build() {
     let e = RideModel::build(&params(), &spec, 9.81).unwrap_err();
     assert_eq!(e.field, "control.lqr");
     assert!(e.message.contains("not stable"), "{}", e.message);
+}
+
+/// `yaml` (a `suspension:` mapping) read as a [`SuspensionSpec`].
+fn suspension(yaml: &str) -> SuspensionSpec {
+    serde_yaml::from_str(yaml).unwrap()
+}
+
+#[test]
+fn the_shorthand_is_the_skyhook_law_after_the_parse_and_is_written_back_as_written() {
+    let short = suspension("{mode: skyhook, c_sky_n_s_per_m: 3000}");
+    let long = suspension("{control: {skyhook: {c_sky_n_s_per_m: 3000}}}");
+    let law = Some(ControlSpec::Skyhook(SkyhookSpec {
+        c_sky_n_s_per_m: 3000.0,
+    }));
+    assert_eq!(short.control, law);
+    assert_eq!(long.control, law);
+    assert_eq!(short.shorthand, Shorthand::Skyhook);
+    // One form, one model: both spellings step the same derivative, bit for bit.
+    let (a, b) = (
+        RideModel::new(&params(), &short),
+        RideModel::new(&params(), &long),
+    );
+    for seed in 0..5 {
+        let (x, zr) = busy_state(seed);
+        assert_eq!(a.derivative(&x, &zr), b.derivative(&x, &zr));
+    }
+    // Written back in the file's own spelling (a sweep point and Python's `get` layer over it).
+    let written = |s: &SuspensionSpec| serde_yaml::to_value(s).unwrap();
+    let want = |y: &str| serde_yaml::from_str::<serde_yaml::Value>(y).unwrap();
+    assert_eq!(
+        written(&short),
+        want("{mode: skyhook, c_sky_n_s_per_m: 3000.0, active_spring_scale: 0.75, actuator_efficiency: 1.0}")
+    );
+    assert_eq!(
+        written(&long),
+        want("{mode: passive, c_sky_n_s_per_m: 2500.0, active_spring_scale: 0.75, actuator_efficiency: 1.0, control: {skyhook: {c_sky_n_s_per_m: 3000.0}}}")
+    );
+    let passive = suspension("{c_sky_n_s_per_m: 1234}");
+    assert_eq!(passive.control, None);
+    assert_eq!(
+        written(&passive).get("c_sky_n_s_per_m"),
+        Some(&1234.0.into())
+    );
+    assert_eq!(suspension(&serde_yaml::to_string(&short).unwrap()), short);
+    // The table labels of the two spellings (as the golden summaries have them).
+    assert_eq!(short.describe(), "skyhook C_sky 3000 N s/m, springs x0.75");
+    assert_eq!(long.describe(), "skyhook C_sky 3000 N s/m");
+    assert_eq!(SuspensionSpec::skyhook(3000.0), short);
+}
+
+#[test]
+fn the_shorthands_keys_are_refused_where_the_file_wrote_them() {
+    let field = |yaml: &str| suspension(yaml).validate().unwrap_err().field;
+    assert_eq!(
+        field("{mode: skyhook, c_sky_n_s_per_m: -1}"),
+        "c_sky_n_s_per_m"
+    );
+    // Read by no law, and still range-checked (as it always was).
+    assert_eq!(field("{c_sky_n_s_per_m: 2e6}"), "c_sky_n_s_per_m");
+    assert_eq!(
+        field("{c_sky_n_s_per_m: -1, control: {lqr: {}}}"),
+        "c_sky_n_s_per_m"
+    );
+    let twice = suspension("{mode: skyhook, control: {groundhook: {c_gnd_n_s_per_m: 1}}}");
+    assert!(matches!(twice.shorthand, Shorthand::Twice { .. }));
+    let e = twice.validate().unwrap_err();
+    assert_eq!(e.field, "control");
+    assert!(e.message.contains("a law is given twice"), "{}", e.message);
+    assert!(suspension("{mode: passive, control: {lqr: {}}}")
+        .validate()
+        .is_ok());
+}
+
+#[test]
+fn the_keys_a_suspension_does_not_read_and_the_law_key_that_replaces_one() {
+    let long = suspension("{control: {skyhook: {c_sky_n_s_per_m: 3000}}}");
+    assert_eq!(long.unused_fields(), ["mode", "c_sky_n_s_per_m"]);
+    assert_eq!(
+        long.law_key_for("c_sky_n_s_per_m").as_deref(),
+        Some("control.skyhook.c_sky_n_s_per_m")
+    );
+    let short = suspension("{mode: skyhook}");
+    assert!(short.unused_fields().is_empty());
+    assert_eq!(short.law_key_for("c_sky_n_s_per_m"), None);
+    let ground = suspension("{control: {groundhook: {c_gnd_n_s_per_m: 1}}}");
+    assert_eq!(ground.law_key_for("c_sky_n_s_per_m"), None);
+    let semi = suspension(
+        "{control: {semi_active: {law: skyhook, c_sky_n_s_per_m: 1, c_min_n_s_per_m: 0, c_max_n_s_per_m: 10}}}",
+    );
+    assert_eq!(
+        semi.unused_fields(),
+        ["mode", "c_sky_n_s_per_m", "active_spring_scale"]
+    );
+    assert_eq!(
+        semi.law_key_for("c_sky_n_s_per_m").as_deref(),
+        Some("control.semi_active.c_sky_n_s_per_m")
+    );
+    assert_eq!(
+        SuspensionSpec::default().unused_fields(),
+        [
+            "c_sky_n_s_per_m",
+            "active_spring_scale",
+            "actuator_efficiency",
+            "actuator",
+            "regeneration"
+        ]
+    );
 }

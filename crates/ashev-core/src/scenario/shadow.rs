@@ -183,10 +183,7 @@ fn ignored_by(path: &FieldPath, runs: &[&Variant]) -> Option<String> {
     if section != "suspension" || runs.is_empty() {
         return None;
     }
-    let unused = |v: &Variant| {
-        let s = &v.spec.suspension;
-        s.unused_fields().contains(&field.as_str()) || (field == "mode" && s.control.is_some())
-    };
+    let unused = |v: &Variant| v.spec.suspension.unused_fields().contains(&field.as_str());
     runs.iter().all(|v| unused(v)).then(|| {
         let s = &runs[0].spec.suspension;
         format!("ignores it (its suspension: {})", s.describe())

@@ -22,8 +22,9 @@
 //!
 //! Each key must be a setting the variant uses: its parent must exist in the variant's layered spec
 //! (defaults filled in; for `vehicle.ride.*` and `vehicle.road_load.*`, in the resolved vehicle), and a
-//! suspension field must be used by the variant's mode ([`SuspensionSpec::unused_fields`]); otherwise
-//! the sweep is refused, pointing at the axis. Every point of every variant is checked as a variant
+//! suspension field must be read by the variant's suspension ([`SuspensionSpec::unused_fields`]; the
+//! shorthand's `c_sky_n_s_per_m` over a law written under `control:` is refused naming that law's own
+//! key); otherwise the sweep is refused, pointing at the axis. Every point of every variant is checked as a variant
 //! is; a value the checks refuse is reported at its axis with the point's name.
 //!
 //! [`SuspensionSpec::unused_fields`]: crate::ride::SuspensionSpec::unused_fields
@@ -234,8 +235,19 @@ pub(super) fn apply(
         })?;
         let vehicle = serde_yaml::to_value(&v.vehicle).unwrap_or(Value::Null);
         for (k, p) in keys.iter().zip(&paths) {
-            if let Some(why) = unused(v, p, &doc, &vehicle) {
-                return Err(src.error(None, &at(&["axes", k]), format!("variant `{}` does not use `{k}`: {why}; sweep a key every variant uses, or move the variant to its own scenario", v.name)));
+            if let Some(Unused { why, key }) = unused(v, p, &doc, &vehicle) {
+                let fix = match key {
+                    Some(key) => format!("its law's own key is `{key}`: sweep that"),
+                    None => {
+                        "sweep a key every variant uses, or move the variant to its own scenario"
+                            .to_string()
+                    }
+                };
+                return Err(src.error(
+                    None,
+                    &at(&["axes", k]),
+                    format!("variant `{}` does not use `{k}`: {why}; {fix}", v.name),
+                ));
             }
         }
         layered.push(doc);
@@ -289,8 +301,18 @@ pub(super) fn apply(
     Ok((variants, runs))
 }
 
+/// Why a variant does not use a swept setting.
+struct Unused {
+    /// Why, for the message.
+    why: String,
+    /// The key that sets what the swept key means for this variant, if it has one (the skyhook gain of
+    /// a law written under `control:`).
+    key: Option<String>,
+}
+
 /// Why variant `v` does not use the setting at `p` (None: it does).
-fn unused(v: &Variant, p: &FieldPath, doc: &Value, vehicle: &Value) -> Option<String> {
+fn unused(v: &Variant, p: &FieldPath, doc: &Value, vehicle: &Value) -> Option<Unused> {
+    let because = |why: String| Unused { why, key: None };
     let segs = p.segments();
     let parent = p.prefix(segs.len().saturating_sub(1));
     let in_vehicle = p.starts_with_key("vehicle")
@@ -302,18 +324,19 @@ fn unused(v: &Variant, p: &FieldPath, doc: &Value, vehicle: &Value) -> Option<St
         false => parent.get(doc).is_some(),
     };
     if !exists {
-        return Some(format!("it has no `{parent}`"));
+        return Some(because(format!("it has no `{parent}`")));
     }
     if p.starts_with_key("suspension") && segs.len() == 2 {
         if v.spec.road.is_none() {
-            return Some("it simulates no ride (no road)".into());
+            return Some(because("it simulates no ride (no road)".into()));
         }
         if let Segment::Key(field) = &segs[1] {
-            if v.spec.suspension.unused_fields().contains(&field.as_str()) {
-                return Some(format!(
-                    "its suspension mode ({}) does not use it",
-                    v.spec.suspension.describe()
-                ));
+            let s = &v.spec.suspension;
+            if s.unused_fields().contains(&field.as_str()) {
+                return Some(Unused {
+                    why: format!("its suspension ({}) does not read it", s.describe()),
+                    key: s.law_key_for(field).map(|k| format!("suspension.{k}")),
+                });
             }
         }
     }

@@ -239,3 +239,78 @@ fn anchors_and_tags() {
         Some((2, 3))
     );
 }
+
+const RIDE: &str = "version: 1\nvehicle: {base: small_car}\nroad: {bumps: {height_m: 0.05}}\n\
+                    cycle: {constant: {speed_kmh: 40, duration_s: 1}}\n";
+
+/// The variants of `RIDE` with `suspension` (a flow mapping) in the base and `variant` (a flow mapping)
+/// as the one variant's suspension.
+fn layered(base: &str, variant: &str) -> crate::error::Result<super::Scenario> {
+    let text =
+        format!("{RIDE}suspension: {base}\nvariants:\n  - name: v\n    suspension: {variant}\n");
+    super::load_str(&text, std::path::Path::new("l.yaml"))
+}
+
+#[test]
+fn a_variants_mode_over_a_bases_control_and_the_reverse_mean_what_the_merged_file_says() {
+    use crate::ride::{ControlSpec, Shorthand};
+    // `mode: skyhook` over a base's law, or a law over a base's `mode: skyhook`: the law given twice.
+    for (base, variant) in [
+        ("{control: {lqr: {}}}", "{mode: skyhook}"),
+        (
+            "{mode: skyhook}",
+            "{control: {groundhook: {c_gnd_n_s_per_m: 1000}}}",
+        ),
+    ] {
+        let e = layered(base, variant).unwrap_err().to_string();
+        assert!(
+            e.contains("a law is given twice"),
+            "{base} + {variant}: {e}"
+        );
+        assert!(e.contains("suspension.control"), "{base} + {variant}: {e}");
+    }
+    // `mode: passive` over a base's law keeps the law; over a base's shorthand it is passive.
+    let sc = layered("{control: {lqr: {}}}", "{mode: passive}").unwrap();
+    assert!(matches!(
+        sc.variants[0].spec.suspension.control,
+        Some(ControlSpec::Lqr(_))
+    ));
+    let sc = layered("{mode: skyhook, c_sky_n_s_per_m: 3000}", "{mode: passive}").unwrap();
+    let s = &sc.variants[0].spec.suspension;
+    assert_eq!(s.control, None);
+    assert_eq!(s.c_sky_as_written(), 3000.0);
+    // A gain over a base's shorthand is the shorthand law's gain.
+    let sc = layered("{mode: skyhook}", "{c_sky_n_s_per_m: 1200}").unwrap();
+    let s = &sc.variants[0].spec.suspension;
+    assert_eq!(s.shorthand, Shorthand::Skyhook);
+    assert!(
+        matches!(&s.control, Some(ControlSpec::Skyhook(k)) if k.c_sky_n_s_per_m == 1200.0),
+        "{s:?}"
+    );
+}
+
+#[test]
+fn a_sweep_of_the_shorthands_gain_over_a_law_under_control_names_the_laws_key() {
+    let text = format!(
+        "{RIDE}suspension: {{control: {{skyhook: {{c_sky_n_s_per_m: 2500}}}}}}\n\
+         sweep:\n  axes:\n    suspension.c_sky_n_s_per_m: [1000, 2000]\n"
+    );
+    let e = super::load_str(&text, std::path::Path::new("s.yaml"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("s.yaml:8:5: sweep.axes.suspension.c_sky_n_s_per_m: "),
+        "{e}"
+    );
+    assert!(
+        e.contains("its law's own key is `suspension.control.skyhook.c_sky_n_s_per_m`: sweep that"),
+        "{e}"
+    );
+    // That key sweeps.
+    let text = text.replace(
+        "suspension.c_sky_n_s_per_m:",
+        "suspension.control.skyhook.c_sky_n_s_per_m:",
+    );
+    let sc = super::load_str(&text, std::path::Path::new("s.yaml")).unwrap();
+    assert_eq!(sc.variants.len(), 2);
+}
