@@ -15,6 +15,9 @@ use crate::powertrain::strategy::spec::StrategySpec;
 /// `parallel_hev.soc_initial`, which the zero-ΔSOC iteration keeps its guesses in.
 pub const SOC_INITIAL_RANGE: [f64; 2] = [0.05, 0.95];
 
+/// The most battery modules in series (`parallel_hev.modules`).
+const MODULES_MAX: u32 = 1000;
+
 /// `soc` checked against [`SOC_INITIAL_RANGE`], as the key `soc_initial`.
 pub fn check_soc_initial(soc: f64) -> check::Check {
     let [low, high] = SOC_INITIAL_RANGE;
@@ -239,10 +242,13 @@ impl HevSpec {
             20.0,
             "",
         )?;
-        if self.modules == 0 || self.modules > 1000 {
+        if !(1..=MODULES_MAX).contains(&self.modules) {
             return Err(Invalid::new(
                 "modules",
-                format!("must be an integer in [1, 1000], got {}", self.modules),
+                format!(
+                    "must be an integer in [1, {MODULES_MAX}], got {}",
+                    self.modules
+                ),
             ));
         }
         check_soc_initial(self.soc_initial)?;

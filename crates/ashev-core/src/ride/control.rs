@@ -21,6 +21,9 @@ pub const CONTROL_KINDS: [&str; 5] = ["skyhook", "groundhook", "hybrid", "semi_a
 /// Largest gain accepted for any law, N s/m (the shorthand's `c_sky_n_s_per_m` too).
 const GAIN_MAX: f64 = 1e6;
 
+/// Hardest damping a semi-active damper may be given, N s/m (its `c_min` and `c_max`).
+const DAMPING_MAX_N_S_PER_M: f64 = 1e5;
+
 /// The control law under `suspension.control`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawControlSpec", into = "RawControlSpec")]
@@ -286,17 +289,19 @@ impl SemiActiveSpec {
                 check::in_range("alpha", needed("alpha", alpha, name)?, 0.0, 1.0, "")?;
             }
         }
-        check::in_range("c_min_n_s_per_m", self.c_min_n_s_per_m, 0.0, 1e5, "N s/m")?;
+        let hi = DAMPING_MAX_N_S_PER_M;
+        check::in_range("c_min_n_s_per_m", self.c_min_n_s_per_m, 0.0, hi, "N s/m")?;
         let lo = self.c_min_n_s_per_m;
         if !(self.c_max_n_s_per_m.is_finite()
             && self.c_max_n_s_per_m >= lo
             && self.c_max_n_s_per_m > 0.0
-            && self.c_max_n_s_per_m <= 1e5)
+            && self.c_max_n_s_per_m <= hi)
         {
             return Err(Invalid::new(
                 "c_max_n_s_per_m",
                 format!(
-                    "must be in [c_min_n_s_per_m = {lo}, 100000] N s/m and > 0, got {}",
+                    "must be in [c_min_n_s_per_m = {lo}, {}] N s/m and > 0, got {}",
+                    check::num(hi),
                     check::num(self.c_max_n_s_per_m)
                 ),
             ));

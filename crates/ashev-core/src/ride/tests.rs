@@ -18,7 +18,9 @@ fn derivative_reference(m: &RideModel, x: &State, zr: &[f64; 4]) -> State {
     // The law's gains from the spec side: skyhook `a = C_sky`, groundhook `b = C_gnd`.
     let (a, b) = match &m.act.law {
         super::law::Law::Velocity(l) => (l.a, l.b),
-        _ => (0.0, 0.0),
+        super::law::Law::Passive | super::law::Law::SemiActive(_) | super::law::Law::Lqr(_) => {
+            (0.0, 0.0)
+        }
     };
     let mut d = State::zeros();
     for k in 0..N_DOF {
