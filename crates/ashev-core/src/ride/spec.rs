@@ -83,11 +83,11 @@ pub struct SuspensionSpec {
     /// The control law in force; `None`: passive (springs and dampers only). The shorthand
     /// `mode: skyhook` is the `skyhook` law here.
     pub control: Option<ControlSpec>,
-    /// Factor on the spring rates under a fully active law (every law but `semi_active`), in (0, 2]
-    /// (default 0.75, the study's ¾ springs).
+    /// Factor on the spring rates under a fully active law (every law but `semi_active`; default 0.75,
+    /// the study's ¾ springs; range in [`SuspensionSpec::validate`]).
     pub active_spring_scale: f64,
-    /// Supply efficiency η of the ideal actuator: the supply delivers `max(P, 0) / η`, in (0, 1]
-    /// (default 1, as the study).
+    /// Supply efficiency η of the ideal actuator: the supply delivers `max(P, 0) / η` (default 1, as
+    /// the study).
     pub actuator_efficiency: f64,
     /// Force limit, lag and electrical model of the actuators.
     pub actuator: ActuatorSpec,
