@@ -33,6 +33,7 @@ mod origin;
 pub mod path;
 mod refused;
 pub mod schema;
+mod serde_message;
 pub mod shadow;
 mod source;
 mod spec;
