@@ -28,6 +28,7 @@ pub mod resources;
 pub mod ride;
 pub mod road;
 pub mod scenario;
+pub(crate) mod serde_message;
 pub mod sim;
 pub mod units;
 pub mod vehicle;

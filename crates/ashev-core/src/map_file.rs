@@ -21,6 +21,7 @@ use crate::check::Check;
 use crate::error::{Error, Invalid, Result};
 use crate::numerics::table::{Extrapolation, Table1, Table2};
 use crate::resources::{self, ResourceKind};
+use crate::serde_message::{split_path, strip_location, SerdeMessage};
 
 /// The map file format version this crate reads and writes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -443,37 +444,32 @@ fn point_at_top_level_key(text: &str, err: &mut Error) {
     let Error::Data { field, message, .. } = err else {
         return;
     };
-    if field.contains(['.', '[']) || !message.starts_with("unknown field `") {
+    let head = strip_location(message);
+    let top_level = !field.contains(['.', '[']);
+    if !top_level || !matches!(SerdeMessage::read(&head), SerdeMessage::UnknownField { .. }) {
         return;
     }
     let key = format!("{field}:");
     if let Some(line) = text.lines().position(|l| l.starts_with(&key)) {
-        let head = message.split(" at line ").next().unwrap_or_default();
         *message = format!("{head} at line {} column 1", line + 1);
     }
 }
 
 /// A YAML/serde error as [`Error::Data`]: serde_yaml prefixes nested errors with the dotted path
-/// (`thermal.x: unknown field ...`); unknown and missing keys are appended to it.
+/// (`thermal.x: unknown field ...`); the key of an unknown or missing field is appended to it.
 pub(crate) fn yaml_error(file: &str, e: &serde_yaml::Error) -> Error {
     let text = e.to_string();
-    let (mut field, message) = match text.split_once(": ") {
-        Some((path, rest))
-            if !path.is_empty()
-                && path
-                    .chars()
-                    .all(|c| c.is_ascii_alphanumeric() || "_.[]".contains(c)) =>
-        {
-            (path.to_string(), rest.to_string())
+    let (path, message) = split_path(&text);
+    let mut field = path.unwrap_or_default().to_string();
+    match SerdeMessage::read(&strip_location(message)) {
+        SerdeMessage::UnknownField { key } | SerdeMessage::MissingField { key } => {
+            field = crate::error::join_field(&field, &key);
         }
-        _ => (String::new(), text.clone()),
-    };
-    for marker in ["unknown field `", "missing field `"] {
-        if let Some(rest) = message.strip_prefix(marker) {
-            if let Some(key) = rest.split('`').next() {
-                field = crate::error::join_field(&field, key);
-            }
-        }
+        SerdeMessage::UnknownVariant { .. }
+        | SerdeMessage::IntegerOutOfRange { .. }
+        | SerdeMessage::StringFor { .. }
+        | SerdeMessage::Expected { .. }
+        | SerdeMessage::Other => {}
     }
     if field.is_empty() {
         field = "(document)".to_string();
@@ -481,7 +477,7 @@ pub(crate) fn yaml_error(file: &str, e: &serde_yaml::Error) -> Error {
     Error::Data {
         file: file.to_string(),
         field,
-        message,
+        message: message.to_string(),
     }
 }
 

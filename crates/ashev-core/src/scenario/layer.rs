@@ -5,7 +5,6 @@ use super::locate::locate_path;
 use super::origin::{locate, Origin, Place};
 use super::path::FieldPath;
 use super::refused::Refused;
-use super::serde_message::{SerdeMessage, NAMES_WITHHELD};
 use super::source::{
     invalid_path, read_serde_failure, serde_failure, short, strip_location, valid_name, Source,
 };
@@ -15,6 +14,7 @@ use crate::error::{Error, Invalid, Result};
 use crate::resources::{self, ResourceKind};
 use crate::ride::{CONTROL_KINDS, ELECTRICAL_KINDS};
 use crate::road::ROAD_KINDS;
+use crate::serde_message::{SerdeMessage, NAMES_WITHHELD};
 use crate::vehicle::Vehicle;
 use serde_yaml::{Mapping, Value};
 use std::path::{Path, PathBuf};

@@ -33,7 +33,6 @@ mod origin;
 pub mod path;
 mod refused;
 pub mod schema;
-mod serde_message;
 pub mod shadow;
 mod source;
 mod spec;

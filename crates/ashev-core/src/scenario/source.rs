@@ -1,12 +1,12 @@
 //! The text being loaded and how an error points into it: a field path from a serde failure or a check,
 //! the field's line and column (in the variant's override when the value came from there), and the small
-//! text helpers of the messages (serde's own wording is read in [`super::serde_message`]).
+//! text helpers of the messages (serde's own wording is read in [`crate::serde_message`]).
 
 use super::locate::Positions;
 use super::path::{FieldPath, Segment};
-pub(super) use super::serde_message::{plain, strip_location};
-use super::serde_message::{split_path, SerdeMessage};
 use crate::error::{Error, Invalid};
+pub(super) use crate::serde_message::{plain, strip_location};
+use crate::serde_message::{split_path, SerdeMessage};
 use serde_yaml::Value;
 use std::path::PathBuf;
 use std::sync::Arc;

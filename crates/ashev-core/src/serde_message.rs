@@ -11,7 +11,7 @@
 
 /// What serde says it expected, by kind.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) enum Expected {
+pub(crate) enum Expected {
     /// A mapping (serde: `struct RawRoadSpec`, `a map`).
     Mapping,
     /// One of a list of names that serde does not give (`a Value::Tagged enum`, `enum Side`).
@@ -45,7 +45,7 @@ impl Expected {
     }
 
     /// The expectation in the YAML's terms; `None` for [`Expected::Words`] (serde's words stand).
-    pub(super) fn in_yaml(&self) -> Option<&'static str> {
+    pub(crate) fn in_yaml(&self) -> Option<&'static str> {
         match self {
             Expected::Mapping => Some("a mapping (key: value)"),
             Expected::Name => Some(NAMES_WITHHELD),
@@ -58,11 +58,11 @@ impl Expected {
 }
 
 /// How [`plain`] words [`Expected::Name`].
-pub(super) const NAMES_WITHHELD: &str = "one of the allowed names";
+pub(crate) const NAMES_WITHHELD: &str = "one of the allowed names";
 
 /// A serde failure's message (without serde_yaml's path and location), by kind.
 #[derive(Debug, Clone, PartialEq)]
-pub(super) enum SerdeMessage {
+pub(crate) enum SerdeMessage {
     /// `` unknown field `key`, expected ... ``: `key` is the field to point at.
     UnknownField { key: String },
     /// `` missing field `key` ``: `key` is the field to point at.
@@ -83,7 +83,7 @@ pub(super) enum SerdeMessage {
 impl SerdeMessage {
     /// The kind of serde's message `msg` (without serde_yaml's path and location: see [`split_path`]
     /// and [`strip_location`]).
-    pub(super) fn read(msg: &str) -> Self {
+    pub(crate) fn read(msg: &str) -> Self {
         let key = |rest: &str| rest.split_once('`').map(|(k, _)| k.to_string());
         if let Some(key) = msg.strip_prefix("unknown field `").and_then(key) {
             return SerdeMessage::UnknownField { key };
@@ -127,7 +127,7 @@ impl SerdeMessage {
 
     /// `true` if serde expected one of a list of names without giving the list ([`plain`] then says
     /// "expected one of the allowed names").
-    pub(super) fn names_withheld(&self) -> bool {
+    pub(crate) fn names_withheld(&self) -> bool {
         match self {
             SerdeMessage::Expected { expected, .. } => *expected == Expected::Name,
             SerdeMessage::StringFor { text, expected } => {
@@ -149,7 +149,7 @@ fn is_infinite_number(text: &str) -> bool {
 
 /// serde_yaml's leading node path (`simulation.dt_s: invalid type: ...`) split off the message:
 /// `(Some(path), rest)`, or `(None, msg)` without one.
-pub(super) fn split_path(msg: &str) -> (Option<&str>, &str) {
+pub(crate) fn split_path(msg: &str) -> (Option<&str>, &str) {
     match msg.split_once(": ") {
         Some((path, rest))
             if !path.is_empty()
@@ -164,7 +164,7 @@ pub(super) fn split_path(msg: &str) -> (Option<&str>, &str) {
 }
 
 /// serde_yaml appends " at line L column C" of the value it was reading; ours is better placed.
-pub(super) fn strip_location(msg: &str) -> String {
+pub(crate) fn strip_location(msg: &str) -> String {
     match msg.find(" at line ") {
         Some(p) => msg[..p].to_string(),
         None => msg.to_string(),
@@ -173,7 +173,7 @@ pub(super) fn strip_location(msg: &str) -> String {
 
 /// serde's wording (without its location) without the Rust internals it leaks (type names, `u128`,
 /// `Value::Tagged`), in terms of the YAML the user wrote.
-pub(super) fn plain(msg: &str) -> String {
+pub(crate) fn plain(msg: &str) -> String {
     match split_path(msg) {
         (Some(path), rest) => format!("{path}: {}", plain_message(rest)),
         (None, msg) => plain_message(msg),
