@@ -1,16 +1,13 @@
 //! The ride model's parameters per corner, its state layout and its derivative (the equations of the
 //! module docs of [`crate::ride`]), stepped by the generic RK4 of [`crate::numerics::rk4`].
 
-use super::control::ControlSpec;
-use super::law::{Actuation, ActuatorForces, Ask, Law, LqrGain, SemiActive, Velocity};
+use super::law::{Actuation, ActuatorForces, Ask, Law, LqrGain};
 use super::layout::{
     Corners, State, StateExtent, FL, FR, I_ACT_FORCE, I_ACT_NEG_J, I_ACT_NET_J, I_ACT_POS_J,
     I_BOUNCE, I_BOUNCE_VEL, I_COPPER_J, I_DAMPER_J, I_PITCH, I_PITCH_VEL, I_ROLL, I_ROLL_VEL,
     I_WHEEL, I_WHEEL_VEL, N_DOF, N_IDEAL, N_MECH, N_PASSIVE, N_STATE, RL, RR,
 };
-use super::spec::SuspensionSpec;
 use crate::numerics::rk4;
-use crate::vehicle::RideParams;
 use nalgebra::{SMatrix, SVector};
 
 /// Instantaneous quantities at one corner, derived from a state.
@@ -52,10 +49,10 @@ pub struct RideModel {
     pub(super) act: Actuation,
     pub(super) n_static: Corners,
     /// `1 / m_s`, `1 / I_y`, `1 / I_x`, `1 / m_u`: the derivative multiplies.
-    inv_m_s: f64,
-    inv_i_y: f64,
-    inv_i_x: f64,
-    inv_m_u: Corners,
+    pub(super) inv_m_s: f64,
+    pub(super) inv_i_y: f64,
+    pub(super) inv_i_x: f64,
+    pub(super) inv_m_u: Corners,
 }
 
 /// Corner positions and velocities of a state (of a state's derivative: corner velocities and
@@ -113,99 +110,6 @@ fn sum4(v: &Corners) -> f64 {
 }
 
 impl RideModel {
-    /// The model of `s` on `p` with every law but the LQR resolved (an `lqr` law is left passive here:
-    /// its gain is designed on this open loop by [`RideModel::build`], `ride/build.rs`). A fully active
-    /// law scales the springs by `active_spring_scale`; the semi-active damper replaces the passive one.
-    pub(super) fn assemble(p: &RideParams, s: &SuspensionSpec, g_m_per_s2: f64) -> Self {
-        let (lf, lr, half_t) = (
-            p.cg_to_front_axle_m,
-            p.cg_to_rear_axle_m,
-            0.5 * p.track_width_m,
-        );
-        let law = s.law();
-        let scale = if s.fully_active() {
-            s.active_spring_scale
-        } else {
-            1.0
-        };
-        let semi = matches!(law, Some(ControlSpec::SemiActive(_)));
-        let wheelbase = lf + lr;
-        // Static sprung load per corner from the moment balance about each axle.
-        let sprung_front = 0.5 * p.sprung_mass_kg * g_m_per_s2 * lr / wheelbase;
-        let sprung_rear = 0.5 * p.sprung_mass_kg * g_m_per_s2 * lf / wheelbase;
-        let (muf, mur) = (p.unsprung_mass_front_kg, p.unsprung_mass_rear_kg);
-        // A front and a rear value as the four corners.
-        let axles = |front: f64, rear: f64| Corners::new(front, front, rear, rear);
-        let m_u = axles(muf, mur);
-        let mut model = Self {
-            m_s: p.sprung_mass_kg,
-            i_x: p.roll_inertia_kg_m2,
-            i_y: p.pitch_inertia_kg_m2,
-            x_c: axles(lf, -lr),
-            y_c: Corners::new(half_t, -half_t, half_t, -half_t),
-            m_u,
-            k_t: axles(
-                p.tyre_stiffness_front_n_per_m,
-                p.tyre_stiffness_rear_n_per_m,
-            ),
-            k_s: axles(
-                scale * p.spring_stiffness_front_n_per_m,
-                scale * p.spring_stiffness_rear_n_per_m,
-            ),
-            c_s: if semi {
-                Corners::zeros()
-            } else {
-                axles(p.damper_front_n_s_per_m, p.damper_rear_n_s_per_m)
-            },
-            act: Actuation::passive(),
-            n_static: axles(
-                sprung_front + muf * g_m_per_s2,
-                sprung_rear + mur * g_m_per_s2,
-            ),
-            inv_m_s: 1.0 / p.sprung_mass_kg,
-            inv_i_y: 1.0 / p.pitch_inertia_kg_m2,
-            inv_i_x: 1.0 / p.roll_inertia_kg_m2,
-            inv_m_u: m_u.map(|m| 1.0 / m),
-        };
-        let Some(law) = law else {
-            return model;
-        };
-        let a = &s.actuator;
-        model.act = Actuation {
-            law: match law {
-                ControlSpec::SemiActive(sa) => {
-                    let (ga, gb) = sa.desired_gains();
-                    Law::SemiActive(SemiActive {
-                        desired: Velocity { a: ga, b: gb },
-                        c_min: sa.c_min_n_s_per_m,
-                        c_max: sa.c_max_n_s_per_m,
-                    })
-                }
-                ControlSpec::Lqr(_) => Law::Passive, // designed by `build`, on this open loop
-                ControlSpec::Skyhook(s) => Law::Velocity(Velocity {
-                    a: s.c_sky_n_s_per_m,
-                    b: 0.0,
-                }),
-                ControlSpec::Groundhook(s) => Law::Velocity(Velocity {
-                    a: 0.0,
-                    b: s.c_gnd_n_s_per_m,
-                }),
-                ControlSpec::Hybrid(s) => Law::Velocity(Velocity {
-                    a: s.alpha * s.c_sky_n_s_per_m,
-                    b: (1.0 - s.alpha) * s.c_gnd_n_s_per_m,
-                }),
-            },
-            force_max_n: a.force_max_n.unwrap_or(f64::INFINITY),
-            limited: a.force_max_n.is_some(),
-            inv_tau_per_s: a.time_constant_s().map_or(0.0, |t| 1.0 / t),
-            lagged: a.bandwidth_hz.is_some(),
-            copper_w_per_n2: a.copper_coefficient(),
-            powered: if semi { 0.0 } else { 1.0 },
-            electrical_is_mechanical: !semi && a.copper_coefficient() == 0.0,
-        };
-        model
-    }
-
     /// Put the LQR gain `K` (`u = -K x`) in force.
     pub(super) fn set_lqr_gain(&mut self, k: SMatrix<f64, 4, N_MECH>) {
         self.act.law = Law::Lqr(Box::new(LqrGain::new(k)));
