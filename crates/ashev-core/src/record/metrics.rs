@@ -21,7 +21,7 @@ impl Stat {
     pub fn push(&mut self, v: f64) {
         self.sum_sq += v * v;
         self.n += 1;
-        // A compare-and-select: the same as `f64::max` here (a NaN sample leaves the peak), cheaper.
+        // A compare-and-select: the same as `f64::max` here (a NaN sample leaves the peak).
         let a = v.abs();
         if a > self.peak_abs {
             self.peak_abs = a;

@@ -94,8 +94,7 @@ fn positive(v: f64) -> f64 {
     }
 }
 
-/// The first `N` entries of a state, copied as one block (a view's `into_owned` copies entry by
-/// entry through an iterator, out of line: 230 instructions for 18 entries, measured).
+/// The first `N` entries of a state, copied as one block.
 #[inline(always)]
 pub(super) fn prefix<const N: usize>(x: &State) -> SVector<f64, N> {
     let mut p = [0.0; N];
@@ -367,9 +366,8 @@ impl RideModel {
         (*k, *corners) = self.prefix_derivative_and_corners::<N, IDEAL, L>(law, x, z_road_end_m);
     }
 
-    /// The derivative of the first `N` entries at one RK4 stage, kept out of line: with it inlined three
-    /// times (and [`RideModel::derivative_and_corners`] not forced inline) the bumpy_ece ride-only run
-    /// took 40 ms of CPU instead of 33.
+    /// The derivative of the first `N` entries at one RK4 stage (kept out of line: docs/PERFORMANCE.md,
+    /// "Shapes in the hot path").
     #[inline(never)]
     fn stage_derivative<const N: usize, const IDEAL: bool, L: Ask>(
         &self,

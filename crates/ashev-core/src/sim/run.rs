@@ -299,7 +299,7 @@ impl Prepared {
         let mut pt_t0 = 0.0;
         let mut pt_cursor = Cursor::default();
         let mut row_cursor = Cursor::default();
-        // Countdowns instead of `n % k` (a 64-bit division per test and step).
+        // Steps to the next powertrain step and the next output row, counted down.
         let (mut to_pt, mut to_row) = (self.powertrain_every, 0u64);
         for n in 0..=self.steps {
             let t = n as f64 * h;
