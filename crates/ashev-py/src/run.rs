@@ -71,11 +71,16 @@ fn request_of(item: &Bound<'_, PyAny>) -> PyResult<Request> {
     })
 }
 
-/// Check the scenario (again) and build the variants asked for.
+/// Build the variants asked for: a `Scenario` object's from its loaded (and edited) variants, taking
+/// the roads they were built with where the edits left them as they were; a path's loaded now.
 fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
-    let core = match &req.source {
-        Source::Data(d) => d.recheck()?,
-        Source::Path(p) => ScenarioData::load_unbuilt(p)?,
+    let loaded;
+    let (core, built) = match &req.source {
+        Source::Data(d) => (&d.core, Some(&d.built)),
+        Source::Path(p) => {
+            loaded = ScenarioData::load_unbuilt(p)?;
+            (&loaded, None)
+        }
     };
     let picked: Vec<usize> = match &req.variant {
         Some(name) => vec![variant_index(&core, name)?],
@@ -88,7 +93,10 @@ fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
             scenario: core.name.clone(),
             variant: v.name.clone(),
         };
-        let mut prepared = guarded(Some(&id), || Prepared::new(&core.name, v, &core.base_dir))?;
+        let mut prepared = guarded(Some(&id), || match built.and_then(|b| b.0.get(i)) {
+            Some(before) => before.rebuilt(v, &core.base_dir),
+            None => Prepared::new(&core.name, v, &core.base_dir),
+        })?;
         if let Some(n) = decimate {
             prepared.set_decimation(n);
         }
@@ -180,8 +188,10 @@ fn into_results(py: Python<'_>, outputs: Vec<Output>) -> PyResult<Vec<Py<PyRunRe
 
 /// Run a scenario: one variant, or all of them.
 ///
-/// The scenario is checked again before it runs (files it names may have changed). Variants run one
-/// after the other with the GIL released; use `run_many` to run on several threads.
+/// A `Scenario` object runs as it was loaded and edited: the files it names were read when it was
+/// loaded (or when a `set` reached them), and a road no edit reached is not read again; load it again
+/// to pick up a file changed on disk since. A path is loaded at the call. Variants run one after the
+/// other with the GIL released; use `run_many` to run on several threads.
 ///
 /// Args:
 ///     scenario: An `ashev.Scenario` (as it is now: later changes do not affect the run) or a scenario

@@ -13,6 +13,19 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use serde_yaml::Value;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Every variant of a scenario as it was built when the scenario was loaded (or last reloaded), in
+/// variant order: a run builds its variant again from these ([`Prepared::rebuilt`]), so a road the
+/// edits since did not reach is not read or made again.
+#[derive(Clone)]
+pub struct BuiltVariants(pub Vec<Arc<Prepared>>);
+
+impl std::fmt::Debug for BuiltVariants {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "BuiltVariants({} built)", self.0.len())
+    }
+}
 
 /// A scenario as text and document, with the core's checked view of it.
 #[derive(Debug, Clone)]
@@ -25,6 +38,8 @@ pub struct ScenarioData {
     pub original: Option<String>,
     /// The core's layered, checked scenario.
     pub core: CoreScenario,
+    /// Its variants as built at load (or at the last reload of the document).
+    pub built: BuiltVariants,
 }
 
 impl ScenarioData {
@@ -36,7 +51,7 @@ impl ScenarioData {
 
     /// Check scenario text that is taken to come from `path`.
     pub fn from_text(text: String, path: PathBuf) -> Result<Self, Failure> {
-        let core = crate::errors::guarded(None, || load_checked(&text, &path))?;
+        let (core, built) = crate::errors::guarded(None, || load_checked(&text, &path))?;
         // The loader parsed the same text, so this cannot fail; say so plainly if it ever does.
         let doc: Value = serde_yaml::from_str(&text).map_err(|e| {
             Failure::scenario(&path, "", format!("the YAML could not be read again: {e}"))
@@ -46,6 +61,7 @@ impl ScenarioData {
             doc,
             original: Some(text),
             core,
+            built,
         })
     }
 
@@ -61,13 +77,14 @@ impl ScenarioData {
         let text = serde_yaml::to_string(&doc).map_err(|e| {
             Failure::scenario(&self.path, "", format!("cannot be written as YAML: {e}"))
         })?;
-        let core = crate::errors::guarded(None, || load_checked(&text, &self.path))
+        let (core, built) = crate::errors::guarded(None, || load_checked(&text, &self.path))
             .map_err(|f| f.edited(&self.path))?;
         Ok(Self {
             path: self.path.clone(),
             doc,
             original: None,
             core,
+            built,
         })
     }
 
@@ -137,11 +154,14 @@ fn parent_mut<'a>(doc: &'a mut Value, at: &FieldPath) -> Option<&'a mut Value> {
 }
 
 /// Load scenario text taken to come from `path` and build every variant (nothing is run): the loaded
-/// scenario if it can run, else the first refusal, located in the text.
-pub fn load_checked(text: &str, path: &Path) -> Result<CoreScenario, ashev_core::Error> {
+/// scenario and its built variants if it can run, else the first refusal, located in the text.
+pub fn load_checked(
+    text: &str,
+    path: &Path,
+) -> Result<(CoreScenario, BuiltVariants), ashev_core::Error> {
     let core = scenario::load_str(text, path)?;
-    Prepared::all(&core)?;
-    Ok(core)
+    let built = Prepared::all(&core)?.into_iter().map(Arc::new).collect();
+    Ok((core, BuiltVariants(built)))
 }
 
 /// The index of variant `name` in `core`, or a scenario error listing the names.

@@ -55,8 +55,10 @@ pub fn _sweep_plan<'py>(
         let text = serde_yaml::to_string(&doc).map_err(|e| {
             Failure::scenario(&path, "sweep", format!("cannot be written as YAML: {e}"))
         })?;
-        let core = guarded(None, || crate::scenario::load_checked(&text, &path))
-            .map_err(|f| f.edited(&path))?;
+        let core = guarded(None, || {
+            crate::scenario::load_checked(&text, &path).map(|(core, _)| core)
+        })
+        .map_err(|f| f.edited(&path))?;
         let mut tasks: Vec<Task> = Vec::with_capacity(core.variants.len());
         for v in &core.variants {
             let mut one = serde_yaml::to_value(&v.spec).unwrap_or(Value::Null);

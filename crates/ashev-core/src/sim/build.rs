@@ -19,13 +19,22 @@ use crate::scenario::{Refused, ScenarioSpec, StepLimit, Variant};
 use crate::vehicle::Vehicle;
 use std::path::Path;
 
+/// A road a variant was built with, which a build of the same variant after an edit takes (a clone)
+/// instead of building it again, when the road's spec and the length it was built for are the same.
+pub(super) struct BuiltRoad<'a> {
+    pub(super) spec: &'a RoadSpec,
+    /// The length the road was built for (what the front wheels reach), m.
+    pub(super) length_m: f64,
+    pub(super) road: &'a Road,
+}
+
 /// A variant's parts, built.
 pub(super) struct Built {
     pub(super) cycle: DriveCycle,
     /// Base steps of the run (at least 1).
     pub(super) steps: u64,
-    /// The ride model and the road (None without a road).
-    pub(super) ride: Option<(RideModel, Road)>,
+    /// The ride model, the road and the length it was built for, m (None without a road).
+    pub(super) ride: Option<(RideModel, Road, f64)>,
     /// The powertrain at its initial state (None without one).
     pub(super) powertrain: Option<Powertrain>,
 }
@@ -33,7 +42,13 @@ pub(super) struct Built {
 /// Build every part of `v`; relative data paths resolve against `base_dir`. The checks run in the
 /// order a load ran them before the build was its own phase: the ride model and its step, the cycle
 /// and the run's length, the shift schedule against the gearbox, the road, the powertrain's maps.
-pub(super) fn build(v: &Variant, base_dir: &Path) -> Result<Built, Refused> {
+/// `reuse`, a road this variant was built with before, is taken instead of building the road again
+/// when its spec and length are this build's.
+pub(super) fn build(
+    v: &Variant,
+    base_dir: &Path,
+    reuse: Option<BuiltRoad<'_>>,
+) -> Result<Built, Refused> {
     let spec = &v.spec;
     let model = ride_model(v)?;
     let cycle =
@@ -48,13 +63,16 @@ pub(super) fn build(v: &Variant, base_dir: &Path) -> Result<Built, Refused> {
             let wheelbase = v.vehicle.wheelbase_m();
             // The front wheels reach at most the cycle's distance (a constant cycle run longer goes on).
             let reach = cycle.distance_m(steps as f64 * spec.simulation.dt_s) + wheelbase + 10.0;
-            let road = Road::build(road_spec, reach, base_dir).map_err(|e| match road_spec {
-                RoadSpec::Csv(_) => {
-                    data_file(FieldPath::root().key("road").key("csv").key("path"), e)
-                }
-                _ => Refused::Located(e),
-            })?;
-            Some((model, road))
+            let road = match reuse {
+                Some(r) if r.spec == road_spec && r.length_m == reach => r.road.clone(),
+                _ => Road::build(road_spec, reach, base_dir).map_err(|e| match road_spec {
+                    RoadSpec::Csv(_) => {
+                        data_file(FieldPath::root().key("road").key("csv").key("path"), e)
+                    }
+                    _ => Refused::Located(e),
+                })?,
+            };
+            Some((model, road, reach))
         }
         _ => None,
     };
@@ -87,7 +105,7 @@ pub(super) fn check_section(v: &Variant, base_dir: &Path, section: &str) -> Resu
             run_length()
         }
         "cycle" => run_length(),
-        _ => build(v, base_dir).map(|_| ()),
+        _ => build(v, base_dir, None).map(|_| ()),
     }
 }
 
@@ -229,6 +247,58 @@ mod tests {
                 v.name
             );
         }
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    /// A variant built again after an edit that leaves its road as it was takes the road it was built
+    /// with (the CSV is not read again) and runs as a fresh build of the edited variant does; an edit
+    /// of the road builds it again.
+    #[test]
+    fn a_rebuild_after_an_edit_reads_an_unchanged_road_once() {
+        let d = std::env::temp_dir().join(format!("ashev-rebuild-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let rows: String = (0..=200)
+            .map(|i| format!("{},{}\n", i, 0.01 * (i as f64 * 0.3).sin()))
+            .collect();
+        std::fs::write(d.join("road.csv"), format!("distance_m,height_m\n{rows}")).unwrap();
+        let yaml = "version: 1\nvehicle: {base: small_car}\nroad: {csv: {path: road.csv}}\n\
+                    cycle: {constant: {speed_kmh: 30, duration_s: 2}}\n\
+                    suspension: {mode: skyhook, c_sky_n_s_per_m: 2500}\n";
+        let s = load_str(yaml, &d.join("s.yaml")).unwrap();
+        let first = Prepared::new(&s.name, &s.variants[0], &s.base_dir).unwrap();
+        let edited_yaml = yaml.replace("2500", "4000");
+        let edited = load_str(&edited_yaml, &d.join("s.yaml")).unwrap();
+        let roads = count(Build::Road);
+        let again = first
+            .rebuilt(&edited.variants[0], &edited.base_dir)
+            .unwrap();
+        assert_eq!(
+            count(Build::Road),
+            roads,
+            "the unchanged road is not built again"
+        );
+        let fresh = Prepared::new(&edited.name, &edited.variants[0], &edited.base_dir).unwrap();
+        let (a, b) = (
+            again.run(&mut NullSink).unwrap(),
+            fresh.run(&mut NullSink).unwrap(),
+        );
+        assert_eq!(
+            crate::output::summary_json(&a),
+            crate::output::summary_json(&b)
+        );
+        let other_road = load_str(
+            &yaml.replace("road: {csv: {path: road.csv}}", "road: {flat: {}}"),
+            &d.join("s.yaml"),
+        )
+        .unwrap();
+        first
+            .rebuilt(&other_road.variants[0], &other_road.base_dir)
+            .unwrap();
+        assert_eq!(
+            count(Build::Road),
+            roads + 2,
+            "a changed road is built again"
+        );
         std::fs::remove_dir_all(&d).unwrap();
     }
 

@@ -1,11 +1,12 @@
 //! A variant built and ready to run: its cycle, road and ride model, its powertrain at the initial
 //! state, and the step counts.
 
+use super::build::BuiltRoad;
 use crate::cycle::DriveCycle;
 use crate::error::Result;
 use crate::powertrain::Powertrain;
 use crate::ride::{ActuatorAccounting, ExactStep, RideModel};
-use crate::road::Road;
+use crate::road::{Road, RoadSpec};
 use crate::scenario::{Integrator, Scenario, SocBalanceSpec, Variant};
 use std::path::Path;
 
@@ -16,6 +17,10 @@ pub(super) struct RidePart {
     /// covers), else `None`: RK4 throughout.
     pub(super) exact: Option<ExactStep>,
     road: Road,
+    /// The road's spec and the length it was built for, m: what a build after an edit compares to take
+    /// this road instead of building it again ([`Prepared::rebuilt`]).
+    road_spec: RoadSpec,
+    road_length_m: f64,
     wheelbase_m: f64,
     /// The actuators' energy accounting (supply and regeneration efficiency, force limit).
     pub(super) actuator: ActuatorAccounting,
@@ -58,22 +63,48 @@ impl Prepared {
     /// `base_dir` resolves relative data paths. What cannot be built is refused at the variant's field
     /// in its scenario file (line and column), as a refusal at load is.
     pub fn new(scenario: &str, v: &Variant, base_dir: &Path) -> Result<Self> {
+        Self::build(scenario, v, base_dir, None)
+    }
+
+    /// `v`, a variant this was built from, built again after an edit (as [`Prepared::new`] builds it),
+    /// taking this build's road (a clone) where the edit left the road's spec and the length it is
+    /// driven as they were: a CSV road is not read again, an ISO 8608 road not synthesised again.
+    pub fn rebuilt(&self, v: &Variant, base_dir: &Path) -> Result<Self> {
+        let reuse = self.ride.as_ref().map(|r| BuiltRoad {
+            spec: &r.road_spec,
+            length_m: r.road_length_m,
+            road: &r.road,
+        });
+        Self::build(&self.scenario, v, base_dir, reuse)
+    }
+
+    fn build(
+        scenario: &str,
+        v: &Variant,
+        base_dir: &Path,
+        reuse: Option<BuiltRoad<'_>>,
+    ) -> Result<Self> {
         let spec = &v.spec;
-        let built = super::build::build(v, base_dir).map_err(|r| v.origin.locate(r))?;
+        let built = super::build::build(v, base_dir, reuse).map_err(|r| v.origin.locate(r))?;
         let cycle = built.cycle;
         let dt = spec.simulation.dt_s;
         let steps = built.steps;
         let wheelbase = v.vehicle.wheelbase_m();
-        let ride = built.ride.map(|(model, road)| RidePart {
-            exact: match spec.simulation.integrator {
-                Integrator::Exact => ExactStep::new(&model, dt),
-                Integrator::Rk4 => None,
-            },
-            road,
-            wheelbase_m: wheelbase,
-            actuator: ActuatorAccounting::new(&model, &spec.suspension),
-            model,
-        });
+        let ride = built
+            .ride
+            .zip(spec.road.as_ref())
+            .map(|((model, road, length), road_spec)| RidePart {
+                exact: match spec.simulation.integrator {
+                    Integrator::Exact => ExactStep::new(&model, dt),
+                    Integrator::Rk4 => None,
+                },
+                road,
+                road_spec: road_spec.clone(),
+                road_length_m: length,
+                wheelbase_m: wheelbase,
+                actuator: ActuatorAccounting::new(&model, &spec.suspension),
+                model,
+            });
         let powertrain = built.powertrain;
         let none = || "none".to_string();
         Ok(Self {
