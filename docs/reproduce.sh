@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduce the figures of docs/REPRODUCTION.md: the 8-run table of the study's two disturbances
-# ({conventional, HEV} x {passive, active}) and the findings table of tests/findings.rs (DESIGN §8).
+# ({conventional, HEV} x {passive, active}) and the findings table of tests/findings.rs (docs/MODEL.md §14).
 # Usage: bash docs/reproduce.sh [OUT]   (OUT defaults to /tmp/ashev_study)
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -7,7 +7,7 @@ edge and its width) and the motor's power. Objectives, all minimised: the ISO 26
 the body's bounce acceleration, the zero-ΔSOC fuel (`simulation.soc_balance` of the scenario: the run
 starts at the SOC that ends where it started) and the actuators' supply energy.
 
-Constraints (DESIGN §9's PNGV targets, from `ashev.performance`): the maximum speed at least 85 mph;
+Constraints (docs/MODEL.md §12's PNGV targets, from `ashev.performance`): the maximum speed at least 85 mph;
 each acceleration time (0-60, 40-60, 0-85 mph) at most its PNGV target or, where the study's own HEV
 (13.5 kW motor, SOC band 0.6-0.7) misses that target, at most the study HEV's time ("vehicle performance
 not sacrificed", the study's criterion). The study's car misses all three acceleration targets and no

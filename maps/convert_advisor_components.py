@@ -245,7 +245,7 @@ def convert_engine(ref, path):
         "g/s = g/kWh * (T*w/1000) / 3600 at each grid point (fc_*_map). The loader checks the two agree and "
         "derives g/s when it is omitted.",
         "The grid has no zero-torque column: the lowest torque breakpoint is 6.8 N*m and the lowest speed "
-        "104.5 rad/s (above the 84 rad/s idle of DESIGN.md). ashev's lookups hold the edge value outside the grid.",
+        "104.5 rad/s (above the 84 rad/s idle of docs/MODEL.md §7.5). ashev's lookups hold the edge value outside the grid.",
         "closed_throttle_torque_n_m is fc_ct_trq, evaluated here from the file's JDMA correlation "
         "(4.448/3.281)*(-displacement_L)*61.02/24*(9*(w/w_max)^2 + 14*(w/w_max)).",
         "Dropped: PM and O2 maps (all zeros in the file); cold-start maps (fc_cold = 0, all zeros). "
@@ -514,7 +514,7 @@ def convert_battery(ref, path):
         "capacity_ah is ess_max_ah_cap (C/5 rate); coulombic_efficiency (ess_coulombic_eff) applies on charge.",
         f"Pack rule (ADVISOR): n modules in series, capacity scale c: V_oc and voltage limits x n, resistance "
         f"x n/c, capacity x c, mass x n*c. ADVISOR's default pack has {d['default_module_count']} modules; "
-        "DESIGN.md uses 14.",
+        "ashev uses 14 (docs/MODEL.md §8.3).",
         "thermal: module_air_flow_kg_per_s = 0.07/5 (140 cfm = 0.07 kg/s at 20 C over 5 modules); ADVISOR's air "
         "heat transfer coefficient is 30*(v_air/5)^0.8 W/(m^2 K), v_air = air flow/(1.16*flow area).",
     ]
@@ -560,9 +560,9 @@ def convert_gearbox(ref, path):
         fail("expected overall ratios with fd_ratio = 1")
     notes = [
         "ratios are OVERALL (gearbox x final drive; ADVISOR's fd_ratio = 1 in this file), input speed / output "
-        "speed, first gear first. The 5th is ADVISOR's expression 3.77*3.77/5.01 = 2.8369 (DESIGN.md rounds it to "
+        "speed, first gear first. The 5th is ADVISOR's expression 3.77*3.77/5.01 = 2.8369 (docs/MODEL.md §7.3 keeps it unrounded; rounded it is "
         "2.84; the paper's '5.57' for 2nd is a misprint of 7.57).",
-        "efficiency: constant 0.95 from DESIGN.md section 1 / the paper section 6. ADVISOR itself uses the VW "
+        "efficiency: constant 0.95 from docs/MODEL.md §7.3 / the paper section 6. ADVISOR itself uses the VW "
         "loss map tx_vw_eff_map_26_50_5 (not converted here).",
         "inertia_kg_m2: gb_inertia + fd_inertia, both 0 in the ADVISOR file.",
         "mass_kg: gb_mass + fd_mass = 141/2.205 + 110/2.205 (1990 Taurus, OTA report).",

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=./scenario.schema.json
-# A study beyond the paper (issue 12, DESIGN §9): which active-suspension law buys the most comfort per
+# A study beyond the paper (issue 12, docs/MODEL.md §4): which active-suspension law buys the most comfort per
 # joule on the study's Disturbance I (the bumpy road at ECE-15, cold start, as scenarios/bumpy_ece.yaml),
 # what a physical actuator and regeneration change, on the HEV (variants named by the law) and on the
 # conventional car (the same variants, prefixed `conventional_`). docs/BEYOND.md tabulates the results
@@ -7,7 +7,7 @@
 #
 # Laws (all fully active laws keep the passive damper and the study's 3/4 springs; the semi-active damper
 # replaces the passive damper and keeps the full springs):
-# - skyhook: the study's C_sky = 2500 N s/m (DESIGN §3); groundhook C_gnd = 2500 N s/m; hybrid alpha 0.8 of the two (at 0.5 with equal gains
+# - skyhook: the study's C_sky = 2500 N s/m (docs/MODEL.md §4.1); groundhook C_gnd = 2500 N s/m; hybrid alpha 0.8 of the two (at 0.5 with equal gains
 #   it would be a passive damper of 1250 N s/m: F = -1250 (ż_b - ż_w));
 # - semi_active: a continuously variable damper following skyhook 2500 N s/m within [300, 5000] N s/m
 #   (the passive dampers are 2400/2500 N s/m);

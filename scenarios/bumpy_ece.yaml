@@ -1,10 +1,10 @@
 # yaml-language-server: $schema=./scenario.schema.json
 # Disturbance I of the study (Table 2): the bumpy road traced at the speed of ECE-15 from a cold start,
 # ride and powertrain simulated together. The bumpy road is not specified in the paper; ashev's default
-# (DESIGN §4) is a road hump: 1-cos, 5 cm high, 5 m long, one every 25 m on both tracks.
+# (docs/MODEL.md §5.2) is a road hump: 1-cos, 5 cm high, 5 m long, one every 25 m on both tracks.
 # The four variants are the study's {conventional, HEV} x {passive, active}: the active suspension's supply
 # power is drawn from the engine (conventional: extra engine torque) or from the electrical bus (HEV).
-# The HEV variants run the zero-ΔSOC iteration (DESIGN §9): their fuel is the balanced fuel. Its tolerance
+# The HEV variants run the zero-ΔSOC iteration (docs/MODEL.md §11): their fuel is the balanced fuel. Its tolerance
 # is 1e-6 SOC (about 15 J of battery energy), not ADVISOR's 0.001 (about 15 kJ): on this 1 km cycle the AS
 # costs about 1.8 kJ, and a coarser residual would outweigh it (docs/REPRODUCTION.md, finding 3).
 version: 1

@@ -2,7 +2,7 @@
 # Disturbance II of the study (Table 2): an ISO 8608 class C random road (left and right tracks independent,
 # seeded) at a constant 80 km/h for 195 s (the length of ECE-15) from a hot start, ride and powertrain
 # simulated together, {conventional, HEV} x {passive, active}.
-# The HEV variants run the zero-ΔSOC iteration (DESIGN §9) to 1e-6 SOC, as bumpy_ece: their fuel is the
+# The HEV variants run the zero-ΔSOC iteration (docs/MODEL.md §11) to 1e-6 SOC, as bumpy_ece: their fuel is the
 # balanced fuel (at this steady 80 km/h the balance sits above the fuzzy controller's SOC band).
 version: 1
 name: random_80

@@ -1,5 +1,5 @@
 # yaml-language-server: $schema=./scenario.schema.json
-# Ride only: the study's bumpy road (DESIGN §4: 1-cos humps 5 cm high, 5 m long, one every 25 m on both
+# Ride only: the study's bumpy road (docs/MODEL.md §5.2: 1-cos humps 5 cm high, 5 m long, one every 25 m on both
 # tracks) driven at a constant 40 km/h, passive against fully active skyhook suspension.
 version: 1
 name: ride_bump

@@ -1,4 +1,4 @@
-//! The six findings of the study (DESIGN §8), each measured on the shipped scenarios `bumpy_ece.yaml`
+//! The six findings of the study (docs/MODEL.md §14), each measured on the shipped scenarios `bumpy_ece.yaml`
 //! (disturbance I: bumps at ECE-15, cold start) and `random_80.yaml` (disturbance II: ISO 8608 class C at
 //! 80 km/h, hot start), in their four variants {conventional, hev} × {passive, active}.
 //!

@@ -60,7 +60,7 @@ fn builtin_small_car_matches_design_table_1() {
     )
     .unwrap();
     v.validate().unwrap();
-    // DESIGN §1: m = m_s + 4 m_u = 1535.9 kg, wheelbase 2.63 m.
+    // docs/MODEL.md §2.3: m = m_s + 4 m_u = 1535.9 kg, wheelbase 2.63 m.
     assert!((v.total_mass_kg() - 1535.9).abs() < 1e-9);
     assert!((v.wheelbase_m() - 2.63).abs() < 1e-12);
     assert_eq!(v.ride.track_width_m, 1.44);

@@ -1,4 +1,4 @@
-//! Vehicle performance (issue 14, DESIGN §9): the full-load runs against independent truth.
+//! Vehicle performance (issue 14, docs/MODEL.md §12): the full-load runs against independent truth.
 //!
 //! - Maximum speed and gradeability against hand calculations written out here from the map and
 //!   vehicle files themselves (read as plain YAML, not through the core's loaders), solved by bisection.
@@ -62,7 +62,7 @@ struct Hand {
     eta: f64,
     w_axis: Vec<f64>,
     t_max: Vec<f64>,
-    /// ADVISOR ACC_CONV, the conventional car's default (DESIGN §5).
+    /// ADVISOR ACC_CONV, the conventional car's default (docs/MODEL.md §7.8).
     accessory_w: f64,
 }
 

@@ -180,7 +180,7 @@ fn eigen_analysis_matches_the_simulated_free_response() {
 
 #[test]
 fn default_skyhook_over_damps_pitch_and_roll() {
-    // Passive damper plus C_sky = 2500 N s/m is about critical for a ¾-spring corner (DESIGN §3): the
+    // Passive damper plus C_sky = 2500 N s/m is about critical for a ¾-spring corner (docs/MODEL.md §4.1): the
     // eigen-analysis then finds only bounce among the body modes, and it is nearly critically damped.
     let modes = RideModel::new(&car(), &skyhook()).modes();
     assert!(

@@ -1,4 +1,4 @@
-//! Issue 13: the zero-ΔSOC iteration (`simulation.soc_balance`, DESIGN §9). Checked against its
+//! Issue 13: the zero-ΔSOC iteration (`simulation.soc_balance`, docs/MODEL.md §11). Checked against its
 //! definition: the balanced run's |SOC_end - SOC_start| is within the tolerance, it started at the SOC
 //! the report names, in at most `max_runs` runs; a case with no balance in the SOC range is an error
 //! naming the last ΔSOC, and the setting on a car without a battery is refused at its line. With the

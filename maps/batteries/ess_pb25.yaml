@@ -25,7 +25,7 @@ notes:
   - "Per ~12 V module (6 cells). Tables are rows = temperature_c (0, 22, 40 C), columns = soc (0..1); the three temperature rows are identical in the ADVISOR file, the dimension is kept."
   - "Resistances stored in mOhm in ADVISOR (ess_r_dis, ess_r_chg), divided by 1000 here."
   - "capacity_ah is ess_max_ah_cap (C/5 rate); coulombic_efficiency (ess_coulombic_eff) applies on charge."
-  - "Pack rule (ADVISOR): n modules in series, capacity scale c: V_oc and voltage limits x n, resistance x n/c, capacity x c, mass x n*c. ADVISOR's default pack has 25 modules; DESIGN.md uses 14."
+  - "Pack rule (ADVISOR): n modules in series, capacity scale c: V_oc and voltage limits x n, resistance x n/c, capacity x c, mass x n*c. ADVISOR's default pack has 25 modules; ashev uses 14 (docs/MODEL.md §8.3)."
   - "thermal: module_air_flow_kg_per_s = 0.07/5 (140 cfm = 0.07 kg/s at 20 C over 5 modules); ADVISOR's air heat transfer coefficient is 30*(v_air/5)^0.8 W/(m^2 K), v_air = air flow/(1.16*flow area)."
 soc: [0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
 temperature_c: [0.0, 22.0, 40.0]

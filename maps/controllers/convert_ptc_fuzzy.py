@@ -172,7 +172,7 @@ def convert(ref, ref_path, key, name, mf_file, title, description):
         "mapped back to torque (values below 1 or above 11 clamped to 0 and T_max) by the controller, not here.",
         "Defuzzification: ADVISOR's m-file computes sum(centre*area)/sum(area) over the fired rules, each rule's "
         "clipped triangle counted separately (area = width*(p - p^2/2)), i.e. sum aggregation. This file uses "
-        "Mamdani max aggregation with the exact centre of gravity (DESIGN.md section 6); set `aggregation: sum` "
+        "Mamdani max aggregation with the exact centre of gravity (docs/MODEL.md §8.6); set `aggregation: sum` "
         "to reproduce the m-file's formula.",
     ]
     if "rule_note" in mode:

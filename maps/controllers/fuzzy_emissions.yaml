@@ -21,7 +21,7 @@ notes:
   - "Input MFs are given in ADVISOR as [min, max]: MF 1 saturates below (left shoulder: 1 at and below min, 0 at max), MF 11 saturates above (right shoulder), MFs 2..10 are triangles with the peak at the midpoint. Output MFs are triangles [min, (min+max)/2, max]."
   - "Scaling (documentation/fuzzy_logic.md): SOC: scaled 1..11 linearly: cs_lo_soc -> 1, cs_hi_soc -> 11 (ADVISOR defaults cs_lo_soc = 0.6, cs_hi_soc = 0.7). Torque: requested ICE torque scaled piecewise-linearly: 0..target -> 1..6, target..max -> 6..11. Output: ICE torque command scaled piecewise-linearly: 1 = zero torque, 6 = target torque, 11 = max ICE torque."
   - "Output universe [0, 12] is the hull of the output sets (ADVISOR declares none). The crisp output is mapped back to torque (values below 1 or above 11 clamped to 0 and T_max) by the controller, not here."
-  - "Defuzzification: ADVISOR's m-file computes sum(centre*area)/sum(area) over the fired rules, each rule's clipped triangle counted separately (area = width*(p - p^2/2)), i.e. sum aggregation. This file uses Mamdani max aggregation with the exact centre of gravity (DESIGN.md section 6); set `aggregation: sum` to reproduce the m-file's formula."
+  - "Defuzzification: ADVISOR's m-file computes sum(centre*area)/sum(area) over the fired rules, each rule's clipped triangle counted separately (area = width*(p - p^2/2)), i.e. sum aggregation. This file uses Mamdani max aggregation with the exact centre of gravity (docs/MODEL.md §8.6); set `aggregation: sum` to reproduce the m-file's formula."
   - "Rule table: rule base in use since 12/07/01 (an older commented-out table also exists in the file)."
 aggregation: max
 inputs:

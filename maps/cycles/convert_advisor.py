@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """Build the built-in drive cycles in maps/cycles/ from the extracted reference data.
 
-Usage (from the workspace root, /work/main):
+Usage (from the workspace root):
 
-    python3 maps/cycles/convert_advisor.py ../shared/reference/advisor ../shared/reference/cycles [OUT_DIR]
+    python3 maps/cycles/convert_advisor.py ADVISOR_EXTRACTS_DIR R83_TABLE_DIR [OUT_DIR]
 
 The first argument is the folder holding the ADVISOR extracts (cyc_ece.yaml, cyc_eudc.yaml, cyc_nedc.yaml,
 cyc_udds.yaml, cyc_hwfet.yaml); the second the folder holding ece15.csv (UN ECE R83 breakpoints, 4 decimals);
@@ -113,7 +113,7 @@ def convert_advisor(advisor_dir, out_dir, name, yaml_file, title):
     if cons:
         comments.append(f"construction: {cons['recipe']} (EUDC from {cons['eudc_source_path']}, blob {cons['eudc_git_blob']})")
     comments += [
-        f"extracted via /work/shared/reference/advisor/{yaml_file}; written by maps/cycles/convert_advisor.py",
+        f"extracted from that .mat file as {yaml_file}; written by maps/cycles/convert_advisor.py",
         "licence: " + ADVISOR_LICENCE,
         "units: time_s in s; speed_mph in mph exactly as stored by ADVISOR (cyc_mph column 2, rounded to 6 decimals",
         "  to drop binary float noise); the loader converts km/h = mph * 1.609344 (exact), m/s = km/h / 3.6",
@@ -152,7 +152,7 @@ def convert_ece15(cycles_dir, out_dir):
         "source: built from the UN ECE R83 segment breakpoints (t s, km/h), linear between them:",
         "  " + " ".join(f"({a}, {b})" for a, b in R83_BREAKPOINTS),
         "breakpoint list cross-checked against JRC CO2MPAS (JRCSTU/CO2MPAS-TA, co2mpas/model/physical/cycle/NEDC.py,",
-        "  commit aefae39e03fbda549abde6053242aaccb00585fc, 'manual' part) and /work/shared/reference/cycles/ece15.csv",
+        "  commit aefae39e03fbda549abde6053242aaccb00585fc, 'manual' part) and a 4-decimal table of the same cycle (ece15.csv)",
         "  (same samples rounded to 4 decimals); written by maps/cycles/convert_advisor.py with exact rational arithmetic",
         "licence: regulatory data (UN ECE R83 breakpoints), no copyright claimed on the numbers",
         "units: time_s in s; speed_kmh in km/h (full double precision)",

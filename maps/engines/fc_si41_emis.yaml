@@ -24,7 +24,7 @@ licence: "ADVISOR license (advisor/license.txt): permissive MIT-style, Copyright
 notes:
   - "Maps are rows = speed_rad_per_s (9), columns = torque_n_m (12), copied from the ADVISOR file (fc_map_spd is stored in rad/s there; rpm equivalents: 997.9, 1424.8, 2109.4, 2793.2, 3476.9, 4160.6, 4845.3, 5273.1, 5700)."
   - "*_g_per_kwh are the stored brake-specific maps (fc_*_map_gpkWh); *_g_per_s are ADVISOR's conversion g/s = g/kWh * (T*w/1000) / 3600 at each grid point (fc_*_map). The loader checks the two agree and derives g/s when it is omitted."
-  - "The grid has no zero-torque column: the lowest torque breakpoint is 6.8 N*m and the lowest speed 104.5 rad/s (above the 84 rad/s idle of DESIGN.md). ashev's lookups hold the edge value outside the grid."
+  - "The grid has no zero-torque column: the lowest torque breakpoint is 6.8 N*m and the lowest speed 104.5 rad/s (above the 84 rad/s idle of docs/MODEL.md §7.5). ashev's lookups hold the edge value outside the grid."
   - "closed_throttle_torque_n_m is fc_ct_trq, evaluated here from the file's JDMA correlation (4.448/3.281)*(-displacement_L)*61.02/24*(9*(w/w_max)^2 + 14*(w/w_max))."
   - "Dropped: PM and O2 maps (all zeros in the file); cold-start maps (fc_cold = 0, all zeros). Idle speed is a control parameter in ADVISOR (vc_idle_spd, PTC files), not engine data."
   - "inertia_kg_m2 = 0.1 is flagged '(unknown)' in the ADVISOR file; ADVISOR scales it with fc_pwr_scale."

@@ -21,8 +21,8 @@ source:
   converted_by: "maps/convert_advisor_components.py from the data-only extraction tx_5spd.yaml"
 licence: "ADVISOR license (advisor/license.txt): permissive MIT-style, Copyright (C) 2002-2011 Alliance for Sustainable Energy, LLC; keep notice; ADVISOR is a registered trademark"
 notes:
-  - "ratios are OVERALL (gearbox x final drive; ADVISOR's fd_ratio = 1 in this file), input speed / output speed, first gear first. The 5th is ADVISOR's expression 3.77*3.77/5.01 = 2.8369 (DESIGN.md rounds it to 2.84; the paper's '5.57' for 2nd is a misprint of 7.57)."
-  - "efficiency: constant 0.95 from DESIGN.md section 1 / the paper section 6. ADVISOR itself uses the VW loss map tx_vw_eff_map_26_50_5 (not converted here)."
+  - "ratios are OVERALL (gearbox x final drive; ADVISOR's fd_ratio = 1 in this file), input speed / output speed, first gear first. The 5th is ADVISOR's expression 3.77*3.77/5.01 = 2.8369 (docs/MODEL.md §7.3 keeps it unrounded; rounded it is 2.84; the paper's '5.57' for 2nd is a misprint of 7.57)."
+  - "efficiency: constant 0.95 from docs/MODEL.md §7.3 / the paper section 6. ADVISOR itself uses the VW loss map tx_vw_eff_map_26_50_5 (not converted here)."
   - "inertia_kg_m2: gb_inertia + fd_inertia, both 0 in the ADVISOR file."
   - "mass_kg: gb_mass + fd_mass = 141/2.205 + 110/2.205 (1990 Taurus, OTA report)."
   - "Shift schedule: in the PTC files (gb_upshift_spd etc.), not gearbox data."

@@ -1,4 +1,4 @@
-# The study's vehicle: one "unified" small car for ride and powertrain (ashev DESIGN §1).
+# The study's vehicle: one "unified" small car for ride and powertrain (ashev docs/MODEL.md §2).
 version: 1
 name: small_car
 description: Small car of Montazeri-Gh & Soleymani (2008) Table 1, road load from ADVISOR VEH_SMCAR / WH_SMCAR

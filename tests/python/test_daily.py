@@ -236,7 +236,7 @@ def test_a_builtin_cycle_as_arrays_matches_its_csv_and_its_distance() -> None:
     assert header == ["time_s", "speed_kmh"]
     np.testing.assert_array_equal(c["time_s"], rows[:, 0])
     np.testing.assert_allclose(c["speed_kmh"], rows[:, 1], rtol=1e-12)
-    # Distance of a piecewise-linear speed is the trapezoid rule, exactly (DESIGN: x(t) = ∫ v dt).
+    # Distance of a piecewise-linear speed is the trapezoid rule, exactly (docs/MODEL.md §6.1: x(t) = ∫ v dt).
     trapz = np.concatenate([[0.0], np.cumsum(np.diff(c["time_s"]) * (c["speed_m_per_s"][1:] + c["speed_m_per_s"][:-1]) / 2)])
     np.testing.assert_allclose(c["distance_m"], trapz, rtol=1e-12, atol=1e-9)
     assert c["distance_m"][-1] == pytest.approx(1018, abs=1)  # "1.018 km" (the registry's line)

@@ -22,7 +22,7 @@ pytestmark = pytest.mark.skipif(
     reason="the optimiser needs pymoo and pandas (tests/all.sh installs them)",
 )
 
-#: DESIGN §9: 0-60 mph <= 12 s, 40-60 mph <= 5.3 s, 0-85 mph <= 23.4 s, max speed >= 85 mph.
+#: docs/MODEL.md §12: 0-60 mph <= 12 s, 40-60 mph <= 5.3 s, 0-85 mph <= 23.4 s, max speed >= 85 mph.
 PNGV_AT_MOST = {"accel_0_60mph_s": 12.0, "accel_40_60mph_s": 5.3, "accel_0_85mph_s": 23.4}
 PNGV_MAX_SPEED_KMH = 85 * 1.609344
 

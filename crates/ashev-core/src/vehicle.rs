@@ -1,5 +1,5 @@
 //! The vehicle: ride (7-DOF body and wheels) and road-load parameters, one "unified" vehicle for both
-//! models (DESIGN §1). Built-in vehicles live in `maps/vehicles/` and are embedded in the binary.
+//! models (docs/MODEL.md §2). Built-in vehicles live in `maps/vehicles/` and are embedded in the binary.
 
 use crate::check;
 use crate::error::Invalid;
@@ -86,7 +86,7 @@ pub struct Vehicle {
 }
 
 impl Vehicle {
-    /// Total mass: sprung mass plus four wheels, kg (DESIGN §1: one mass serves ride and powertrain).
+    /// Total mass: sprung mass plus four wheels, kg (docs/MODEL.md §2.3: one mass serves ride and powertrain).
     pub fn total_mass_kg(&self) -> f64 {
         let r = &self.ride;
         r.sprung_mass_kg + 2.0 * (r.unsprung_mass_front_kg + r.unsprung_mass_rear_kg)

@@ -62,7 +62,7 @@ fn every_builtin_parses_and_is_listed() {
     }
 }
 
-/// Official R83 breakpoints (t s, km/h), typed from /work/shared/reference/cycles/README.md.
+/// Official R83 breakpoints (t s, km/h), typed from the regulation's segment table (UN ECE R83).
 const R83: [(f64, f64); 26] = [
     (0., 0.),
     (11., 0.),

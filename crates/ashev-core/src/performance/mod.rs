@@ -1,4 +1,4 @@
-//! Vehicle performance (DESIGN §9, PNGV, the study's ref. 12): forward full-load runs of a variant's
+//! Vehicle performance (docs/MODEL.md §12, PNGV, the study's ref. 12): forward full-load runs of a variant's
 //! powertrain, built from the same spec and components as the backward model.
 //!
 //! [`evaluate`] builds the variant's [`Powertrain`] (an HEV restarted at its SOC band's middle, which the
@@ -24,7 +24,7 @@ use crate::scenario::Scenario;
 use crate::units::{KMH_PER_MPH, KMH_PER_M_PER_S};
 use full_load::FullLoad;
 
-/// The PNGV passenger-car targets (DESIGN §9).
+/// The PNGV passenger-car targets (docs/MODEL.md §12).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PngvTargets {
     /// 0-60 mph at most, s.
@@ -39,7 +39,7 @@ pub struct PngvTargets {
     pub grade_at_55mph_pct: f64,
 }
 
-/// The targets of DESIGN §9: 0-60 mph ≤ 12 s, 40-60 mph ≤ 5.3 s, 0-85 mph ≤ 23.4 s, maximum speed
+/// The targets of docs/MODEL.md §12: 0-60 mph ≤ 12 s, 40-60 mph ≤ 5.3 s, 0-85 mph ≤ 23.4 s, maximum speed
 /// ≥ 85 mph, 6.5 % held at 55 mph.
 pub const PNGV: PngvTargets = PngvTargets {
     accel_0_60mph_s: 12.0,

@@ -326,7 +326,7 @@ pub struct PowertrainSummary {
     pub as_supply_energy_j: f64,
     /// The energy audit.
     pub audit: EnergyAudit,
-    /// The zero-ΔSOC iteration that chose `soc_start` (with `simulation.soc_balance`; DESIGN §9): then
+    /// The zero-ΔSOC iteration that chose `soc_start` (with `simulation.soc_balance`; docs/MODEL.md §11): then
     /// this run's fuel is the balanced fuel.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub soc_balance: Option<SocBalance>,

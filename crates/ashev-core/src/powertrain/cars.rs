@@ -136,7 +136,7 @@ impl EngineSideSpec {
     }
 }
 
-/// The conventional car (DESIGN §5): the engine side alone. Read from YAML through its flat file form
+/// The conventional car (docs/MODEL.md §7.8): the engine side alone. Read from YAML through its flat file form
 /// (the engine-side keys directly in `conventional:`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(from = "RawConventionalSpec", into = "RawConventionalSpec")]
@@ -153,7 +153,7 @@ impl Default for ConventionalSpec {
     }
 }
 
-/// The parallel HEV (DESIGN §5, §6): the conventional car's engine side plus a motor on the engine shaft
+/// The parallel HEV (docs/MODEL.md §8): the conventional car's engine side plus a motor on the engine shaft
 /// through the torque coupler, a battery, an electrical bus and an energy-management strategy. Read from
 /// YAML through its flat file form.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]

@@ -1,4 +1,4 @@
-//! Backward-facing powertrains (DESIGN §5-§7): the conventional car and the parallel HEV, with cold-start
+//! Backward-facing powertrains (docs/MODEL.md §7-§9): the conventional car and the parallel HEV, with cold-start
 //! emissions, the engine's torque lag, shortage and trace-miss accounting, and a closed energy audit.
 //!
 //! # One step
@@ -26,7 +26,7 @@
 //! power `E/dt` loads the engine's crankshaft in the conventional car (extra torque `P/ω_engine`, also at
 //! idle), and the HEV's electrical bus beside the 700 W accessories. A negative supply energy (actuators
 //! regenerating) is accepted only for the HEV, where it flows back onto the bus; the conventional car
-//! refuses it. The energy the actuators return (`AsLoad::regenerated_energy_j`, DESIGN §9) is a negative
+//! refuses it. The energy the actuators return (`AsLoad::regenerated_energy_j`, docs/MODEL.md §9) is a negative
 //! load on the HEV's bus; in the conventional car it offsets the mechanical accessory load up to that
 //! load over the step, and the rest is lost (booked as `as_regen_lost_j`).
 //!
@@ -171,7 +171,7 @@ impl Powertrain {
         self.check_arguments(dt_s, v0_m_per_s, v1_m_per_s, &as_load)?;
         let (v0, v1) = (v0_m_per_s, v1_m_per_s);
         // The returned energy: all onto the HEV's bus; in the conventional car against the accessory
-        // load up to that load, the rest lost (DESIGN §9).
+        // load up to that load, the rest lost (docs/MODEL.md §9).
         let e_regen = as_load.regenerated_energy_j;
         let (used_j, lost_j) = match self.kind {
             Kind::Hev(_) => (e_regen, 0.0),

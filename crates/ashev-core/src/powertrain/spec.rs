@@ -1,4 +1,4 @@
-//! What the user writes under `powertrain:` in a scenario, with the documented defaults (DESIGN §1, §5, §6)
+//! What the user writes under `powertrain:` in a scenario, with the documented defaults (docs/MODEL.md §7, §8)
 //! and the range checks.
 //!
 //! ```yaml

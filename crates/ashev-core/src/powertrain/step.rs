@@ -17,7 +17,7 @@ pub struct AsLoad {
     /// Supply energy drawn over the step, J (mean power = energy / dt). Negative (regeneration to the bus)
     /// only for the HEV.
     pub supply_energy_j: f64,
-    /// Energy the actuators returned over the step, J, ≥ 0 (DESIGN §9): the HEV's bus takes all of it;
+    /// Energy the actuators returned over the step, J, ≥ 0 (docs/MODEL.md §9): the HEV's bus takes all of it;
     /// the conventional car's accessory supply takes it up to the accessory load, the rest is lost.
     pub regenerated_energy_j: f64,
     /// Copper loss of the actuators over the step, J, ≥ 0 (already inside `supply_energy_j` and

@@ -542,7 +542,7 @@ fn bad_input_is_refused_naming_the_field() {
     }
 }
 
-// ---- The fuzzy HEV strategy (DESIGN §6) ----
+// ---- The fuzzy HEV strategy (docs/MODEL.md §8.6) ----
 
 fn repeated(name: &str, n: u32) -> DriveCycle {
     let spec: CycleSpec =
@@ -1186,7 +1186,7 @@ mod gearbox_tests {
     #[test]
     fn ratios_are_advisors_overall_ratios() {
         // Truth: reference/advisor/tx_5spd.yaml, gb_ratio = [13.45 7.57 5.01 3.77 3.77*3.77/5.01];
-        // DESIGN.md §1 prints the 5th as 2.84.
+        // docs/MODEL.md §7.3 keeps the 5th unrounded (2.84 is its rounding).
         let g = tx();
         assert_eq!(g.gear_count(), 5);
         assert_eq!(&g.ratios()[..4], &[13.45, 7.57, 5.01, 3.77]);

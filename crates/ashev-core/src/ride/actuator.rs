@@ -1,5 +1,5 @@
 //! The physical actuator and the regeneration as the scenario sets them (`suspension.actuator`,
-//! `suspension.regeneration`; DESIGN §9).
+//! `suspension.regeneration`; docs/MODEL.md §4.3, §4.4).
 //!
 //! At each corner the force asked by the law is limited, `|F| ≤ F_max`, then delayed by a first-order lag
 //! `τ dF/dt = F_limited - F` with `τ = 1 / (2π f_bw)` before it acts (no limit and no lag by default).

@@ -1,5 +1,5 @@
 //! The control laws of the active suspension as the scenario sets them (`suspension.control`, exactly one
-//! kind; DESIGN §9). Conventions of [`crate::ride`]: z up, the actuator force acts on the body up
+//! kind; docs/MODEL.md §4.2). Conventions of [`crate::ride`]: z up, the actuator force acts on the body up
 //! positive and on the wheel with the opposite sign; `ż_b,i` is the absolute velocity of body corner `i`,
 //! `ż_w,i` that of its wheel.
 //!

@@ -1,4 +1,4 @@
-//! The actuators' energy accounting (DESIGN §9): what the supply delivers for the actuators'
+//! The actuators' energy accounting (docs/MODEL.md §4.4): what the supply delivers for the actuators'
 //! electrical power, what the regeneration returns of it, their copper loss, and how long the force
 //! limit acts. The ride step integrates the raw energies in its state (`E_el+`, `E_el-`, `W_act`,
 //! `E_cu`: [`I_ACT_POS_J`] .. [`I_COPPER_J`]); [`ActuatorAccounting`] applies the supply and

@@ -1,5 +1,5 @@
 //! The 7-DOF full-vehicle ride model with tyre lift-off and an active (or semi-active) suspension: control
-//! laws, a physical actuator and regeneration (DESIGN §2-3, §9).
+//! laws, a physical actuator and regeneration (docs/MODEL.md §3, §4).
 //!
 //! # Coordinates and signs
 //! Generalised coordinates, all measured from static equilibrium (gravity drops out):

@@ -23,11 +23,11 @@ pub enum SuspensionMode {
     /// Springs and dampers only.
     #[default]
     Passive,
-    /// Fully active skyhook actuator at each corner, beside the passive damper (DESIGN §3).
+    /// Fully active skyhook actuator at each corner, beside the passive damper (docs/MODEL.md §4.1).
     Skyhook,
 }
 
-/// The shorthand's skyhook gain when the file gives none, N s/m (DESIGN §3).
+/// The shorthand's skyhook gain when the file gives none, N s/m (docs/MODEL.md §4.1).
 const DEFAULT_C_SKY_N_S_PER_M: f64 = 2500.0;
 
 fn default_c_sky() -> f64 {
@@ -48,7 +48,7 @@ pub struct RawSuspensionSpec {
     /// `passive` (default) or `skyhook`.
     #[serde(default)]
     pub mode: SuspensionMode,
-    /// Skyhook gain per corner, N s/m (default 2500; DESIGN §3). Used in `skyhook` mode.
+    /// Skyhook gain per corner, N s/m (default 2500; docs/MODEL.md §4.1). Used in `skyhook` mode.
     #[serde(default = "default_c_sky")]
     pub c_sky_n_s_per_m: f64,
     /// Factor on the spring rates in `skyhook` mode (default 0.75, the study's ¾ springs).

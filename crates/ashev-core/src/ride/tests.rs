@@ -131,7 +131,7 @@ fn pure_pitch_and_roll_move_the_corners_with_the_documented_signs() {
 fn static_deflection_is_the_designs_lift_off_threshold() {
     let m = RideModel::new(&params(), &SuspensionSpec::default());
     let d = m.static_tyre_deflection_m();
-    // DESIGN §2: about 23 mm front and 18 mm rear.
+    // docs/MODEL.md §3.3: about 23 mm front and 18 mm rear.
     assert!(
         (d[FL] - 0.023).abs() < 0.001 && (d[RL] - 0.018).abs() < 0.001,
         "{d:?}"

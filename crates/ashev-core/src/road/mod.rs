@@ -1,4 +1,4 @@
-//! Road profiles (DESIGN §4): a spatial height z(x) per track, read by the front wheels at x and the rear
+//! Road profiles (docs/MODEL.md §5): a spatial height z(x) per track, read by the front wheels at x and the rear
 //! wheels at x - wheelbase. Every kind is exactly 0 m at x <= 0 and continuous there, so a car that starts
 //! at rest on a level road is in equilibrium.
 //!

@@ -43,7 +43,7 @@ pub struct SimulationSpec {
     /// mean power).
     #[serde(default = "default_pt_every")]
     pub powertrain_every_n_steps: u32,
-    /// With a parallel HEV: run the zero-ΔSOC iteration (DESIGN §9) and report the balanced run.
+    /// With a parallel HEV: run the zero-ΔSOC iteration (docs/MODEL.md §11) and report the balanced run.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub soc_balance: Option<SocBalanceSpec>,
     /// The step budget: most base steps (duration_s / dt_s) a run may take, in [1, 1e12] (default

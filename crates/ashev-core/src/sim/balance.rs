@@ -1,4 +1,4 @@
-//! The zero-ΔSOC iteration (DESIGN §9, ADVISOR's method for a fair HEV comparison): the initial SOC s
+//! The zero-ΔSOC iteration (docs/MODEL.md §11, ADVISOR's method for a fair HEV comparison): the initial SOC s
 //! is iterated until the run ends where it started, f(s) = SOC_end(s) - s = 0 within the tolerance.
 //!
 //! Run 1 starts at the spec's `soc_initial` s₀. Run 2 starts at s₁ = s₀ + f(s₀), the SOC run 1 ended

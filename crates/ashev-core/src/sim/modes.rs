@@ -53,7 +53,7 @@ mod tests {
     use super::*;
     use crate::scenario::load_any;
 
-    /// The labels and frequency ranges of the study's car (DESIGN §1) without an actuator: a body mode
+    /// The labels and frequency ranges of the study's car (docs/MODEL.md §2, §3.5) without an actuator: a body mode
     /// per body coordinate near 1-2 Hz, and per axle an in-phase and an anti-phase wheel hop near
     /// 10-12 Hz (left and right are alike).
     #[test]

@@ -1,5 +1,5 @@
 //! Lumped cold-start thermal models: engine temperature, catalyst temperature, and the catalyst's
-//! HC/CO/NOx conversion at that temperature (DESIGN.md §5).
+//! HC/CO/NOx conversion at that temperature (docs/MODEL.md §7.7).
 //!
 //! # Engine node
 //! One node of heat capacity `C_e = m_engine,bare · c_p,engine` (ADVISOR's mass model for the bare engine,

@@ -1,4 +1,4 @@
-//! The HEV's fuzzy energy manager (DESIGN §6), after ADVISOR 2003's fuzzy parallel strategy
+//! The HEV's fuzzy energy manager (docs/MODEL.md §8.6), after ADVISOR 2003's fuzzy parallel strategy
 //! (`PTC_FUZZY_*` + `mfuzzy_*`): a Mamdani rule base (data under `maps/controllers/`, or the user's file)
 //! maps the scaled engine-torque request and the scaled SOC to the scaled engine torque, around the
 //! optimal operating line T_opt(ω) of the study's Eq. (6) ([`crate::powertrain::strategy::optimal_line`]).

@@ -1,5 +1,5 @@
 //! HEV energy management: the interface a strategy implements ([`EnergyManager`]), the scenario's choice
-//! of strategy ([`StrategySpec`]: the fuzzy controller of DESIGN §6 by default,
+//! of strategy ([`StrategySpec`]: the fuzzy controller of docs/MODEL.md §8.6 by default,
 //! [`crate::powertrain::strategy::fuzzy`]) and the simple charge-sustaining electric-assist baseline
 //! ([`BaselineStrategy`]), after ADVISOR's `PTC_PAR`, kept for comparison.
 //!

@@ -1,4 +1,4 @@
-//! The engine's optimal operating line T_opt(ω) of the study's Eq. (6) (DESIGN §6).
+//! The engine's optimal operating line T_opt(ω) of the study's Eq. (6) (docs/MODEL.md §8.5).
 //!
 //! At each speed of the engine map the optimal torque minimises the weighted, normalised brake-specific
 //! cost over the feasible torques:

@@ -13,7 +13,7 @@ use crate::powertrain::strategy::fuzzy::{FuzzySpec, FuzzyStrategy};
 use crate::powertrain::strategy::manager::EnergyManager;
 
 /// Which strategy drives the HEV: `strategy:` is a mapping with exactly one key, `fuzzy` (the default,
-/// [`FuzzyStrategy`], DESIGN §6) or `baseline` ([`BaselineStrategy`], for comparison). `fuzzy:` or
+/// [`FuzzyStrategy`], docs/MODEL.md §8.6) or `baseline` ([`BaselineStrategy`], for comparison). `fuzzy:` or
 /// `baseline:` with no value takes that strategy's defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawStrategySpec", into = "RawStrategySpec")]
@@ -97,7 +97,7 @@ impl StrategySpec {
     }
 
     /// The charge-sustaining SOC band, (low, high), fractions: the band the strategy keeps the battery
-    /// in (its mid-band is where the full-load runs hold the battery, DESIGN §9).
+    /// in (its mid-band is where the full-load runs hold the battery, docs/MODEL.md §12).
     pub fn soc_band(&self) -> (f64, f64) {
         match self {
             StrategySpec::Baseline(b) => (b.soc_low, b.soc_high),
