@@ -83,7 +83,7 @@ fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
         }
     };
     let picked: Vec<usize> = match &req.variant {
-        Some(name) => vec![variant_index(&core, name)?],
+        Some(name) => vec![variant_index(core, name)?],
         None => (0..core.variants.len()).collect(),
     };
     let mut jobs = Vec::with_capacity(picked.len());
