@@ -17,6 +17,7 @@ mod perf;
 mod result;
 mod run;
 mod scenario;
+mod scenario_data;
 mod sweep;
 mod yaml;
 
