@@ -139,3 +139,35 @@ fn sigint_and_sigterm_remove_the_staging_folders() {
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `-'` is a plain scalar in YAML, not the start of a quoted one: a scan of characters that took it for a
+/// quote let 100 000 nested lists through to the parser (42 s to refuse). The parser's own events are
+/// the bound now: the file is refused at the line where it stops being YAML, and nothing is written.
+#[test]
+fn a_quote_inside_a_plain_scalar_does_not_hide_deep_nesting() {
+    let d = dir("quote");
+    let f = d.join("deep.yaml");
+    std::fs::write(&f, format!("x: -'\ny: {}", "[\n".repeat(100_000))).unwrap();
+    let out_dir = d.join("out");
+    for args in [
+        vec!["validate"],
+        vec!["run", "--out", out_dir.to_str().unwrap()],
+    ] {
+        let cmd = args[0];
+        let out = bin().args(&args).arg(&f).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{cmd}: {err}");
+        assert!(
+            err.contains(&format!("{}:3:1: not valid YAML", f.display())),
+            "{cmd}: {err}"
+        );
+        assert!(!out_dir.exists(), "{cmd} wrote a result");
+    }
+    // Indented so that it is well-formed YAML: refused for its depth.
+    std::fs::write(&f, format!("x: -'\ny:\n{}", " [\n".repeat(100_000))).unwrap();
+    let out = bin().arg("validate").arg(&f).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("nested deeper than 64"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -375,8 +375,10 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
         });
     }
     // Two jobs writing one folder would overwrite each other: refuse before anything runs.
-    for (i, a) in jobs.iter().enumerate() {
-        if let Some(b) = jobs[..i].iter().find(|b| b.dir == a.dir) {
+    let mut first_by_dir: std::collections::HashMap<&std::path::Path, &Job> =
+        std::collections::HashMap::new();
+    for a in &jobs {
+        if let Some(b) = first_by_dir.insert(a.dir.as_path(), a) {
             eprintln!(
                 "error: scenario `{}` variant `{}` is given twice (two files with the same `name:`, or one file \
                  twice); both would write {}",

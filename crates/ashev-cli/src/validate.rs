@@ -34,11 +34,21 @@ pub fn validate(files: &[PathBuf], max_steps: Option<u64>) -> ExitCode {
     for f in files {
         match check(f, max_steps) {
             Ok(s) => {
-                let names: Vec<_> = s.variants.iter().map(|v| v.name.as_str()).collect();
+                // The first names only: a sweep of thousands of points is one line, not a page.
+                const SHOWN: usize = 12;
+                let n = s.variants.len();
+                let mut names: Vec<_> = s
+                    .variants
+                    .iter()
+                    .take(SHOWN)
+                    .map(|v| v.name.clone())
+                    .collect();
+                if n > SHOWN {
+                    names.push(format!("... and {} more", n - SHOWN));
+                }
                 say!(
-                    "{}: ok ({} variant(s): {})",
+                    "{}: ok ({n} variant(s): {})",
                     s.path.display(),
-                    names.len(),
                     names.join(", ")
                 );
                 match shadow::shadowed_in_file(&s) {

@@ -1,8 +1,8 @@
 //! The one bounded file reader: every file the core reads for a user (scenario, vehicle, road and cycle
 //! CSV, component map, rule base) comes through [`read_text`], which takes regular files only (a FIFO,
 //! a device or a directory is refused at once, before it is opened, so a read never blocks or runs
-//! without end) and at most a size cap per kind of file, named in the message. YAML files are also held
-//! to a nesting depth ([`flow_depth_exceeded`]) before they are parsed.
+//! without end) and at most a size cap per kind of file, named in the message. YAML files then pass
+//! [`crate::yaml_gate`] before serde_yaml reads them.
 
 use crate::error::{Error, Result};
 use std::io::Read;
@@ -117,49 +117,6 @@ fn too_large(path: &Path, kind: FileKind, len: Option<u64>) -> Error {
             kind.cap_bytes()
         ),
     )
-}
-
-/// The deepest nesting of mappings and sequences a scenario, vehicle, map or rule-base file may have
-/// (the shipped files need 8).
-pub const MAX_DEPTH: usize = 64;
-
-/// The (line, column) of a flow collection (`[`, `{`) opened deeper than [`MAX_DEPTH`], if any: the
-/// bound every YAML file a user names is held to before it is parsed (scenario, vehicle, map, rule
-/// base), so that deep nesting cannot make the parser crawl.
-///
-/// One linear scan that skips quoted scalars and comments (brackets inside a block scalar are counted
-/// too: only a text with more than 64 of them unclosed is refused for that).
-pub fn flow_depth_exceeded(text: &str) -> Option<(usize, usize)> {
-    let (mut depth, mut line, mut col) = (0usize, 1usize, 0usize);
-    let mut quote: Option<char> = None;
-    let mut comment = false;
-    let mut prev = '\n';
-    for c in text.chars() {
-        col += 1;
-        if c == '\n' {
-            (line, col, comment, prev) = (line + 1, 0, false, c);
-            continue;
-        }
-        match quote {
-            Some(q) if c == q => quote = None,
-            Some(_) => {}
-            None if comment => {}
-            None => match c {
-                '#' if prev.is_whitespace() => comment = true,
-                '"' | '\'' if !prev.is_alphanumeric() => quote = Some(c),
-                '[' | '{' => {
-                    depth += 1;
-                    if depth > MAX_DEPTH {
-                        return Some((line, col));
-                    }
-                }
-                ']' | '}' => depth = depth.saturating_sub(1),
-                _ => {}
-            },
-        }
-        prev = c;
-    }
-    None
 }
 
 #[cfg(test)]

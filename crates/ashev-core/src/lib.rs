@@ -32,5 +32,6 @@ pub(crate) mod serde_message;
 pub mod sim;
 pub mod units;
 pub mod vehicle;
+pub mod yaml_gate;
 
 pub use error::{Error, Invalid, Result};

@@ -420,14 +420,12 @@ fn parse_builtin<T: ComponentMap>(r: &'static resources::Resource) -> Result<T> 
 
 /// Parse and check a map of type `T` from YAML text; `file` names it in errors.
 pub fn parse<T: ComponentMap>(text: &str, file: &str) -> Result<T> {
-    if let Some((line, column)) = crate::input::flow_depth_exceeded(text) {
+    if let Err(r) = crate::yaml_gate::check(text) {
+        let (line, column) = r.position();
         return Err(Error::Data {
             file: file.to_string(),
             field: format!("line {line}, column {column}"),
-            message: format!(
-                "nested deeper than {} mappings and lists (the limit for a map file)",
-                crate::input::MAX_DEPTH
-            ),
+            message: r.message("a map file"),
         });
     }
     let raw: T::Raw = serde_yaml::from_str(text).map_err(|e| {

@@ -30,6 +30,7 @@ pub(super) fn split_variants(
         None => vec![("base".to_string(), Value::Mapping(Mapping::new()))],
         Some(Value::Sequence(seq)) => {
             let mut out: Vec<(String, Value)> = Vec::new();
+            let mut names = std::collections::HashSet::new();
             if seq.is_empty() {
                 return Err(src.error(
                     None,
@@ -61,7 +62,7 @@ pub(super) fn split_variants(
                     }
                     None => return Err(src.error(None, &at, "missing field `name`".into())),
                 };
-                if out.iter().any(|(n, _)| *n == name) {
+                if !names.insert(name.clone()) {
                     return Err(src.error(
                         None,
                         &at.clone().key("name"),
@@ -266,15 +267,13 @@ fn resolve_vehicle(
             message,
         }
     };
-    if let Some((l, c)) = crate::input::flow_depth_exceeded(&text) {
+    if let Err(r) = crate::yaml_gate::check(&text) {
+        let (l, c) = r.position();
         return Err(file_err(
             Some(l),
             Some(c),
             String::new(),
-            format!(
-                "nested deeper than {} mappings and lists (the limit for a vehicle file)",
-                crate::input::MAX_DEPTH
-            ),
+            r.message("a vehicle file"),
         ));
     }
     let mut doc: Value = serde_yaml::from_str(&text).map_err(|e| {

@@ -2,7 +2,7 @@
 //! [`load_lenient`] and their `_str` forms).
 
 use super::layer;
-use super::locate::{NotIndexed, Positions, MAX_DEPTH};
+use super::locate::{NotIndexed, Positions};
 use super::path::FieldPath;
 use super::source::{plain, short, strip_location, Document, Source};
 use super::spec::{Scenario, SCENARIO_VERSION};
@@ -88,17 +88,15 @@ fn load_text(
     // below is located from this one index.
     let positions = match Positions::of(text) {
         Ok(p) => p,
-        Err(NotIndexed::TooDeep(l, c)) => {
+        Err(NotIndexed::Refused(r)) => {
             return Err(at(
-                (l, c),
+                r.position(),
                 String::new(),
-                format!(
-                "nested deeper than {MAX_DEPTH} mappings and lists (the limit for a scenario file)"
-            ),
+                r.message("a scenario file"),
             ))
         }
         // serde_yaml says what is wrong below.
-        Err(NotIndexed::NotYaml) => Positions::default(),
+        Err(NotIndexed::NotOneDocument) => Positions::default(),
     };
     if let Some((field, pos)) = positions.duplicate() {
         return Err(at(

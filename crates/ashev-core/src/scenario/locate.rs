@@ -1,6 +1,6 @@
 //! Where the fields of a YAML document are: one pass over the document's events ([`Positions::of`])
-//! records the line and column of every node by its field path, checks the nesting depth as it goes
-//! (stopping at the first node past [`MAX_DEPTH`], before anything deeper is read), and notes the first
+//! records the line and column of every node by its field path (after [`crate::yaml_gate::check`] has
+//! held the text to the nesting depth and to YAML's grammar), and notes the first
 //! duplicate key at the duplicate itself. Every error about the document is then located from that one
 //! index, however many errors there are.
 //!
@@ -11,11 +11,11 @@
 //! keeps a mark on every event (serde_yaml 0.9 keeps none).
 
 use super::path::{FieldPath, Segment};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use yaml_rust2::parser::{Event, Parser};
 
-use crate::input::flow_depth_exceeded;
-pub use crate::input::MAX_DEPTH;
+use crate::yaml_gate::Refusal;
+pub use crate::yaml_gate::MAX_DEPTH;
 
 /// 1-based (line, column) of `field_path` in `yaml_text`, or of its deepest existing parent; None if
 /// nothing on the path exists or the text is not YAML.
@@ -40,10 +40,10 @@ pub fn locate_path(yaml_text: &str, path: &FieldPath) -> Option<(usize, usize)> 
 /// Why a text has no [`Positions`].
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum NotIndexed {
-    /// A mapping or sequence starts deeper than [`MAX_DEPTH`] at (line, column).
-    TooDeep(usize, usize),
-    /// The text is not one YAML document (serde_yaml says why when it reads it).
-    NotYaml,
+    /// The gate refused the text: nested too deep, or not YAML.
+    Refused(Refusal),
+    /// The text holds more than one document (serde_yaml says so when it reads it).
+    NotOneDocument,
 }
 
 /// The line and column of every node of a YAML document, by field path.
@@ -88,7 +88,7 @@ enum Kind {
     /// A mapping: the key whose value comes next (None while a key is awaited), the keys seen.
     Map {
         key: Option<Option<String>>,
-        seen: Vec<String>,
+        seen: HashSet<String>,
     },
     /// A sequence: the index of the next element.
     Seq(usize),
@@ -98,24 +98,28 @@ impl Positions {
     /// Index `text` (one document; a leading byte-order mark is skipped).
     pub fn of(text: &str) -> Result<Positions, NotIndexed> {
         let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        // The parser's cost grows with the flow depth at every token: bound that first, in one scan.
-        if let Some(pos) = flow_depth_exceeded(text) {
-            return Err(NotIndexed::TooDeep(pos.0, pos.1));
-        }
+        crate::yaml_gate::check(text).map_err(NotIndexed::Refused)?;
         let mut out = Positions::default();
         let mut anchors: HashMap<usize, Vec<Segment>> = HashMap::new();
         let mut stack: Vec<Frame> = Vec::new();
         let mut documents = 0;
         let mut parser = Parser::new_from_str(text);
         loop {
-            let (event, mark) = parser.next_token().map_err(|_| NotIndexed::NotYaml)?;
+            // The gate read the same text with the same parser: it cannot fail here.
+            let (event, mark) = parser.next_token().map_err(|e| {
+                NotIndexed::Refused(Refusal::Syntax {
+                    line: e.marker().line(),
+                    column: e.marker().col() + 1,
+                    message: e.info().to_string(),
+                })
+            })?;
             let pos = (mark.line(), mark.col() + 1);
             let (anchor, alias, opens) = match &event {
                 Event::StreamEnd => break,
                 Event::DocumentStart => {
                     documents += 1;
                     if documents > 1 {
-                        return Err(NotIndexed::NotYaml);
+                        return Err(NotIndexed::NotOneDocument);
                     }
                     continue;
                 }
@@ -158,7 +162,7 @@ impl Positions {
                                     out.duplicate = Some((kp.into(), pos));
                                 }
                             } else {
-                                seen.push(n.clone());
+                                seen.insert(n.clone());
                                 out.at.insert(encode(&kp), pos);
                             }
                         }
@@ -170,7 +174,6 @@ impl Positions {
                                 kind: new_kind(opens),
                                 first_key_locates: None,
                             });
-                            check_depth(stack.len(), pos)?;
                         }
                         continue;
                     }
@@ -222,7 +225,6 @@ impl Positions {
                         kind: new_kind(opens),
                         first_key_locates,
                     });
-                    check_depth(stack.len(), pos)?;
                 }
                 None => out.value_done(&mut stack),
             }
@@ -284,15 +286,8 @@ fn new_kind(opens: Option<bool>) -> Kind {
     match opens {
         Some(true) => Kind::Map {
             key: None,
-            seen: Vec::new(),
+            seen: HashSet::new(),
         },
         _ => Kind::Seq(0),
-    }
-}
-
-fn check_depth(depth: usize, pos: (usize, usize)) -> Result<(), NotIndexed> {
-    match depth > MAX_DEPTH {
-        true => Err(NotIndexed::TooDeep(pos.0, pos.1)),
-        false => Ok(()),
     }
 }

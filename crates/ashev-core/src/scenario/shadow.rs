@@ -18,6 +18,7 @@ use super::path::{FieldPath, Segment};
 use super::spec::{Scenario, Variant};
 use crate::error::{Error, Result};
 use serde_yaml::{Mapping, Value};
+use std::collections::HashMap;
 
 /// A setting that takes no effect.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -47,10 +48,11 @@ pub fn shadowed(doc: &Value, scenario: &Scenario) -> Vec<Shadowed> {
             collect_leaves(v, FieldPath::root().key(k), &mut leaves);
         }
     }
+    let index = Index::of(doc, scenario);
     out.extend(
         leaves
             .iter()
-            .filter_map(|p| shadowed_at(doc, scenario, p, None)),
+            .filter_map(|p| index.shadowed_at(doc, p, None)),
     );
     for (i, vdoc) in declared(doc).iter().enumerate() {
         let mut leaves = Vec::new();
@@ -65,7 +67,7 @@ pub fn shadowed(doc: &Value, scenario: &Scenario) -> Vec<Shadowed> {
         out.extend(
             leaves
                 .iter()
-                .filter_map(|p| shadowed_at(doc, scenario, p, Some(&name))),
+                .filter_map(|p| index.shadowed_at(doc, p, Some(&name))),
         );
     }
     out
@@ -92,53 +94,103 @@ pub fn shadowed_at(
     path: &FieldPath,
     variant: Option<&str>,
 ) -> Option<Shadowed> {
-    let Some(Segment::Key(top)) = path.segments().first() else {
-        return None;
-    };
-    if NOT_SETTINGS.contains(&top.as_str()) {
-        return None;
-    }
-    let variants = declared(doc);
-    match variant {
-        Some(name) => {
-            let i = variants
-                .iter()
-                .enumerate()
-                .position(|(i, v)| variant_name(v, i) == name);
-            let runs = runs_of(scenario, name);
-            let why = ignored_by(path, &runs)?;
-            let at = match i {
-                Some(i) => FieldPath::root().key("variants").index(i).join(path),
-                None => path.clone(),
-            };
-            Some(Shadowed {
-                path: at.to_string(),
-                reason: format!("variant `{name}` {why}"),
-            })
+    Index::of(doc, scenario).shadowed_at(doc, path, variant)
+}
+
+/// The declared variants by name, made once per check so that each setting costs one look-up per
+/// variant, not a scan of every variant and run.
+struct Index<'a> {
+    /// The declared variants' names in document order (`variants[i]` for one without a name).
+    names: Vec<String>,
+    /// A declared variant's index in the document, by name.
+    position: HashMap<String, usize>,
+    /// The loaded runs of each declared variant (one, or one per point of a sweep), by name.
+    runs: HashMap<&'a str, Vec<&'a Variant>>,
+}
+
+impl<'a> Index<'a> {
+    fn of(doc: &Value, scenario: &'a Scenario) -> Index<'a> {
+        let names: Vec<String> = declared(doc)
+            .iter()
+            .enumerate()
+            .map(|(i, v)| variant_name(v, i))
+            .collect();
+        let mut position = HashMap::new();
+        for (i, n) in names.iter().enumerate() {
+            position.entry(n.clone()).or_insert(i);
         }
-        None => {
-            if variants.is_empty() {
-                let why = ignored_by(path, &runs_of(scenario, "base"))?;
-                return Some(Shadowed {
-                    path: path.to_string(),
-                    reason: format!("the scenario {why}"),
-                });
-            }
-            let mut reasons = Vec::new();
-            for (i, vdoc) in variants.iter().enumerate() {
-                let name = variant_name(vdoc, i);
-                if overrides(vdoc, path) {
-                    reasons.push(format!("`{name}` sets its own"));
-                } else if let Some(why) = ignored_by(path, &runs_of(scenario, &name)) {
-                    reasons.push(format!("`{name}` {why}"));
-                } else {
-                    return None;
+        let mut runs: HashMap<&str, Vec<&Variant>> = HashMap::new();
+        match &scenario.sweep {
+            Some(sweep) => {
+                for (r, v) in sweep.runs.iter().zip(&scenario.variants) {
+                    runs.entry(r.variant.as_str()).or_default().push(v);
                 }
             }
-            Some(Shadowed {
-                path: path.to_string(),
-                reason: format!("no variant runs with it: {}", reasons.join("; ")),
-            })
+            None => {
+                for v in &scenario.variants {
+                    runs.entry(v.name.as_str()).or_default().push(v);
+                }
+            }
+        }
+        Index {
+            names,
+            position,
+            runs,
+        }
+    }
+
+    fn runs_of(&self, name: &str) -> &[&'a Variant] {
+        self.runs.get(name).map_or(&[], Vec::as_slice)
+    }
+
+    fn shadowed_at(
+        &self,
+        doc: &Value,
+        path: &FieldPath,
+        variant: Option<&str>,
+    ) -> Option<Shadowed> {
+        let Some(Segment::Key(top)) = path.segments().first() else {
+            return None;
+        };
+        if NOT_SETTINGS.contains(&top.as_str()) {
+            return None;
+        }
+        let variants = declared(doc);
+        match variant {
+            Some(name) => {
+                let why = ignored_by(path, self.runs_of(name))?;
+                let at = match self.position.get(name) {
+                    Some(i) => FieldPath::root().key("variants").index(*i).join(path),
+                    None => path.clone(),
+                };
+                Some(Shadowed {
+                    path: at.to_string(),
+                    reason: format!("variant `{name}` {why}"),
+                })
+            }
+            None => {
+                if variants.is_empty() {
+                    let why = ignored_by(path, self.runs_of("base"))?;
+                    return Some(Shadowed {
+                        path: path.to_string(),
+                        reason: format!("the scenario {why}"),
+                    });
+                }
+                let mut reasons = Vec::new();
+                for (vdoc, name) in variants.iter().zip(&self.names) {
+                    if overrides(vdoc, path) {
+                        reasons.push(format!("`{name}` sets its own"));
+                    } else if let Some(why) = ignored_by(path, self.runs_of(name)) {
+                        reasons.push(format!("`{name}` {why}"));
+                    } else {
+                        return None;
+                    }
+                }
+                Some(Shadowed {
+                    path: path.to_string(),
+                    reason: format!("no variant runs with it: {}", reasons.join("; ")),
+                })
+            }
         }
     }
 }
@@ -155,24 +207,6 @@ fn variant_name(vdoc: &Value, i: usize) -> String {
     vdoc.get("name")
         .and_then(Value::as_str)
         .map_or_else(|| format!("variants[{i}]"), str::to_string)
-}
-
-/// The loaded runs of the declared variant `name` (one, or one per point of a sweep).
-fn runs_of<'a>(scenario: &'a Scenario, name: &str) -> Vec<&'a Variant> {
-    match &scenario.sweep {
-        Some(sweep) => sweep
-            .runs
-            .iter()
-            .zip(&scenario.variants)
-            .filter(|(r, _)| r.variant == name)
-            .map(|(_, v)| v)
-            .collect(),
-        None => scenario
-            .variants
-            .iter()
-            .filter(|v| v.name == name)
-            .collect(),
-    }
 }
 
 /// Why every run in `runs` ignores the setting `path` (`None` if one reads it, or there are none).

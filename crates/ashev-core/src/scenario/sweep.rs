@@ -141,8 +141,9 @@ pub(super) fn expand(src: &Source<'_>, raw: &Value) -> Result<Expanded> {
             values,
         })
         .collect();
-    for (i, p) in points.iter().enumerate() {
-        if points[..i].iter().any(|q| q.name == p.name) {
+    let mut seen = std::collections::HashSet::new();
+    for p in &points {
+        if !seen.insert(p.name.as_str()) {
             return Err(src.error(None, &at(&["axes"]), format!("two points have the name `{}` (an axis lists a value twice, or two values print alike)", p.name)));
         }
     }
@@ -195,8 +196,9 @@ pub(super) fn pick(
     let Some(names) = names else {
         return Ok(declared);
     };
+    let known: std::collections::HashSet<&str> = declared.iter().map(|v| v.name.as_str()).collect();
     for (i, n) in names.iter().enumerate() {
-        if !declared.iter().any(|v| &v.name == n) {
+        if !known.contains(n.as_str()) {
             let all: Vec<&str> = declared.iter().map(|v| v.name.as_str()).collect();
             return Err(src.error(
                 None,
@@ -205,9 +207,10 @@ pub(super) fn pick(
             ));
         }
     }
+    let wanted: std::collections::HashSet<&str> = names.iter().map(String::as_str).collect();
     Ok(declared
         .into_iter()
-        .filter(|v| names.contains(&v.name))
+        .filter(|v| wanted.contains(v.name.as_str()))
         .collect())
 }
 
