@@ -229,17 +229,41 @@ pub(super) fn check_sections(spec: &ScenarioSpec, only: Option<&str>) -> Result<
     Ok(())
 }
 
+/// A vehicle file's text as a YAML document, through the gate; `path` names it in errors.
+fn vehicle_document(path: &Path, text: &str) -> Result<Value> {
+    let err = |line: Option<usize>, column: Option<usize>, message: String| Error::Scenario {
+        path: path.to_path_buf(),
+        line,
+        column,
+        field: String::new(),
+        message,
+    };
+    if let Err(r) = crate::yaml_gate::check(text) {
+        let (l, c) = r.position();
+        return Err(err(Some(l), Some(c), r.message("a vehicle file")));
+    }
+    serde_yaml::from_str(text).map_err(|e| {
+        err(
+            e.location().map(|l| l.line()),
+            e.location().map(|l| l.column()),
+            strip_location(&e.to_string()),
+        )
+    })
+}
+
 fn resolve_vehicle(
     sel: &VehicleSelection,
     base_dir: &Path,
     src: &Source<'_>,
     vi: Option<usize>,
 ) -> Result<Vehicle> {
-    let (file_path, text) = match resources::find(ResourceKind::Vehicle, &sel.base) {
-        Some(r) => (
-            PathBuf::from(format!("<built-in vehicle {}>", sel.base)),
-            r.text.to_string(),
-        ),
+    let (file_path, text, mut doc) = match resources::find(ResourceKind::Vehicle, &sel.base) {
+        // A built-in vehicle's document is read once per process, not once per variant.
+        Some(r) => {
+            let p = PathBuf::from(format!("<built-in vehicle {}>", sel.base));
+            let doc = resources::parsed(r, |r| vehicle_document(&p, r.text))?;
+            (p, std::borrow::Cow::Borrowed(r.text), doc)
+        }
         None => {
             let p = base_dir.join(&sel.base);
             if !p.is_file() {
@@ -255,7 +279,8 @@ fn resolve_vehicle(
                 ));
             }
             let t = crate::input::read_text(&p, crate::input::FileKind::Scenario)?;
-            (p, t)
+            let doc = vehicle_document(&p, &t)?;
+            (p, std::borrow::Cow::Owned(t), doc)
         }
     };
     let file_err = |line: Option<usize>, column: Option<usize>, field: String, message: String| {
@@ -267,23 +292,6 @@ fn resolve_vehicle(
             message,
         }
     };
-    if let Err(r) = crate::yaml_gate::check(&text) {
-        let (l, c) = r.position();
-        return Err(file_err(
-            Some(l),
-            Some(c),
-            String::new(),
-            r.message("a vehicle file"),
-        ));
-    }
-    let mut doc: Value = serde_yaml::from_str(&text).map_err(|e| {
-        file_err(
-            e.location().map(|l| l.line()),
-            e.location().map(|l| l.column()),
-            String::new(),
-            strip_location(&e.to_string()),
-        )
-    })?;
     let mut over = Mapping::new();
     if let Some(r) = &sel.ride {
         over.insert("ride".into(), r.clone());
