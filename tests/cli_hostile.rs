@@ -171,3 +171,82 @@ fn a_quote_inside_a_plain_scalar_does_not_hide_deep_nesting() {
     assert!(err.contains("nested deeper than 64"), "{err}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// A signal the caller had ignored when ashev started (`nohup` ignores SIGHUP; a script's `cmd &`
+/// ignores SIGINT) stays ignored: the run goes on. A signal not ignored still ends it cleanly.
+#[test]
+fn signals_ignored_on_entry_stay_ignored() {
+    let d = dir("ignored");
+    let long = "version: 1\nname: long\nvehicle: {base: small_car}\nroad: {iso8608: {class: C}}\n\
+                cycle: {constant: {speed_kmh: 60, duration_s: 3600}}\n";
+    std::fs::write(d.join("long.yaml"), long).unwrap();
+    let scen = d.join("out/long");
+    let script = format!(
+        "trap '' HUP INT; exec '{}' run -q --out '{}' '{}'",
+        env!("CARGO_BIN_EXE_ashev"),
+        d.join("out").display(),
+        d.join("long.yaml").display()
+    );
+    let mut child = Command::new("bash").args(["-c", &script]).spawn().unwrap();
+    let start = Instant::now();
+    while partials(&scen).is_empty() && start.elapsed() < Duration::from_secs(60) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    assert!(!partials(&scen).is_empty(), "the run never started writing");
+    for signal in ["-HUP", "-INT"] {
+        let st = Command::new("kill")
+            .arg(signal)
+            .arg(child.id().to_string())
+            .status()
+            .unwrap();
+        assert!(st.success());
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "an ignored signal ended the run"
+    );
+    assert!(!partials(&scen).is_empty());
+    Command::new("kill")
+        .arg("-TERM")
+        .arg(child.id().to_string())
+        .status()
+        .unwrap();
+    assert_eq!(child.wait().unwrap().code(), Some(143));
+    assert!(partials(&scen).is_empty(), "{:?}", partials(&scen));
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// A file-size limit (`ulimit -f`) fails the write that reaches it, like a full disk: exit 1, the
+/// earlier result of the same folder kept, no staging folder left (it was SIGXFSZ's default: killed).
+#[test]
+fn a_file_size_limit_is_a_failed_write_not_a_kill() {
+    let d = dir("fsize");
+    let out = d.join("out");
+    let ride = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/ride_bump.yaml"
+    );
+    let first = bin()
+        .args(["run", "-q", "--out"])
+        .arg(&out)
+        .arg(ride)
+        .status()
+        .unwrap();
+    assert!(first.success());
+    let summary = out.join("ride_bump/active/summary.json");
+    let before = std::fs::read(&summary).unwrap();
+    let script = format!(
+        "ulimit -f 200; exec '{}' run -q --out '{}' '{}'",
+        env!("CARGO_BIN_EXE_ashev"),
+        out.display(),
+        ride
+    );
+    let o = Command::new("bash").args(["-c", &script]).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("File too large"), "{err}");
+    assert_eq!(std::fs::read(&summary).unwrap(), before);
+    assert!(partials(&out.join("ride_bump")).is_empty());
+    std::fs::remove_dir_all(&d).unwrap();
+}
