@@ -642,3 +642,21 @@ fn a_step_limit_caused_by_a_variants_override_is_reported_at_the_override() {
         "{e}"
     );
 }
+
+/// A tag serde_yaml would drop without a word (`!custom 1` reads as 1) is refused where it is written;
+/// YAML's core tags mean what the untagged value would and are read.
+#[test]
+fn an_unknown_yaml_tag_is_refused_at_its_line() {
+    let e = refused(&format!("{HEAD}description: !custom text\n"));
+    assert!(
+        e.contains("s.yaml:") && e.contains("the tag `!custom` has no meaning here"),
+        "{e}"
+    );
+    let line = HEAD.lines().count() + 1;
+    assert!(e.contains(&format!("s.yaml:{line}:")), "{e}");
+    let ok = format!(
+        "{HEAD}description: !!str text\nroad: {{flat: {{}}}}\n\
+         cycle: {{constant: {{speed_kmh: !!float 40, duration_s: 1}}}}\n"
+    );
+    checked(&ok, Path::new("s.yaml")).expect("core tags are read");
+}

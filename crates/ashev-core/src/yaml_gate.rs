@@ -8,7 +8,14 @@
 //! in the common case; it only chooses the message, never lets a text through: the parser's events
 //! decide.
 
-use yaml_rust2::parser::{Event, Parser};
+use yaml_rust2::parser::{Event, Parser, Tag};
+
+/// The handle YAML's own tags resolve to (`!!str` is this handle with the suffix `str`).
+const CORE_HANDLE: &str = "tag:yaml.org,2002:";
+
+/// The tags of YAML's core schema: the only ones an ashev file may carry (each means what the untagged
+/// value would; any other tag would be dropped by the reader without a word).
+const CORE_TAGS: [&str; 7] = ["str", "int", "float", "bool", "null", "map", "seq"];
 
 /// Why the gate refused a text; positions are 1-based (line, column in characters).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -24,6 +31,15 @@ pub enum Refusal {
         /// The parser's reason, e.g. `invalid indentation`.
         message: String,
     },
+    /// A node carries a tag that is not one of YAML's core tags (`!custom`), at (line, column).
+    Tag {
+        /// 1-based line of the tagged node.
+        line: usize,
+        /// 1-based column of the tagged node, in characters.
+        column: usize,
+        /// The tag as written (`!custom`, `!!binary`).
+        tag: String,
+    },
 }
 
 impl Refusal {
@@ -31,7 +47,9 @@ impl Refusal {
     pub fn position(&self) -> (usize, usize) {
         match self {
             Refusal::TooDeep(l, c) => (*l, *c),
-            Refusal::Syntax { line, column, .. } => (*line, *column),
+            Refusal::Syntax { line, column, .. } | Refusal::Tag { line, column, .. } => {
+                (*line, *column)
+            }
         }
     }
 
@@ -44,6 +62,10 @@ impl Refusal {
                 )
             }
             Refusal::Syntax { message, .. } => format!("not valid YAML: {message}"),
+            Refusal::Tag { tag, .. } => format!(
+                "the tag `{tag}` has no meaning here: only YAML's core tags (!!{}) may be written",
+                CORE_TAGS.join(", !!")
+            ),
         }
     }
 }
@@ -72,6 +94,19 @@ pub fn check(text: &str) -> Result<(), Refusal> {
                 },
             }
         })?;
+        let tag = match &event {
+            Event::Scalar(_, _, _, t) | Event::MappingStart(_, t) | Event::SequenceStart(_, t) => {
+                t.as_ref()
+            }
+            _ => None,
+        };
+        if let Some(t) = tag.filter(|t| !is_core(t)) {
+            return Err(Refusal::Tag {
+                line: mark.line(),
+                column: mark.col() + 1,
+                tag: written(t),
+            });
+        }
         match event {
             Event::StreamEnd => return Ok(()),
             Event::MappingStart(..) | Event::SequenceStart(..) => {
@@ -83,6 +118,18 @@ pub fn check(text: &str) -> Result<(), Refusal> {
             Event::MappingEnd | Event::SequenceEnd => depth = depth.saturating_sub(1),
             _ => {}
         }
+    }
+}
+
+fn is_core(t: &Tag) -> bool {
+    t.handle == CORE_HANDLE && CORE_TAGS.contains(&t.suffix.as_str())
+}
+
+/// A tag as the user wrote it.
+fn written(t: &Tag) -> String {
+    match t.handle.as_str() {
+        CORE_HANDLE => format!("!!{}", t.suffix),
+        h => format!("{h}{}", t.suffix),
     }
 }
 
@@ -176,6 +223,17 @@ mod tests {
         assert!(matches!(check(&deep), Err(Refusal::TooDeep(..))));
         assert_eq!(check("a: [1, {b: 'x]]'}]\nc: \"[[\"\n"), Ok(()));
         assert_eq!(check("\u{feff}a: 1\n---\nb: 2\n"), Ok(()));
+        assert_eq!(check("a: !!str 1\nb: !!float 2\nc: !!map {}\n"), Ok(()));
+        let tagged = check("a: 1\nb: !custom 2\n").unwrap_err();
+        assert!(
+            matches!(&tagged, Refusal::Tag { line: 2, tag, .. } if tag == "!custom"),
+            "{tagged:?}"
+        );
+        let binary = check("a: !!binary aGk=\n").unwrap_err();
+        assert!(
+            matches!(&binary, Refusal::Tag { tag, .. } if tag == "!!binary"),
+            "{binary:?}"
+        );
         let bad = check("a: [1, 2\nb: 3\n").unwrap_err();
         assert!(matches!(bad, Refusal::Syntax { .. }), "{bad:?}");
     }
