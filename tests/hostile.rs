@@ -318,7 +318,7 @@ fn a_scenario_name_with_a_dot_is_the_scenarios_name_not_a_variants() {
         "{HEAD}name: a.b\n{FLAT}variants:\n  - name: one\n"
     ));
     assert!(
-        e.starts_with("s.yaml:3:1: name: must be letters, digits, '_' or '-', got `a.b`"),
+        e.starts_with("s.yaml:3:1: name: must be letters, digits, '_' or '-', at most 255 of them (a name becomes a folder name), got `a.b`"),
         "{e}"
     );
 }
@@ -659,4 +659,48 @@ fn an_unknown_yaml_tag_is_refused_at_its_line() {
          cycle: {{constant: {{speed_kmh: !!float 40, duration_s: 1}}}}\n"
     );
     checked(&ok, Path::new("s.yaml")).expect("core tags are read");
+}
+
+/// A sweep over a key that is not a setting ran identical points; an indexed key failed with a
+/// message about the road. Both are refused at the axis, saying why.
+#[test]
+fn a_sweep_over_a_non_setting_or_an_indexed_key_is_refused_at_its_axis() {
+    let base = format!(
+        "{HEAD}road: {{bumps: {{height_m: [0.05, 0.04, 0.03]}}}}\n\
+         cycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\n"
+    );
+    let e = refused(&format!("{base}sweep:\n  axes:\n    description: [a, b]\n"));
+    assert!(
+        e.contains("sweep.axes.description") && e.contains("is not a setting of a run"),
+        "{e}"
+    );
+    let e = refused(&format!(
+        "{base}sweep:\n  axes:\n    road.bumps.height_m[2]: [0.01, 0.02]\n"
+    ));
+    assert!(e.contains("indexed keys cannot be swept"), "{e}");
+    assert!(!e.contains("road:"), "{e}");
+}
+
+/// A name longer than a file name passed `validate` and failed in `run`, echoing a 3 MiB name twice.
+/// It is refused at load now, and the message shows its start and length only.
+#[test]
+fn a_name_longer_than_a_file_name_is_refused_at_load_and_not_echoed() {
+    let long = "n".repeat(3 << 20);
+    let tail = "road: {flat: {}}\ncycle: {constant: {speed_kmh: 40, duration_s: 1}}\n";
+    let e = refused(&format!("{HEAD}name: {long}\n{tail}"));
+    assert!(e.contains("at most 255"), "{}", &e[..e.len().min(300)]);
+    assert!(e.len() < 400, "the message is {} bytes", e.len());
+    let e = refused(&format!("{HEAD}{tail}variants:\n  - name: {long}\n"));
+    assert!(
+        e.contains("at most 255") && e.len() < 400,
+        "{}",
+        &e[..e.len().min(300)]
+    );
+    // A sweep whose run names grow past the limit is refused at its axes.
+    let v = "v".repeat(250);
+    let e = refused(&format!(
+        "{HEAD}{tail}suspension: {{mode: skyhook}}\nvariants:\n  - name: {v}\n\
+         sweep:\n  axes:\n    suspension.c_sky_n_s_per_m: [1000, 2000]\n"
+    ));
+    assert!(e.contains("longer than a file name"), "{e}");
 }

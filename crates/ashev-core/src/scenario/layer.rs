@@ -6,7 +6,8 @@ use super::origin::{locate, Origin, Place};
 use super::path::FieldPath;
 use super::refused::Refused;
 use super::source::{
-    invalid_path, read_serde_failure, serde_failure, short, strip_location, valid_name, Source,
+    abbreviated, invalid_path, read_serde_failure, serde_failure, short, strip_location,
+    valid_name, Source, NAME_RULE,
 };
 use super::spec::{ScenarioSpec, Variant, VehicleSelection};
 use crate::cycle::CYCLE_KINDS;
@@ -55,8 +56,8 @@ pub(super) fn split_variants(
                             None,
                             &at.clone().key("name"),
                             format!(
-                                "must be a name of letters, digits, '_' or '-', got {}",
-                                short(&other)
+                                "must be a name of {NAME_RULE}, got {}",
+                                abbreviated(&short(&other))
                             ),
                         ));
                     }
@@ -174,7 +175,7 @@ pub(super) fn check_sections(spec: &ScenarioSpec, only: Option<&str>) -> Result<
         if !valid_name(n) {
             return Err(Invalid::new(
                 "name",
-                format!("must be letters, digits, '_' or '-', got `{n}`"),
+                format!("must be {NAME_RULE}, got `{}`", abbreviated(n)),
             ));
         }
     }

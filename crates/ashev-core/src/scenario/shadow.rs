@@ -29,8 +29,8 @@ pub struct Shadowed {
     pub reason: String,
 }
 
-/// Top-level keys that are not settings of a run.
-const NOT_SETTINGS: [&str; 5] = ["version", "name", "description", "variants", "sweep"];
+/// Top-level keys that are not settings of a run (nor keys a sweep may vary).
+pub(super) const NOT_SETTINGS: [&str; 5] = ["version", "name", "description", "variants", "sweep"];
 
 /// Sections that hold exactly one kind: a variant that writes another kind replaces the base's.
 const KIND_CHOICE: [&str; 3] = ["road", "cycle", "powertrain"];

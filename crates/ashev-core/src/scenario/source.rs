@@ -117,8 +117,26 @@ impl Source<'_> {
 
 pub(super) fn valid_name(s: &str) -> bool {
     !s.is_empty()
+        && s.len() <= NAME_MAX_BYTES
         && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+}
+
+/// The longest scenario, variant or sweep-run name, bytes: each becomes a folder name, and a file name
+/// is at most 255 bytes on Linux and macOS.
+pub(super) const NAME_MAX_BYTES: usize = 255;
+
+/// What a name must be, for messages.
+pub(super) const NAME_RULE: &str =
+    "letters, digits, '_' or '-', at most 255 of them (a name becomes a folder name)";
+
+/// A text for a message: whole if short, else its start and its length (a 3 MiB name is not echoed).
+pub(super) fn abbreviated(s: &str) -> String {
+    const SHOWN: usize = 40;
+    match s.char_indices().nth(SHOWN) {
+        None => s.to_string(),
+        Some((cut, _)) => format!("{}... ({} bytes)", &s[..cut], s.len()),
+    }
 }
 
 pub(super) fn short(v: &Value) -> String {

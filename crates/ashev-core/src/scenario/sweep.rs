@@ -112,16 +112,31 @@ pub(super) fn expand(src: &Source<'_>, raw: &Value) -> Result<Expanded> {
         };
         let here = at(&["axes", key]);
         let path = FieldPath::parse(key).map_err(|e| src.error(None, &here, e.to_string()))?;
-        if path.starts_with_key("variants")
-            || path.starts_with_key("version")
-            || path.starts_with_key("sweep")
-            || path.starts_with_key("name")
+        if super::shadow::NOT_SETTINGS
+            .iter()
+            .any(|top| path.starts_with_key(top))
         {
             return Err(src.error(
                 None,
                 &here,
                 format!(
-                    "`{key}` cannot be swept (sweep settings of the scenario, not its identity)"
+                    "`{key}` cannot be swept: it is not a setting of a run (sweep the settings of \
+                     the scenario, not its identity: {} are not settings)",
+                    super::shadow::NOT_SETTINGS.join(", ")
+                ),
+            ));
+        }
+        if path
+            .segments()
+            .iter()
+            .any(|s| matches!(s, super::path::Segment::Index(_)))
+        {
+            return Err(src.error(
+                None,
+                &here,
+                format!(
+                    "`{key}` names one element of a list: indexed keys cannot be swept; sweep the \
+                     whole list instead (its values are lists)"
                 ),
             ));
         }
@@ -272,6 +287,19 @@ pub(super) fn apply(
                 true => format!("{}--{}", v.name, point.name),
                 false => point.name.clone(),
             };
+            if name.len() > super::source::NAME_MAX_BYTES {
+                return Err(src.error(
+                    None,
+                    &at(&["axes"]),
+                    format!(
+                        "the run name `{}` would be longer than a file name ({} bytes; at most {}): \
+                         sweep fewer keys at once, or give the variant a shorter name",
+                        super::source::abbreviated(&name),
+                        name.len(),
+                        super::source::NAME_MAX_BYTES
+                    ),
+                ));
+            }
             let place = Place::SweepRun {
                 variant: v.name.clone(),
                 point: point.name.clone(),
