@@ -233,10 +233,15 @@ fn anchors_and_tags() {
     // An alias is followed to the anchored node, so the position is the anchor's.
     let y = "base: &b\n  m_kg: 1\nvehicle: *b\n";
     assert_eq!(locate(y, "vehicle.m_kg"), Some((2, 3)));
-    // A tagged node is looked into.
+    // A node with a core tag is looked into; a text with any other tag is refused by the YAML gate,
+    // so nothing in it is located.
+    assert_eq!(
+        locate("road: !!map\n  height_m: 1\n", "road.height_m"),
+        Some((2, 3))
+    );
     assert_eq!(
         locate("road: !bumps\n  height_m: 1\n", "road.height_m"),
-        Some((2, 3))
+        None
     );
 }
 
