@@ -250,3 +250,22 @@ fn a_file_size_limit_is_a_failed_write_not_a_kill() {
     assert!(partials(&out.join("ride_bump")).is_empty());
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// A UTF-8 byte-order mark is not a second document: `validate` reports the file ok and warns of nothing.
+#[test]
+fn a_byte_order_mark_gives_no_warning_in_validate() {
+    let d = dir("bom");
+    let f = d.join("bom.yaml");
+    let mut text = "\u{feff}".to_string();
+    text.push_str(SHORT);
+    std::fs::write(&f, text).unwrap();
+    let out = bin().arg("validate").arg(&f).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(
+        out.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains(": ok (1 variant(s): v)"));
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -76,7 +76,9 @@ pub fn shadowed(doc: &Value, scenario: &Scenario) -> Vec<Shadowed> {
 /// [`shadowed`] of the scenario's file as it is written now (`builtin:NAME` too).
 pub fn shadowed_in_file(scenario: &Scenario) -> Result<Vec<Shadowed>> {
     let text = read_text(&scenario.path)?;
-    let doc: Value = serde_yaml::from_str(&text).map_err(|e| Error::Scenario {
+    // A byte-order mark is not content (serde_yaml would read a second, empty document before it).
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+    let doc: Value = serde_yaml::from_str(text).map_err(|e| Error::Scenario {
         path: scenario.path.clone(),
         line: e.location().map(|l| l.line()),
         column: e.location().map(|l| l.column()),
