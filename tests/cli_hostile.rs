@@ -269,3 +269,33 @@ fn a_byte_order_mark_gives_no_warning_in_validate() {
     assert!(String::from_utf8_lossy(&out.stdout).contains(": ok (1 variant(s): v)"));
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// A setting that takes no effect is reported by `run` as by `validate`: once, on stderr; the run goes on.
+#[test]
+fn run_reports_a_setting_that_takes_no_effect() {
+    let d = dir("shadow");
+    let f = d.join("sh.yaml");
+    std::fs::write(
+        &f,
+        "version: 1\nname: sh\nvehicle: {base: small_car}\n\
+         suspension: {mode: passive, c_sky_n_s_per_m: 2000}\nroad: {flat: {}}\n\
+         cycle: {constant: {speed_kmh: 40, duration_s: 1}}\n",
+    )
+    .unwrap();
+    let out = bin()
+        .args(["run", "-q", "--formats", "none", "--out"])
+        .arg(d.join("out"))
+        .arg(&f)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert_eq!(
+        err.matches("`suspension.c_sky_n_s_per_m` takes no effect")
+            .count(),
+        1,
+        "{err}"
+    );
+    assert!(err.contains("its suspension: passive"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

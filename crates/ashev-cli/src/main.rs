@@ -7,7 +7,7 @@ mod stdout;
 use ashev_core::batch;
 use ashev_core::output::{self, write_result_described, Format};
 use ashev_core::record::{NullSink, Summary};
-use ashev_core::scenario::{self, Scenario, Variant};
+use ashev_core::scenario::{self, shadow, Scenario, Variant};
 use ashev_core::sim::Prepared;
 use clap::{Parser, Subcommand};
 use files::{load_all, EXIT_BAD_INPUT, EXIT_RUN_FAILED};
@@ -288,6 +288,18 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
                 for (name, e) in failed {
                     eprintln!("error: variant `{name}` of {}: {e}", f.display());
                     bad_variants += 1;
+                }
+                // What `validate` lists, said once per setting here too: a value written that no run
+                // reads is a mistake the user should hear of before reading the results.
+                if let Ok(found) = shadow::shadowed_in_file(&s) {
+                    for sh in found {
+                        eprintln!(
+                            "warning: {}: `{}` takes no effect: {}",
+                            s.path.display(),
+                            sh.path,
+                            sh.reason
+                        );
+                    }
                 }
                 scenarios.push(s);
             }
