@@ -87,7 +87,7 @@ fn a_negative_mass_is_refused_with_the_allowed_range() {
         &[
             ":5:5:",
             "vehicle.ride.sprung_mass_kg",
-            "(0, 100000] kg",
+            "[50, 100000] kg",
             "-1200",
         ],
     );

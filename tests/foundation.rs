@@ -77,7 +77,7 @@ fn validate_names_the_field_and_range() {
     v.ride.sprung_mass_kg = -1.0;
     let e = v.validate().unwrap_err();
     assert_eq!(e.field, "ride.sprung_mass_kg");
-    assert!(e.message.contains("(0, 100000] kg"), "{}", e.message);
+    assert!(e.message.contains("[50, 100000] kg"), "{}", e.message);
 }
 
 #[test]

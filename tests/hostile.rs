@@ -704,3 +704,25 @@ fn a_name_longer_than_a_file_name_is_refused_at_load_and_not_echoed() {
     ));
     assert!(e.contains("longer than a file name"), "{e}");
 }
+
+/// Values each in a wide range yet meaningless for a road vehicle were accepted: a 5-nanogram body
+/// (every PNGV target passed, an 11 111 % grade) and a drag coefficient of a million. Refused at
+/// load with the field and its range.
+#[test]
+fn a_nanogram_car_and_a_drag_coefficient_of_a_million_are_refused() {
+    let tail = "road: {flat: {}}\ncycle: {constant: {speed_kmh: 40, duration_s: 1}}\n";
+    let e = refused(&format!(
+        "version: 1\nvehicle:\n  base: small_car\n  ride: {{sprung_mass_kg: 5.0e-12}}\n{tail}"
+    ));
+    assert!(
+        e.contains("vehicle.ride.sprung_mass_kg") && e.contains("[50, 100000] kg"),
+        "{e}"
+    );
+    let e = refused(&format!(
+        "version: 1\nvehicle:\n  base: small_car\n  road_load: {{drag_coefficient: 1.0e6}}\n{tail}"
+    ));
+    assert!(
+        e.contains("vehicle.road_load.drag_coefficient") && e.contains("[0, 2]"),
+        "{e}"
+    );
+}

@@ -106,18 +106,45 @@ impl Vehicle {
             ));
         }
         let r = &self.ride;
-        // Upper limits keep the eigen-analysis and the step check meaningful (and finite).
-        let bounded = [
-            ("sprung_mass_kg", r.sprung_mass_kg, 1e5, "kg"),
-            ("roll_inertia_kg_m2", r.roll_inertia_kg_m2, 1e6, "kg m^2"),
-            ("pitch_inertia_kg_m2", r.pitch_inertia_kg_m2, 1e6, "kg m^2"),
+        // Floors keep the model a road vehicle's (a 5-nanogram car passed every PNGV target with an
+        // 11 111 % grade): the lightest four-wheeled road vehicles (quadricycles) carry some 200 kg of
+        // body and driver, so 50 kg of sprung mass and 1 kg per wheel are far below any real car and
+        // far above the nonsense. Upper limits keep the eigen-analysis and the step check meaningful.
+        let floored = [
+            ("sprung_mass_kg", r.sprung_mass_kg, 50.0, 1e5, "kg"),
+            (
+                "roll_inertia_kg_m2",
+                r.roll_inertia_kg_m2,
+                1.0,
+                1e6,
+                "kg m^2",
+            ),
+            (
+                "pitch_inertia_kg_m2",
+                r.pitch_inertia_kg_m2,
+                1.0,
+                1e6,
+                "kg m^2",
+            ),
             (
                 "unsprung_mass_front_kg",
                 r.unsprung_mass_front_kg,
+                1.0,
                 1e4,
                 "kg",
             ),
-            ("unsprung_mass_rear_kg", r.unsprung_mass_rear_kg, 1e4, "kg"),
+            (
+                "unsprung_mass_rear_kg",
+                r.unsprung_mass_rear_kg,
+                1.0,
+                1e4,
+                "kg",
+            ),
+        ];
+        for (f, v, lo, hi, u) in floored {
+            check::in_range(f, v, lo, hi, u).map_err(|e| e.within("ride"))?;
+        }
+        let bounded = [
             (
                 "tyre_stiffness_front_n_per_m",
                 r.tyre_stiffness_front_n_per_m,
@@ -166,12 +193,21 @@ impl Vehicle {
         )
         .map_err(|e| e.within("ride"))?;
         let l = &self.road_load;
-        check::non_negative("drag_coefficient", l.drag_coefficient, "")
+        // A flat plate square to the flow has a drag coefficient near 1.2; 2 bounds any road vehicle's.
+        // The largest road vehicles' frontal areas are some 10 m²; air at sea level is 1.2 kg/m³ and
+        // at -40 °C 1.5 kg/m³. Zero is allowed for each (no aerodynamic drag).
+        check::in_range("drag_coefficient", l.drag_coefficient, 0.0, 2.0, "")
             .map_err(|e| e.within("road_load"))?;
-        check::non_negative("frontal_area_m2", l.frontal_area_m2, "m^2")
+        check::in_range("frontal_area_m2", l.frontal_area_m2, 0.0, 20.0, "m^2")
             .map_err(|e| e.within("road_load"))?;
-        check::non_negative("air_density_kg_per_m3", l.air_density_kg_per_m3, "kg/m^3")
-            .map_err(|e| e.within("road_load"))?;
+        check::in_range(
+            "air_density_kg_per_m3",
+            l.air_density_kg_per_m3,
+            0.0,
+            2.0,
+            "kg/m^3",
+        )
+        .map_err(|e| e.within("road_load"))?;
         check::positive("wheel_radius_m", l.wheel_radius_m, "m")
             .map_err(|e| e.within("road_load"))?;
         check::in_range(
