@@ -1,4 +1,4 @@
-//! Issue 13: the zero-ΔSOC iteration (`simulation.soc_balance`, docs/MODEL.md §11). Checked against its
+//! Issues 13 and 30: the zero-ΔSOC search (`simulation.soc_balance`, docs/MODEL.md §11). Checked against its
 //! definition: the balanced run's |SOC_end - SOC_start| is within the tolerance, it started at the SOC
 //! the report names, in at most `max_runs` runs; a case with no balance in the SOC range is an error
 //! naming the last ΔSOC, and the setting on a car without a battery is refused at its line. With the
@@ -7,7 +7,7 @@
 use ashev_core::record::NullSink;
 use ashev_core::scenario;
 use ashev_core::sim::Prepared;
-use ashev_core::Error;
+use ashev_core::{BalanceEnd, Error};
 use std::path::{Path, PathBuf};
 
 fn shipped(name: &str) -> PathBuf {
@@ -68,11 +68,11 @@ fn every_shipped_balanced_hev_run_ends_where_it_started_and_the_as_costs_fuel() 
 }
 
 #[test]
-fn a_case_without_a_balance_is_an_error_not_a_result() {
+fn a_case_without_a_balance_is_an_error_naming_the_band_ends() {
     // With fixed electric-drive thresholds (`soc_feedback: false`) the fuzzy strategy charges the
     // battery at a constant 80 km/h from every initial SOC up to the range's end (the engine never stops
     // at this request and the rule base commands more than it): there is no zero-ΔSOC start, so the
-    // iteration must fail, not report a run.
+    // search must fail, not report a run, and say so with ΔSOC at both ends of the allowed band.
     let text = std::fs::read_to_string(shipped("random_80.yaml"))
         .unwrap()
         .replace(
@@ -88,7 +88,8 @@ fn a_case_without_a_balance_is_an_error_not_a_result() {
         .unwrap();
     v.spec.simulation.soc_balance = Some(scenario::SocBalanceSpec {
         tolerance: 0.001,
-        max_runs: 4,
+        max_runs: 8,
+        ..Default::default()
     });
     let v = v.clone();
     match Prepared::new(&s.name, &v, &s.base_dir)
@@ -97,15 +98,19 @@ fn a_case_without_a_balance_is_an_error_not_a_result() {
     {
         Err(Error::NotBalanced {
             runs,
-            delta_soc,
             tolerance,
-            ..
+            ended: BalanceEnd::NoSignChange { knob, low, high },
         }) => {
-            assert_eq!(runs, 4);
+            assert!(runs <= 8, "{runs}");
             assert_eq!(tolerance, 0.001);
-            assert!(delta_soc.abs() > tolerance, "{delta_soc}");
+            assert_eq!(knob, "SOC_start");
+            assert_eq!((low[0], high[0]), (0.05, 0.95));
+            assert!(
+                low[1] > tolerance && high[1] > tolerance,
+                "{low:?} {high:?}"
+            );
         }
-        other => panic!("expected NotBalanced, got {other:?}"),
+        other => panic!("expected NotBalanced with the band's ends, got {other:?}"),
     }
 }
 
@@ -168,6 +173,7 @@ fn every_shipped_hev_case_balances_within_max_runs_or_is_reported() {
                 continue;
             }
             let mut v = v.clone();
+            // The default run limit is enough from each case's own start.
             let spec = scenario::SocBalanceSpec::default();
             v.spec.simulation.soc_balance = Some(spec);
             let r = Prepared::new(&s.name, &v, &s.base_dir)

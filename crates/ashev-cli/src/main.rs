@@ -485,12 +485,12 @@ fn run_job(job: &Job, formats: &[ChannelFormat]) -> ashev_core::Result<Summary> 
 fn draw_progress(jobs: &[Job], all_done: &std::sync::atomic::AtomicBool) {
     let multi = MultiProgress::new();
     let style =
-        ProgressStyle::with_template("{prefix:<32} {bar:30} {percent:>3}% {elapsed_precise}")
+        ProgressStyle::with_template("{prefix:<32} {bar:30} {percent:>3}% {elapsed_precise} {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar());
     let bars: Vec<ProgressBar> = jobs
         .iter()
         .map(|j| {
-            let b = multi.add(ProgressBar::new(j.prepared.steps().max(1)));
+            let b = multi.add(ProgressBar::new(j.prepared.progress_steps().max(1)));
             b.set_style(style.clone());
             b.set_prefix(format!("{} / {}", j.scenario, j.variant));
             b
@@ -498,7 +498,17 @@ fn draw_progress(jobs: &[Job], all_done: &std::sync::atomic::AtomicBool) {
         .collect();
     while !all_done.load(Ordering::Relaxed) {
         for (b, j) in bars.iter().zip(jobs) {
-            b.set_position(j.progress.load(Ordering::Relaxed));
+            let done = j.progress.load(Ordering::Relaxed);
+            b.set_position(done);
+            // A balanced HEV run counts the steps of all its runs: say which run it is in.
+            let (steps, total) = (j.prepared.steps().max(1), j.prepared.progress_steps());
+            if total > steps {
+                b.set_message(format!(
+                    "balance run {} of at most {}",
+                    (done / steps + 1).min(total / steps),
+                    total / steps
+                ));
+            }
         }
         std::thread::sleep(std::time::Duration::from_millis(100));
     }

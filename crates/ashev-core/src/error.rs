@@ -66,19 +66,75 @@ pub enum Error {
         /// Simulated time at which the run stopped, s.
         t_s: f64,
     },
-    /// The zero-ΔSOC iteration (`simulation.soc_balance`) did not bring the SOC change within its
-    /// tolerance in the runs it was allowed: the balanced fuel does not exist for this case.
-    #[error("SOC not balanced after {runs} runs: SOC_end - SOC_start = {delta_soc} at SOC_start = {soc_initial} (tolerance {tolerance}); raise simulation.soc_balance.max_runs or the tolerance")]
+    /// The charge-sustaining search (`simulation.soc_balance`, docs/MODEL.md §11) found no run within its
+    /// tolerance: the balanced fuel does not exist for this case, or not within the runs allowed.
+    #[error("SOC not balanced after {runs} runs (tolerance {tolerance}): {ended}")]
     NotBalanced {
         /// Runs made.
         runs: u32,
-        /// SOC_end - SOC_start of the last run.
-        delta_soc: f64,
-        /// The initial SOC of the last run.
-        soc_initial: f64,
-        /// The tolerance asked for.
+        /// The tolerance asked for, |SOC_end - SOC_start|.
         tolerance: f64,
+        /// How the search ended.
+        ended: BalanceEnd,
     },
+}
+
+/// How a charge-sustaining search ended without a balance. Each pair is `[argument, SOC_end - SOC_start]`
+/// of one run; `knob` names the argument searched (`SOC_start`, or ECMS's equivalence factor).
+#[derive(Debug, Clone, PartialEq)]
+pub enum BalanceEnd {
+    /// The runs allowed (`limit` says by what) were used up; `last` is the last run's.
+    OutOfRuns {
+        /// The argument searched.
+        knob: &'static str,
+        /// The last run's `[argument, ΔSOC]`.
+        last: [f64; 2],
+        /// What set the number of runs (the setting, or the step budget).
+        limit: String,
+    },
+    /// ΔSOC jumps across zero between `below` and `above` (less than the tolerance apart in the argument):
+    /// no exact balance exists.
+    Jump {
+        /// The argument searched.
+        knob: &'static str,
+        /// `[argument, ΔSOC]` on the jump's lower side.
+        below: [f64; 2],
+        /// `[argument, ΔSOC]` on the jump's upper side.
+        above: [f64; 2],
+    },
+    /// ΔSOC has one sign at both ends of the argument's allowed band.
+    NoSignChange {
+        /// The argument searched.
+        knob: &'static str,
+        /// `[argument, ΔSOC]` at the band's low end.
+        low: [f64; 2],
+        /// `[argument, ΔSOC]` at the band's high end.
+        high: [f64; 2],
+    },
+}
+
+impl fmt::Display for BalanceEnd {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BalanceEnd::OutOfRuns { knob, last, limit } => write!(
+                f,
+                "SOC_end - SOC_start = {} at {knob} = {}, the last run {limit} allows; raise it or the tolerance",
+                last[1], last[0]
+            ),
+            BalanceEnd::Jump { knob, below, above } => write!(
+                f,
+                "SOC_end - SOC_start jumps across zero between {knob} = {} ({}) and {knob} = {} ({}): no start \
+                 balances exactly (simulation.soc_balance.on_jump: nearest takes the side nearer zero)",
+                below[0], below[1], above[0], above[1]
+            ),
+            BalanceEnd::NoSignChange { knob, low, high } => write!(
+                f,
+                "SOC_end - SOC_start has one sign over the whole allowed band of {knob}: {} at {knob} = {}, {} \
+                 at {knob} = {}",
+                low[1], low[0], high[1], high[0]
+            ),
+        }
+    }
 }
 
 fn field_prefix(field: &str) -> String {

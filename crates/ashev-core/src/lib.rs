@@ -33,4 +33,4 @@ pub mod sim;
 pub mod units;
 pub mod vehicle;
 
-pub use error::{Error, Invalid, Result};
+pub use error::{BalanceEnd, Error, Invalid, Result};

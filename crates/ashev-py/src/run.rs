@@ -146,7 +146,7 @@ fn execute_all(
     record: bool,
     progress: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Vec<Output>> {
-    let total = jobs.iter().map(|j| j.prepared.steps()).sum();
+    let total = jobs.iter().map(|j| j.prepared.progress_steps()).sum();
     let progress = Progress::from_arg(py, progress, total)?;
     let counters: Vec<AtomicU64> = jobs.iter().map(|_| AtomicU64::new(0)).collect();
     let cancel = AtomicBool::new(false);

@@ -332,7 +332,7 @@ pub struct PowertrainSummary {
     pub soc_balance: Option<SocBalance>,
 }
 
-/// How the initial SOC of a balanced run was found (secant iteration on SOC_end - SOC_start).
+/// How the initial SOC of a balanced run was found (the bracketed search on SOC_end - SOC_start).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SocBalance {
     /// Runs made, this one included.
@@ -343,6 +343,11 @@ pub struct SocBalance {
     pub soc_initial: f64,
     /// The tolerance asked for.
     pub tolerance: f64,
+    /// With `on_jump: nearest`, where no start balanced exactly: the two sides of the jump across zero,
+    /// each `[SOC_start, SOC_end - SOC_start]` (this run is the one nearer zero; |delta_soc| may exceed
+    /// the tolerance).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub jump: Option<[[f64; 2]; 2]>,
 }
 
 /// The SOC correction's fuel equivalent, g: `ΔE / (η_engine η_path LHV)` with the fall-backs of the module

@@ -48,8 +48,8 @@ pub use load::{
 };
 pub(crate) use refused::{Refused, StepLimit};
 pub use spec::{
-    Integrator, Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant, VehicleSelection,
-    DEFAULT_MAX_STEPS, SCENARIO_VERSION,
+    Integrator, OnJump, Scenario, ScenarioSpec, SimulationSpec, SocBalanceSpec, Variant,
+    VehicleSelection, DEFAULT_MAX_STEPS, SCENARIO_VERSION,
 };
 
 #[cfg(test)]

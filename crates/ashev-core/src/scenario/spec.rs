@@ -80,21 +80,48 @@ pub const MAX_MAX_STEPS: u64 = 1_000_000_000_000;
 fn default_balance_tolerance() -> f64 {
     0.001
 }
+/// 16: the search took up to 10 runs at the default tolerance and 15 at 1e-6 from the shipped HEV
+/// cases' worst starts (docs/MODEL.md §11).
 fn default_balance_runs() -> u32 {
-    8
+    16
 }
 
-/// `simulation.soc_balance`: iterate the initial SOC (secant on SOC_end - SOC_start) until
-/// |SOC_end - SOC_start| <= `tolerance`, in at most `max_runs` runs; more is an error, not a result.
+/// `simulation.soc_balance`: search the initial SOC (bracketed, then narrowed: docs/MODEL.md §11) until
+/// |SOC_end - SOC_start| <= `tolerance`, in at most `max_runs` runs (and within the step budget, every
+/// run counted); more is an error, not a result.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SocBalanceSpec {
     /// Largest |SOC_end - SOC_start| accepted, in (0, 0.1] (default 0.001, ADVISOR's).
     #[serde(default = "default_balance_tolerance")]
     pub tolerance: f64,
-    /// Most runs, in [2, 50] (default 8).
+    /// Most runs, in [2, 50] (default 16).
     #[serde(default = "default_balance_runs")]
     pub max_runs: u32,
+    /// Where SOC_end - SOC_start jumps across zero (a rule-based controller switching) and no start
+    /// balances exactly: `error` (default) or `nearest` (the run on the side nearer zero is the result,
+    /// its jump reported in the summary).
+    #[serde(default, skip_serializing_if = "OnJump::is_error")]
+    pub on_jump: OnJump,
+}
+
+/// `simulation.soc_balance.on_jump`: what a jump across zero ends in.
+#[derive(
+    Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum OnJump {
+    /// `NotBalanced`, naming both sides.
+    #[default]
+    Error,
+    /// The side whose |SOC_end - SOC_start| is smaller.
+    Nearest,
+}
+
+impl OnJump {
+    fn is_error(&self) -> bool {
+        *self == OnJump::Error
+    }
 }
 
 impl Default for SocBalanceSpec {
@@ -102,6 +129,7 @@ impl Default for SocBalanceSpec {
         Self {
             tolerance: default_balance_tolerance(),
             max_runs: default_balance_runs(),
+            on_jump: OnJump::Error,
         }
     }
 }

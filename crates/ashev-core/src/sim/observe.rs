@@ -12,21 +12,22 @@ pub const CHECK_EVERY: u64 = 4096;
 #[derive(Debug, Default, Clone, Copy)]
 pub struct Observer<'a> {
     /// Base steps finished so far (stored every [`CHECK_EVERY`] steps and at the end; an HEV run with
-    /// `soc_balance` counts each of its runs from 0 again).
+    /// `soc_balance` counts on over its runs, up to `Prepared::progress_steps`).
     pub steps: Option<&'a AtomicU64>,
     /// When set, the run stops at its next check with [`Error::Cancelled`].
     pub cancel: Option<&'a AtomicBool>,
 }
 
 impl Observer<'_> {
-    /// At step `n` (time `t_s`, s): publish the count if this is a check step; an error if cancelled.
+    /// At step `n` of a run (time `t_s`, s) after `offset` steps of earlier runs: publish the count
+    /// `offset + n` if this is a check step; an error if cancelled.
     #[inline]
-    pub(super) fn at(&self, n: u64, t_s: f64) -> Result<()> {
+    pub(super) fn at(&self, n: u64, offset: u64, t_s: f64) -> Result<()> {
         if n & (CHECK_EVERY - 1) != 0 {
             return Ok(());
         }
         if let Some(p) = self.steps {
-            p.store(n, Ordering::Relaxed);
+            p.store(offset + n, Ordering::Relaxed);
         }
         match self.cancel {
             Some(c) if c.load(Ordering::Relaxed) => Err(Error::Cancelled { t_s }),
@@ -34,7 +35,7 @@ impl Observer<'_> {
         }
     }
 
-    /// The run finished all `steps`.
+    /// The run finished, `steps` counted in all.
     pub(super) fn done(&self, steps: u64) {
         if let Some(p) = self.steps {
             p.store(steps, Ordering::Relaxed);

@@ -54,6 +54,9 @@ pub struct Prepared {
     pub(super) powertrain_desc: String,
     /// The zero-ΔSOC iteration asked for (an HEV only; the loader checks that).
     pub(super) soc_balance: Option<SocBalanceSpec>,
+    /// The step budget (`simulation.max_steps` or its default): the steps of all runs of one
+    /// [`Prepared::run`], a balance's included.
+    pub(super) max_steps: u64,
     /// How the ride is stepped.
     integrator: Integrator,
 }
@@ -131,6 +134,10 @@ impl Prepared {
             },
             powertrain_desc: spec.powertrain.as_ref().map_or_else(none, |p| p.describe()),
             soc_balance: spec.simulation.soc_balance,
+            max_steps: spec
+                .simulation
+                .max_steps
+                .unwrap_or(crate::scenario::DEFAULT_MAX_STEPS),
             integrator: spec.simulation.integrator,
         })
     }

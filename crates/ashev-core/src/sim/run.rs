@@ -204,36 +204,41 @@ impl Prepared {
     pub fn run_watched(&self, sink: &mut dyn Sink, progress: Observer<'_>) -> Result<Summary> {
         match &self.soc_balance {
             Some(spec) => self.run_balanced(spec, sink, progress),
-            None => self.run_from(self.powertrain.clone(), sink, progress),
+            None => self.run_with_offset(self.powertrain.clone(), sink, progress, 0),
         }
     }
 
     /// One run with `pt` as the powertrain at t = 0 (a clone of the prepared one, or one restarted
-    /// at another SOC).
-    pub(super) fn run_from(
+    /// at another SOC); its step n counted as `offset + n` in `progress` (the runs of a balance before it).
+    pub(super) fn run_with_offset(
         &self,
         pt: Option<Powertrain>,
         sink: &mut dyn Sink,
         progress: Observer<'_>,
+        offset: u64,
     ) -> Result<Summary> {
         let ride = self.live_ride()?;
-        self.run_with(pt, ride, sink, progress, None)
+        self.run_with(pt, ride, sink, progress, None, offset)
     }
 
-    /// [`Prepared::run_from`] to a sink that keeps nothing, with the ride's tape if the run has a ride
-    /// and the tape fits in [`MAX_TAPE_LOADS`].
+    /// [`Prepared::run_with_offset`] to a sink that keeps nothing, with the ride's tape if the run has a
+    /// ride and the tape fits in [`MAX_TAPE_LOADS`].
     pub(super) fn run_taping(
         &self,
         pt: Option<Powertrain>,
         progress: Observer<'_>,
+        offset: u64,
     ) -> Result<(Summary, Option<RideTape>)> {
         let hand_overs = self.steps.div_ceil(self.powertrain_every);
         if self.ride.is_none() || hand_overs > MAX_TAPE_LOADS {
-            return Ok((self.run_from(pt, &mut NullSink, progress)?, None));
+            return Ok((
+                self.run_with_offset(pt, &mut NullSink, progress, offset)?,
+                None,
+            ));
         }
         let mut loads = Vec::with_capacity(hand_overs as usize);
         let ride = self.live_ride()?;
-        let summary = self.run_with(pt, ride, &mut NullSink, progress, Some(&mut loads))?;
+        let summary = self.run_with(pt, ride, &mut NullSink, progress, Some(&mut loads), offset)?;
         let metrics = match (&summary.ride, &summary.active_suspension) {
             (Some(r), Some(a)) => (r.clone(), a.clone()),
             _ => return Ok((summary, None)),
@@ -241,16 +246,17 @@ impl Prepared {
         Ok((summary, Some(RideTape { loads, metrics })))
     }
 
-    /// [`Prepared::run_from`] to a sink that keeps nothing, with the ride replayed from `tape` (a run of
-    /// this variant's): the same summary as a live run, the powertrain's work only.
+    /// [`Prepared::run_with_offset`] to a sink that keeps nothing, with the ride replayed from `tape` (a
+    /// run of this variant's): the same summary as a live run, the powertrain's work only.
     pub(super) fn run_taped(
         &self,
         pt: Option<Powertrain>,
         tape: &RideTape,
         progress: Observer<'_>,
+        offset: u64,
     ) -> Result<Summary> {
         let ride = Some(RideSource::Taped { tape, next: 0 });
-        self.run_with(pt, ride, &mut NullSink, progress, None)
+        self.run_with(pt, ride, &mut NullSink, progress, None, offset)
     }
 
     /// The ride simulated as the run goes (None without a road).
@@ -262,7 +268,7 @@ impl Prepared {
     }
 
     /// The loop: `ride` live or taped (a taped ride streams no ride channels: its sink keeps nothing),
-    /// each hand-over also pushed to `tape` if given.
+    /// each hand-over also pushed to `tape` if given, step n counted as `offset + n` in `progress`.
     fn run_with(
         &self,
         mut pt: Option<Powertrain>,
@@ -270,6 +276,7 @@ impl Prepared {
         sink: &mut dyn Sink,
         progress: Observer<'_>,
         mut tape: Option<&mut Vec<AsLoad>>,
+        offset: u64,
     ) -> Result<Summary> {
         let h = self.dt_s;
         let cycle = &self.cycle;
@@ -303,7 +310,7 @@ impl Prepared {
         let (mut to_pt, mut to_row) = (self.powertrain_every, 0u64);
         for n in 0..=self.steps {
             let t = n as f64 * h;
-            progress.at(n, t)?;
+            progress.at(n, offset, t)?;
             if n > 0 {
                 if let Some(RideSource::Live(part, run)) = ride.as_mut() {
                     run.advance(part, cycle, t, h)?;
@@ -354,7 +361,7 @@ impl Prepared {
             }
             to_row -= 1;
         }
-        progress.done(self.steps);
+        progress.done(offset + self.steps);
         let duration = self.steps as f64 * h;
         let (ride_m, as_m) = match &ride {
             Some(RideSource::Live(part, run)) => {
