@@ -235,3 +235,38 @@ fn a_replayed_balance_run_is_the_live_run_from_the_same_soc() {
     assert!(live["ride"]["bounce_acc_rms_m_per_s2"].as_f64().unwrap() > 0.0);
     assert_eq!(balanced, live);
 }
+
+/// `on_jump` takes `error` or `nearest`; anything else is refused at its line and column, naming both.
+#[test]
+fn an_unknown_on_jump_is_refused_at_its_place() {
+    let text = "version: 1
+vehicle: {base: small_car}
+cycle: {builtin: ece15}
+powertrain: {parallel_hev: {}}
+simulation:
+  soc_balance: {tolerance: 0.001, on_jump: closest}
+";
+    match scenario::load_str(text, Path::new("j.yaml")) {
+        Err(Error::Scenario {
+            line,
+            column,
+            field,
+            message,
+            ..
+        }) => {
+            assert_eq!((line, column), (Some(6), Some(35)));
+            assert_eq!(field, "simulation.soc_balance.on_jump");
+            assert!(
+                message.contains("`error`") && message.contains("`nearest`"),
+                "{message}"
+            );
+        }
+        other => panic!("{other:?}"),
+    }
+    let ok = text.replace("closest", "nearest");
+    let s = scenario::load_str(&ok, Path::new("j.yaml")).unwrap();
+    assert_eq!(
+        s.variants[0].spec.simulation.soc_balance.unwrap().on_jump,
+        scenario::OnJump::Nearest
+    );
+}
