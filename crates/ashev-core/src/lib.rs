@@ -34,4 +34,4 @@ pub mod units;
 pub mod vehicle;
 pub mod yaml_gate;
 
-pub use error::{Error, Invalid, Result};
+pub use error::{BalanceEnd, Error, Invalid, Result};
