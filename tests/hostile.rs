@@ -726,3 +726,25 @@ fn a_nanogram_car_and_a_drag_coefficient_of_a_million_are_refused() {
         "{e}"
     );
 }
+
+/// A sine road shorter in wavelength than the step can resolve ran an aliased road; refused at load
+/// with the shortest wavelength the cycle's top speed and the step allow.
+#[test]
+fn a_sine_the_step_cannot_resolve_is_refused() {
+    let yaml = format!(
+        "{HEAD}road: {{sine: {{amplitude_m: 0.01, wavelength_m: 1.0e-300}}}}\n\
+         cycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\n"
+    );
+    let s = scenario::load_str(&yaml, Path::new("s.yaml")).unwrap();
+    let Err(e) = Prepared::new(&s.name, &s.variants[0], &s.base_dir) else {
+        panic!("an aliased sine must be refused");
+    };
+    let e = e.to_string();
+    // 40 km/h at the default step of 1 ms: 0.01111 m per step, ten steps per wave.
+    assert!(
+        e.contains("s.yaml:3:")
+            && e.contains("road.sine.wavelength_m: must be at least 0.1111 m")
+            && e.contains("got 1e-300"),
+        "{e}"
+    );
+}

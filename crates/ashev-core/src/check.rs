@@ -94,6 +94,25 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// A computed value (a bound derived from others) to four significant digits, as a person reads it:
+/// `0.1111`, `2500`, `1.235e-7`.
+pub fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if (-4..4).contains(&mag) {
+        let decimals = (3 - mag).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        match s.contains('.') {
+            true => s.trim_end_matches('0').trim_end_matches('.').to_string(),
+            false => s,
+        }
+    } else {
+        format!("{v:.3e}")
+    }
+}
+
 fn unit_suffix(unit: &str) -> String {
     if unit.is_empty() {
         String::new()
@@ -123,5 +142,20 @@ pub fn exactly_one<T>(
                 given.join(", ")
             }
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sig;
+
+    #[test]
+    fn sig_keeps_four_significant_digits() {
+        assert_eq!(sig(0.11111111111111112), "0.1111");
+        assert_eq!(sig(2500.0), "2500");
+        assert_eq!(sig(123456.0), "1.235e5");
+        assert_eq!(sig(1.23456e-7), "1.235e-7");
+        assert_eq!(sig(-0.05), "-0.05");
+        assert_eq!(sig(0.0), "0");
     }
 }

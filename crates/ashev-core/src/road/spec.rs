@@ -1,6 +1,7 @@
 //! What the user writes under `road:`: one kind per road, checked by [`RoadSpec::validate`].
 
 use crate::check;
+use crate::check::num;
 use crate::error::Invalid;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -350,11 +351,11 @@ impl RoadSpec {
         match self {
             RoadSpec::Flat => "flat".to_string(),
             RoadSpec::Bumps(b) => {
-                let size = format!("{} m / {} m", b.height_m, b.length_m);
+                let size = format!("{} m / {} m", num(b.height_m), num(b.length_m));
                 let mut s = match b.count {
-                    Some(1) => format!("single bump {size} at {} m", b.first_at_m),
-                    Some(n) => format!("{n} bumps {size} every {} m", b.spacing_m),
-                    None => format!("bumps {size} every {} m", b.spacing_m),
+                    Some(1) => format!("single bump {size} at {} m", num(b.first_at_m)),
+                    Some(n) => format!("{n} bumps {size} every {} m", num(b.spacing_m)),
+                    None => format!("bumps {size} every {} m", num(b.spacing_m)),
                 };
                 match b.tracks {
                     BumpTracks::Both => {}
@@ -364,15 +365,17 @@ impl RoadSpec {
                 s
             }
             RoadSpec::Sine(s) if s.phase_right_rad == 0.0 => {
-                format!("sine {} m / {} m", s.amplitude_m, s.wavelength_m)
+                format!("sine {} m / {} m", num(s.amplitude_m), num(s.wavelength_m))
             }
             RoadSpec::Sine(s) => format!(
                 "sine {} m / {} m, right {} rad",
-                s.amplitude_m, s.wavelength_m, s.phase_right_rad
+                num(s.amplitude_m),
+                num(s.wavelength_m),
+                num(s.phase_right_rad)
             ),
             RoadSpec::Iso8608(i) => {
                 let mut s = match (i.class, i.g_d_n0_m3) {
-                    (_, Some(g)) => format!("ISO 8608 G_d(n0) = {g} m^3"),
+                    (_, Some(g)) => format!("ISO 8608 G_d(n0) = {} m^3", num(g)),
                     (c, None) => format!("ISO 8608 class {:?}", c.unwrap_or(IsoClass::C)),
                 };
                 if i.tracks == IsoTracks::Identical {
@@ -384,7 +387,7 @@ impl RoadSpec {
             RoadSpec::Samples(p) => format!(
                 "{} points over {} m",
                 p.distance_m.len(),
-                p.distance_m.last().copied().unwrap_or(0.0)
+                num(p.distance_m.last().copied().unwrap_or(0.0))
             ),
         }
     }

@@ -54,6 +54,9 @@ pub(super) fn build(
     let cycle =
         DriveCycle::build(&spec.cycle, base_dir).map_err(|e| data_file(cycle_field(spec), e))?;
     let steps = run_length::steps(spec, &cycle)?;
+    if let Some(RoadSpec::Sine(sine)) = &spec.road {
+        check_sine_resolved(sine.wavelength_m, &cycle, spec.simulation.dt_s)?;
+    }
     let gearbox = match &spec.powertrain {
         Some(p) => Some(gearbox(p, base_dir)?),
         None => None,
@@ -88,6 +91,34 @@ pub(super) fn build(
     })
 }
 
+/// The fewest steps per wavelength of a sine road at the cycle's top speed. Sampling needs two
+/// (shorter waves alias into longer ones, a road the user did not give); at ten, a linear
+/// interpolation between the sampled heights misses the crest by under 5 % ((π/10)²/2).
+const SINE_STEPS_PER_WAVELENGTH: f64 = 10.0;
+
+/// A sine road's wavelength must be resolved by the step at the cycle's top speed.
+fn check_sine_resolved(wavelength_m: f64, cycle: &DriveCycle, dt_s: f64) -> Result<(), Refused> {
+    let per_step_m = cycle.max_speed_m_per_s() * dt_s;
+    let shortest_m = SINE_STEPS_PER_WAVELENGTH * per_step_m;
+    if wavelength_m >= shortest_m {
+        return Ok(());
+    }
+    Err(Refused::At(
+        FieldPath::root()
+            .key("road")
+            .key("sine")
+            .key("wavelength_m"),
+        format!(
+            "must be at least {} m: at the cycle's top speed the car moves {} m per step \
+             (simulation.dt_s), and a wave needs {SINE_STEPS_PER_WAVELENGTH} steps to be resolved \
+             (shorter ones alias into a road that was not given), got {}",
+            crate::check::sig(shortest_m),
+            crate::check::sig(per_step_m),
+            crate::check::num(wavelength_m)
+        ),
+    ))
+}
+
 /// Build the parts of `v` that a change in its `section` reaches and check them as [`build`] does:
 /// the ride model and its step (`suspension`), with the cycle and the run's length (`simulation`), the
 /// cycle and the run's length (`cycle`); for `road`, `powertrain` or any other section, every part.
@@ -96,7 +127,14 @@ pub(super) fn check_section(v: &Variant, base_dir: &Path, section: &str) -> Resu
     let run_length = || -> Result<(), Refused> {
         let cycle = DriveCycle::build(&spec.cycle, base_dir)
             .map_err(|e| data_file(cycle_field(spec), e))?;
-        run_length::steps(spec, &cycle).map(|_| ())
+        run_length::steps(spec, &cycle)?;
+        // The cycle's top speed and the step set the shortest sine a road may have.
+        match &spec.road {
+            Some(RoadSpec::Sine(sine)) => {
+                check_sine_resolved(sine.wavelength_m, &cycle, spec.simulation.dt_s)
+            }
+            _ => Ok(()),
+        }
     };
     match section {
         "suspension" => ride_model(v).map(|_| ()),
