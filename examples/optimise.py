@@ -124,7 +124,9 @@ def run_designs(base: ashev.Scenario, X: np.ndarray, executor: Any, workers: int
         "combine": "zip",
         "variants": [VARIANT],
     }
-    frame = ashev.sweep(base, axes, metrics=list(OBJECTIVES.values()), executor=executor, threads=workers)
+    frame = ashev.sweep(
+        base, axes, metrics=list(OBJECTIVES.values()), executor=executor, threads=workers, raise_on_error=True
+    )
     # A copy: pymoo's objectives are edited in place (a frame's array can be read-only).
     out: np.ndarray = np.array(frame[list(OBJECTIVES.values())].to_numpy(dtype=float))
     return out

@@ -322,8 +322,7 @@ fn perf_cli_writes_both_cars() {
         );
         let path = out
             .join("pt_udds_hot")
-            .join(variant)
-            .join("performance.json");
+            .join(format!("{variant}.performance.json"));
         let j: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
         for key in [

@@ -82,7 +82,7 @@ def test_performance_from_python_matches_the_cli_json(tmp_path: Path) -> None:
     p = run_cli("perf", "scenarios/pt_udds_hot.yaml", "--out", str(tmp_path), "--quiet")
     assert p.returncode == 0, p.stderr
     for variant in ["conventional", "hev"]:
-        cli = json.loads((tmp_path / "pt_udds_hot" / variant / "performance.json").read_text())
+        cli = json.loads((tmp_path / "pt_udds_hot" / f"{variant}.performance.json").read_text())
         assert ashev.performance(REPO / "scenarios" / "pt_udds_hot.yaml", variant) == cli
 
 

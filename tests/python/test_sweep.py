@@ -6,6 +6,7 @@ from __future__ import annotations
 import concurrent.futures
 import pickle
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -101,7 +102,8 @@ def test_sweep_metrics_and_bad_axes(short) -> None:
         metrics=["ride.bounce_acc_rms_m_per_s2"],
         threads=1,
     )
-    assert list(df.columns) == ["variant", "point", "suspension.c_sky_n_s_per_m", "ride.bounce_acc_rms_m_per_s2"]
+    assert list(df.columns) == ["variant", "point", "suspension.c_sky_n_s_per_m", "ride.bounce_acc_rms_m_per_s2", "error"]
+    assert df["error"].isna().all()
     with pytest.raises(ashev.ScenarioError, match=r"sweep\.axes\.suspension\.c_skyy.*unknown field"):
         ashev.sweep(short, {"suspension.c_skyy": [1, 2]})
     with pytest.raises(ashev.ScenarioError, match=r"at least one value"):
@@ -125,3 +127,46 @@ def test_scenario_and_result_pickle_round_trip(short) -> None:
     for k, v in r.channels.items():
         assert np.array_equal(r2.channels[k], v)
     assert repr(r2) == repr(r)
+
+
+# A point that fails only once it runs: the zero-SOC balance cannot reach 1e-9 in its 2 runs (the plan
+# checks the values, which are all in range; the failure is the run's).
+FAILING = """
+version: 1
+name: failing
+vehicle: {base: small_car}
+cycle: {constant: {speed_kmh: 40, duration_s: 20}}
+powertrain: {parallel_hev: {thermal: {start: hot}}}
+simulation: {soc_balance: {max_runs: 2}}
+"""
+
+
+@pytest.mark.parametrize("executor", ["threads", "pool"])
+def test_a_failing_point_is_a_row_with_its_error(tmp_path: Path, executor: str) -> None:
+    sc = ashev.Scenario.from_yaml(FAILING, str(tmp_path / "failing.yaml"))
+    key = "simulation.soc_balance.tolerance"
+    axes = {"axes": {key: [0.1, 1e-9, 0.05]}, "combine": "zip"}
+    metrics = ["powertrain.soc_start", "powertrain.soc_end"]
+
+    def sweep(raise_on_error: bool = False) -> Any:
+        if executor == "pool":
+            with concurrent.futures.ThreadPoolExecutor(2) as pool:
+                return ashev.sweep(sc, axes, metrics=metrics, executor=pool, raise_on_error=raise_on_error)
+        return ashev.sweep(sc, axes, metrics=metrics, threads=2, raise_on_error=raise_on_error)
+
+    df = sweep()
+    assert len(df) == 3
+    assert list(df[key]) == [0.1, 1e-9, 0.05]
+    good, bad = df.iloc[[0, 2]], df.iloc[1]
+    assert good["error"].isna().all()
+    assert np.isnan(bad["powertrain.soc_start"]) and np.isnan(bad["powertrain.soc_end"])
+    assert "SOC not balanced after 2 runs" in bad["error"]
+    # Each good row is the run of that point on its own.
+    for i, tol in [(0, 0.1), (2, 0.05)]:
+        one = sc.copy()
+        one.set(key, tol)
+        s = ashev.run(one, record=False)[0].summary["powertrain"]
+        assert (df["powertrain.soc_start"][i], df["powertrain.soc_end"][i]) == (s["soc_start"], s["soc_end"])
+    # raise_on_error=True: the old behaviour, the failed run's exception.
+    with pytest.raises(ashev.SimulationError, match="SOC not balanced after 2 runs"):
+        sweep(raise_on_error=True)

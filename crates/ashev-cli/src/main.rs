@@ -80,7 +80,7 @@ enum Command {
         output: Option<PathBuf>,
     },
     /// Vehicle performance (PNGV): full-load 0-60, 40-60, 0-85 mph, maximum speed and the grade held
-    /// at 55 mph of every variant with a powertrain; a table and `OUT/<scenario>/<variant>/performance.json`.
+    /// at 55 mph of every variant with a powertrain; a table and `OUT/<scenario>/<variant>.performance.json`.
     Perf {
         /// Scenario files (YAML).
         #[arg(required = true)]
@@ -101,7 +101,8 @@ enum Command {
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         max_steps: Option<u64>,
     },
-    /// List the built-in drive cycles and vehicles.
+    /// List what is built in: drive cycles, vehicles, component maps, fuzzy rule bases, shipped scenarios
+    /// (`builtin:NAME`) and the kinds of road.
     List,
     /// Write the JSON Schema of scenario files to standard output (for editors: yaml-language-server).
     Schema,
@@ -240,7 +241,7 @@ fn list() {
             }
         }
     }
-    say!("Roads (road: {{KIND: {{...}}}}): flat, bumps, sine, iso8608 (classes A-H), csv");
+    say!("Roads (road: {{KIND: {{...}}}}): flat, bumps, sine, iso8608 (classes A-H), csv, samples");
 }
 
 struct Job {
@@ -250,7 +251,7 @@ struct Job {
     /// Whether the variant writes its folder (a sweep's runs with `--formats none` do not).
     writes_folder: bool,
     variant: String,
-    /// The variant's layered spec as YAML, for the MCAP's `scenario` metadata record.
+    /// The variant as a scenario file of its own (`scenario.yaml`, the MCAP's `scenario` record).
     spec_yaml: String,
     prepared: Prepared,
     dir: PathBuf,
@@ -368,7 +369,7 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
             file: *file,
             writes_folder: !(s.sweep.is_some() && no_channels),
             variant: v.name.clone(),
-            spec_yaml: output::variant_yaml(v),
+            spec_yaml: output::scenario_yaml(&s.name, v, &s.base_dir),
             prepared: p,
             dir: out.join(&s.name).join(&v.name),
             progress: AtomicU64::new(0),

@@ -1,5 +1,7 @@
 //! `ashev perf FILE...`: the PNGV performance runs ([`ashev_core::performance`]) of every variant with a
-//! powertrain, printed as a table and written to `OUT/<scenario>/<variant>/performance.json`.
+//! powertrain, printed as a table and written to `OUT/<scenario>/<variant>.performance.json`: a file
+//! beside the variant folders, never inside one, so that `ashev run` (which replaces a variant's folder
+//! whole) and `ashev perf` into one `--out` keep each other's results.
 //!
 //! Every variant is evaluated before anything is written: a file that cannot be loaded, a scenario with
 //! no powertrain in any variant, or a car that cannot move off stops the command (exit 2) with nothing
@@ -47,6 +49,12 @@ const COLUMNS: [Column; 5] = [
     ),
 ];
 
+/// Where `ashev perf` writes a variant's performance: `OUT/<scenario>/<variant>.performance.json`.
+fn performance_path(out: &Path, scenario: &str, variant: &str) -> PathBuf {
+    out.join(scenario)
+        .join(format!("{variant}.performance.json"))
+}
+
 /// Run `ashev perf`.
 pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
     let scenarios = match load_all(files, None) {
@@ -77,7 +85,7 @@ pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
                 continue;
             }
             match performance::evaluate(s, i) {
-                Ok(p) => done.push((out.join(&s.name).join(&v.name), p)),
+                Ok(p) => done.push((performance_path(out, &s.name, &v.name), p)),
                 Err(e) => {
                     eprintln!("error: variant `{}` of {}: {e}", v.name, s.path.display());
                     ok = false;
@@ -89,8 +97,8 @@ pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
         return ExitCode::from(EXIT_BAD_INPUT);
     }
     let mut failed = false;
-    for (dir, p) in &done {
-        if let Err(e) = write_file_atomic(&dir.join("performance.json"), &p.to_json()) {
+    for (path, p) in &done {
+        if let Err(e) = write_file_atomic(path, &p.to_json()) {
             eprintln!("error: {e}");
             failed = true;
         }
@@ -98,7 +106,7 @@ pub fn perf(files: &[PathBuf], out: &Path, quiet: bool) -> ExitCode {
     if !quiet {
         print_table(&done);
         say!(
-            "performance written to {}/<scenario>/<variant>/performance.json",
+            "performance written to {}/<scenario>/<variant>.performance.json",
             out.display()
         );
     }

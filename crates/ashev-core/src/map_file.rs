@@ -369,6 +369,19 @@ fn resolve(kind: ResourceKind, name_or_path: &str, base_dir: &Path) -> Result<Fo
     Ok(Found::File(path))
 }
 
+/// The file a map or rule base named `name_or_path` is read from, relative paths joined to `base_dir`;
+/// `None` for a built-in (or a name that is neither). The one resolution rule of [`load`].
+pub fn file_of(
+    kind: ResourceKind,
+    name_or_path: &str,
+    base_dir: &Path,
+) -> Option<std::path::PathBuf> {
+    match resolve(kind, name_or_path, base_dir) {
+        Ok(Found::File(path)) => Some(path),
+        _ => None,
+    }
+}
+
 /// Whether [`load`] would find `name_or_path` for a map of `kind` (a built-in, or an existing file relative
 /// to `base_dir`), checked without reading it: the message [`load`] would give otherwise. The scenario
 /// loader asks this so that an unknown map is refused at its line, not when the variant is built.

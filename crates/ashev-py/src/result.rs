@@ -22,7 +22,8 @@ pub struct PyRunResult {
     headline: String,
     summary_json: String,
     channels: MemorySink,
-    /// The variant's layered spec as YAML (empty for a loaded result).
+    /// The variant as a scenario file of its own (`scenario.yaml`; empty for a loaded result that has
+    /// none).
     spec_yaml: String,
 }
 
@@ -99,15 +100,16 @@ pub fn _result_from_state(state: ResultState) -> PyRunResult {
 }
 
 /// Load a result that was written (by `Result.write` or the command line's `ashev run`): its
-/// `summary.json` and `channels.csv`.
+/// `summary.json`, `channels.csv` and, if there, `scenario.yaml`.
 ///
 /// Args:
 ///     path: The variant's folder, `OUT/<scenario>/<variant>/`.
 ///
 /// Returns:
-///     Result: the summary exactly as written and the channels of `channels.csv` (writing it again gives
-///     `summary.json` and `channels.csv`; the MCAP topics are not known from the CSV, so `"mcap"` is
-///     refused for a loaded result).
+///     Result: the summary exactly as written, the channels of `channels.csv` and `spec_yaml` the text
+///     of `scenario.yaml` ("" for a folder without one; writing it again gives `summary.json`,
+///     `channels.csv` and that `scenario.yaml`; the MCAP topics are not known from the CSV, so `"mcap"`
+///     is refused for a loaded result).
 ///
 /// Raises:
 ///     ScenarioError: the folder has no summary.json or channels.csv, or one is not what ashev writes
@@ -132,6 +134,14 @@ pub fn load_result(py: Python<'_>, path: PathBuf) -> PyResult<PyRunResult> {
                 .map(|n| v.channels.get(n).unwrap_or(&[]).to_vec())
                 .collect();
             let rows = v.channels.len();
+            let scenario_path = path.join(output::SCENARIO_FILE);
+            let spec_yaml = match scenario_path.exists() {
+                true => ashev_core::input::read_text(
+                    &scenario_path,
+                    ashev_core::input::FileKind::Scenario,
+                )?,
+                false => String::new(),
+            };
             Ok(PyRunResult {
                 scenario: field("scenario"),
                 variant: field("variant"),
@@ -142,7 +152,7 @@ pub fn load_result(py: Python<'_>, path: PathBuf) -> PyResult<PyRunResult> {
                     columns,
                     groups: Vec::new(),
                 },
-                spec_yaml: String::new(),
+                spec_yaml,
             })
         })
     })
@@ -151,9 +161,11 @@ pub fn load_result(py: Python<'_>, path: PathBuf) -> PyResult<PyRunResult> {
 
 #[pymethods]
 impl PyRunResult {
-    /// The variant as it ran: its layered spec (the file, the variant's overrides and any sweep point,
-    /// every default filled in) as YAML, as in the `scenario` record of the CLI's channels.mcap; empty
-    /// for a result loaded from a folder.
+    /// The variant as it ran, as a scenario file of its own: its layered spec (the file, the variant's
+    /// overrides and any sweep point, every default filled in, data files by absolute path) with one
+    /// variant of its name; the text of the result folder's `scenario.yaml` (and of the `scenario` record
+    /// of channels.mcap). `ashev run` of it gives the same `summary.json`. For a result loaded from a
+    /// folder, that folder's `scenario.yaml` ("" if it has none).
     #[getter]
     fn spec_yaml(&self) -> String {
         self.spec_yaml.clone()
@@ -255,14 +267,15 @@ impl PyRunResult {
         Ok(df)
     }
 
-    /// Write the result as the command line does: `OUT_DIR/<scenario>/<variant>/summary.json`,
-    /// `channels.csv` (and `channels.mcap` if asked for). The variant's folder appears only when
-    /// complete and replaces an earlier one whole.
+    /// Write the result into the folder `ashev run --out OUT_DIR` would use,
+    /// `OUT_DIR/<scenario>/<variant>/`: `summary.json` and `channels.csv` by default (the command line
+    /// writes `channels.mcap` too unless told otherwise), `scenario.yaml` (`spec_yaml`, when not empty)
+    /// and `provenance.json`. The folder appears only when complete and replaces an earlier one whole.
     ///
     /// Args:
     ///     out_dir: The output folder (the command line's `--out`); created if missing.
     ///     formats: Which files: any of `"summary"` (summary.json), `"csv"` (channels.csv) and
-    ///         `"mcap"` (channels.mcap, JSON topics per subsystem).
+    ///         `"mcap"` (channels.mcap: the topics `/vehicle`, `/ride`, `/powertrain` as ROS 2 CDR).
     ///
     /// Returns:
     ///     pathlib.Path: the variant's folder.

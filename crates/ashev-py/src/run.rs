@@ -100,7 +100,7 @@ fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
         if let Some(n) = decimate {
             prepared.set_decimation(n);
         }
-        let spec_yaml = ashev_core::output::variant_yaml(v);
+        let spec_yaml = ashev_core::output::scenario_yaml(&core.name, v, &core.base_dir);
         jobs.push(Job {
             id,
             prepared,

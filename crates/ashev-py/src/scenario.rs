@@ -221,7 +221,7 @@ impl PyScenario {
             .map_err(|f| f.into_py(py))
     }
 
-    /// The scenario's name (its `name:`, else the file's stem): the first level of output folders.
+    /// The scenario's name (its `name` key, else the file's stem), the first level of output folders.
     #[getter]
     fn name(&self) -> String {
         self.data.core.name.clone()
@@ -334,8 +334,8 @@ impl PyScenario {
     ///
     /// Returns:
     ///     list[dict]: one dict per mode, lowest natural frequency first: `label` (`bounce`, `pitch`,
-    ///     `roll`, `wheel hop fl` ...), `natural_hz` (|λ|/2π, Hz), `damped_hz` (Im λ/2π, Hz),
-    ///     `damping_ratio` (-Re λ/|λ|) and `shape` (the position part of the mode shape over bounce
+    ///     `roll`, `wheel hop fl` ...), `natural_hz` (abs(λ)/2π, Hz), `damped_hz` (Im λ/2π, Hz),
+    ///     `damping_ratio` (-Re λ/abs(λ)) and `shape` (the position part of the mode shape over bounce
     ///     (m), pitch (rad), roll (rad) and the four wheels (m), dominant entry +1). Empty if the
     ///     eigenvalue iteration did not converge.
     ///

@@ -149,16 +149,22 @@ pub fn _run_sweep_task(
     .map_err(|f| f.into_py(py))
 }
 
-/// Run sweep tasks on up to `threads` worker threads of the core's pool, GIL released; rows in task
-/// order, or the first failure in task order. Ctrl-C stops every task (`KeyboardInterrupt`).
+/// One run's outcome as `ashev.sweep` takes it: the metrics' values, or (values empty) the message of
+/// the exception the run's failure raises.
+type Row = (Vec<Option<f64>>, Option<String>);
+
+/// Run sweep tasks on up to `threads` worker threads of the core's pool, GIL released; one row per
+/// task, in task order. With `raise_on_error` the first failure in task order is raised instead (the
+/// exception a single run raises). Ctrl-C stops every task (`KeyboardInterrupt`).
 #[pyfunction]
-#[pyo3(signature = (tasks, metrics, threads = None))]
+#[pyo3(signature = (tasks, metrics, threads = None, raise_on_error = true))]
 pub fn _run_sweep_tasks(
     py: Python<'_>,
     tasks: Vec<Task>,
     metrics: Vec<String>,
     threads: Option<usize>,
-) -> PyResult<Vec<Vec<Option<f64>>>> {
+    raise_on_error: bool,
+) -> PyResult<Vec<Row>> {
     let threads = threads
         .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
         .max(1);
@@ -171,7 +177,16 @@ pub fn _run_sweep_tasks(
         batch::map(&tasks, threads, |t| run_task(t, &metrics, obs))
             .into_iter()
             .map(|r| r.unwrap_or_else(|p| Err(Failure::panic(p.message, None))))
-            .collect::<Result<Vec<_>, Failure>>()
+            .collect::<Vec<_>>()
     };
-    interruptible(py, &cancel, work, Progress::Off, || 0, 0)?.map_err(|f| f.into_py(py))
+    let outcomes = interruptible(py, &cancel, work, Progress::Off, || 0, 0)?;
+    let mut rows = Vec::with_capacity(outcomes.len());
+    for o in outcomes {
+        rows.push(match o {
+            Ok(values) => (values, None),
+            Err(f) if raise_on_error => return Err(f.into_py(py)),
+            Err(f) => (Vec::new(), Some(f.into_py(py).value(py).str()?.to_string())),
+        });
+    }
+    Ok(rows)
 }

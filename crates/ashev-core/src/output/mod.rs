@@ -1,4 +1,6 @@
-//! Writers: `summary.json` and the channel files (CSV in `csv`, MCAP in `mcap`), into an output folder that appears only when complete.
+//! Writers: `summary.json`, the channel files (CSV in `csv`, MCAP in `mcap`) and what made the result
+//! (`scenario.yaml`, `provenance.json`: `provenance`), into an output folder that appears only when
+//! complete.
 //!
 //! A variant's files are written into a hidden staging folder beside the target (`.NAME.partial-PID`) and
 //! moved into place by renames once everything is written, so a reader never sees a half-written result
@@ -7,10 +9,12 @@
 
 mod csv;
 mod mcap;
+mod provenance;
 mod sweep;
 
 pub use csv::CsvSink;
 pub use mcap::McapSink;
+pub use provenance::{provenance_json, scenario_yaml, GIT_COMMIT, PROVENANCE_FILE, SCENARIO_FILE};
 pub use sweep::{metric_values, sweep_header, write_sweep_csv};
 
 use crate::error::{Error, Result};
@@ -296,8 +300,9 @@ pub fn write_result_with(
     write_staged(dir, formats, None, fill, summary_json)
 }
 
-/// [`write_result_with`], the channels.mcap also carrying a `scenario` metadata record: the scenario's
-/// `name` and `text`, the variant as it ran (e.g. its layered spec as YAML, [`variant_yaml`]).
+/// [`write_result_with`], the folder also holding `scenario.yaml` (`text`, the variant as it ran:
+/// [`scenario_yaml`]) and the channels.mcap a `scenario` metadata record (the scenario's `name` and
+/// `text`).
 pub fn write_result_described(
     dir: &Path,
     formats: &[Format],
@@ -305,12 +310,6 @@ pub fn write_result_described(
     fill: impl FnOnce(&mut dyn Sink) -> Result<Summary>,
 ) -> Result<(Summary, PathBuf)> {
     write_staged(dir, formats, Some(scenario), fill, summary_json)
-}
-
-/// The layered, checked spec of `variant` as YAML (every default filled in): what the run was given,
-/// whichever file, variant and sweep point it came from.
-pub fn variant_yaml(variant: &crate::scenario::Variant) -> String {
-    serde_yaml::to_string(&variant.spec).unwrap_or_default()
 }
 
 /// [`write_result_with`] for any result `T` of `fill` whose `summary.json` text is `json(&T)`.
@@ -351,6 +350,12 @@ fn write_staged<T>(
         let p = staged.path().join("summary.json");
         fs::write(&p, json(&result)).map_err(Error::io(&p))?;
     }
+    if let Some((_, text)) = scenario {
+        let p = staged.path().join(SCENARIO_FILE);
+        fs::write(&p, text).map_err(Error::io(&p))?;
+    }
+    let p = staged.path().join(PROVENANCE_FILE);
+    fs::write(&p, provenance_json()).map_err(Error::io(&p))?;
     Ok((result, staged.commit()?))
 }
 

@@ -154,10 +154,18 @@ def _scenario_from_state(text: str, path: str) -> "Scenario":
     return Scenario.from_yaml(text, path)
 
 
-def _sweep_task(job: Tuple[Tuple[str, str, str], List[str]]) -> List[Optional[float]]:
-    """Run one sweep task where an executor sends it (a module-level function, so it pickles)."""
-    task, metrics = job
-    return _run_sweep_task(task, metrics)
+def _sweep_task(
+    job: Tuple[Tuple[str, str, str], List[str], bool],
+) -> Tuple[List[Optional[float]], Optional[str]]:
+    """Run one sweep task where an executor sends it (a module-level function, so it pickles): the
+    metrics' values and None, or (with `raise_on_error` false) no values and the failure's message."""
+    task, metrics, raise_on_error = job
+    if raise_on_error:
+        return _run_sweep_task(task, metrics), None
+    try:
+        return _run_sweep_task(task, metrics), None
+    except AshevError as e:
+        return [], str(e)
 
 
 def sweep(
@@ -167,6 +175,7 @@ def sweep(
     metrics: Optional[List[str]] = None,
     executor: Any = None,
     threads: Optional[int] = None,
+    raise_on_error: bool = False,
 ) -> Any:
     """Run every variant of `scenario` at every point of a sweep; one DataFrame row per run.
 
@@ -185,15 +194,20 @@ def sweep(
             `concurrent.futures.Executor` (a `ProcessPoolExecutor`, or a Dask cluster's
             `distributed.Client(...).get_executor()`): each run is sent as a small text task.
         threads: Worker threads when `executor` is None (default: one per CPU core).
+        raise_on_error: False (default): a run that fails is a row like the others, its metrics NaN
+            and its `error` the message of the exception it raised, as in the command line's
+            `sweep.csv`. True: the first failed run (in expansion order) raises, and no frame is
+            returned.
 
     Returns:
-        pandas.DataFrame: columns `variant`, `point`, the swept keys and the metrics (NaN where a run
-        has no such value), one row per run in expansion order; the same frame whichever executor ran it.
+        pandas.DataFrame: columns `variant`, `point`, the swept keys, the metrics (NaN where a run
+        has no such value) and `error` (None for a run that finished), one row per run in expansion
+        order; the same frame whichever executor ran it.
 
     Raises:
         ScenarioError: a bad axis (unknown key, empty list, num < 1, a value out of range, a key a
             variant does not use), located in the sweep section.
-        SimulationError: a run failed.
+        SimulationError: with `raise_on_error`, a run failed.
     """
     import pandas as pd
 
@@ -202,12 +216,17 @@ def sweep(
     plan = _sweep_plan(scenario, axes, metrics)
     names = plan["metrics"]
     if executor is None:
-        rows = _run_sweep_tasks(plan["tasks"], names, threads)
+        rows = _run_sweep_tasks(plan["tasks"], names, threads, raise_on_error)
     else:
-        rows = list(executor.map(_sweep_task, [(t, names) for t in plan["tasks"]]))
+        jobs = [(t, names, raise_on_error) for t in plan["tasks"]]
+        rows = list(executor.map(_sweep_task, jobs))
     data: Any = {"variant": plan["variant"], "point": plan["point"]}
     for i, key in enumerate(plan["keys"]):
         data[key] = [v[i] for v in plan["values"]]
     for j, m in enumerate(names):
-        data[m] = [float("nan") if r[j] is None else r[j] for r in rows]
+        data[m] = [
+            float("nan") if error is not None or values[j] is None else values[j]
+            for values, error in rows
+        ]
+    data["error"] = [error for _, error in rows]
     return pd.DataFrame(data)

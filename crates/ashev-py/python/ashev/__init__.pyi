@@ -184,7 +184,8 @@ class Result:
 
     @property
     def spec_yaml(self) -> str:
-        """The variant as it ran: its layered spec as YAML (empty for a loaded result)."""
+        """The variant as it ran, as a scenario file of its own (`scenario.yaml`; `ashev run` of it gives
+        the same summary). For a loaded result, its folder's scenario.yaml ("" if it has none)."""
 
     @property
     def scenario(self) -> str:
@@ -215,7 +216,9 @@ class Result:
     def write(
         self, out_dir: _StrPath, formats: Sequence[str] = ("summary", "csv")
     ) -> pathlib.Path:
-        """Write `OUT_DIR/<scenario>/<variant>/summary.json` and `channels.csv`; returns the folder."""
+        """Write `OUT_DIR/<scenario>/<variant>/`: the `formats` asked for (summary.json, channels.csv,
+        channels.mcap), scenario.yaml (when `spec_yaml` is not empty) and provenance.json; returns the
+        folder."""
 
     def plot(self, *channels: str, ax: Any = None) -> Any:
         """Draw channels against time on a matplotlib Axes (new when None) and return it."""
@@ -223,7 +226,8 @@ class Result:
     def __len__(self) -> int: ...
 
 def load_result(path: _StrPath) -> Result:
-    """Load a written result folder (`OUT/<scenario>/<variant>/`: summary.json and channels.csv)."""
+    """Load a written result folder (`OUT/<scenario>/<variant>/`: summary.json, channels.csv and, if
+    there, scenario.yaml as `spec_yaml`)."""
 
 def load_scenario(path: _StrPath) -> Scenario:
     """Load and check a scenario file, or a shipped one as `"builtin:NAME"`."""
@@ -287,8 +291,10 @@ def sweep(
     metrics: list[str] | None = None,
     executor: Any = None,
     threads: int | None = None,
+    raise_on_error: bool = False,
 ) -> Any:
-    """Run every variant at every point of a sweep; a pandas.DataFrame, one row per run."""
+    """Run every variant at every point of a sweep; a pandas.DataFrame, one row per run (a failed run
+    too: metrics NaN, its message in `error`; `raise_on_error=True` raises the first failure instead)."""
 
 def report(
     results: _StrPath | Iterable[Result], path: _StrPath | None = None
