@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every test of the project, from a clean clone: the Rust workspace (core physics, scenarios, CLI) from the
-# committed Cargo.lock (--locked), the report in a browser, a build of the Python extension crate, and the
-# Python suite with the pinned test tools (tests/python/suite.sh). Fails loudly on the first failure.
+# committed Cargo.lock (--locked), the report in a browser, a build of the Python extension crate, the
+# Python suite with the pinned test tools (tests/python/suite.sh), then the documentation site
+# (docs/site/build.sh). Fails loudly on the first failure.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 echo "== cargo test (core, CLI)"
@@ -21,4 +22,6 @@ cargo test --locked -p ashev-cli --test report_browser -- --ignored
 echo "== cargo build -p ashev-py (the Python extension must build)"
 cargo build --locked -p ashev-py
 bash tests/python/suite.sh
+echo "== the documentation site (Sphinx + MyST from the pinned venv the Python suite left; broken links are errors)"
+bash docs/site/build.sh target/py-test-venv/bin/python
 echo "== all tests passed"

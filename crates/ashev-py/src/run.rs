@@ -33,7 +33,7 @@ struct Request {
 struct Job {
     id: RunId,
     prepared: Prepared,
-    /// The variant's layered spec as YAML (`Result.spec_yaml`, the MCAP's `scenario` record).
+    /// The variant as a scenario file of its own (`Result.spec_yaml`, `scenario.yaml`, the MCAP's `scenario` record).
     spec_yaml: String,
 }
 

@@ -78,9 +78,8 @@ impl McapSink {
         })
     }
 
-    /// Record the scenario the run came from (its name and a text: the CLI gives the variant's layered
-    /// spec as YAML, [`super::scenario_yaml`]) as the `scenario`
-    /// metadata record.
+    /// Record the scenario the run came from (its name and a text: the variant as a scenario file of its
+    /// own, [`super::scenario_yaml`], as in `scenario.yaml`) as the `scenario` metadata record.
     pub fn set_scenario(&mut self, name: &str, text: &str) {
         self.scenario = Some((name.to_string(), text.to_string()));
     }
