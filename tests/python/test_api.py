@@ -309,20 +309,21 @@ def test_write_gives_the_cli_files_byte_for_byte(tmp_path: Path, cli_out: Path) 
     r = ashev.run(RIDE_BUMP, "active")
     d = r.write(tmp_path)
     assert d == tmp_path / "ride_bump" / "active"
-    assert sorted(p.name for p in d.iterdir()) == ["channels.csv", "summary.json"]
-    for name in ("summary.json", "channels.csv"):
+    written = ["channels.csv", "provenance.json", "scenario.yaml", "summary.json"]
+    assert sorted(p.name for p in d.iterdir()) == written
+    for name in written:
         assert (d / name).read_bytes() == (cli_out / "ride_bump" / "active" / name).read_bytes(), name
     # A second write replaces the folder whole.
     d2 = r.write(str(tmp_path), formats=["summary"])
     assert d2 == d
-    assert [p.name for p in d.iterdir()] == ["summary.json"]
+    assert sorted(p.name for p in d.iterdir()) == ["provenance.json", "scenario.yaml", "summary.json"]
     assert sorted(os.listdir(tmp_path / "ride_bump")) == ["active"]
 
 
 def test_write_mcap_gives_the_cli_file(tmp_path: Path, cli_out: Path) -> None:
     r = ashev.run(RIDE_BUMP, "passive")
     d = r.write(tmp_path, formats=("mcap",))
-    assert [p.name for p in d.iterdir()] == ["channels.mcap"]
+    assert sorted(p.name for p in d.iterdir()) == ["channels.mcap", "provenance.json", "scenario.yaml"]
     data = (d / "channels.mcap").read_bytes()
     assert data.startswith(b"\x89MCAP0\r\n")
     assert data == (cli_out / "ride_bump" / "passive" / "channels.mcap").read_bytes()

@@ -23,11 +23,12 @@ MYPY_ENV = {**os.environ, "MYPY_CACHE_DIR": os.devnull}
 
 
 def readme_python_block() -> str:
-    """The README's Python example: the first ```python block of its "## Python" section."""
-    text = (REPO / "README.md").read_text()
+    """The guide's Python example (it was the README's): the first ```python block of its "## Python"
+    section."""
+    text = (REPO / "docs" / "GUIDE.md").read_text()
     section = text[text.index("## Python") :]
     m = re.search(r"```python\n(.*?)```", section, re.S)
-    assert m, "the README has no python block in its Python section"
+    assert m, "the guide has no python block in its Python section"
     return m.group(1)
 
 

@@ -45,14 +45,16 @@ def test_csky_sweep_reports_bad_input_with_exit_code_2(tmp_path: Path) -> None:
     assert "no variant named `nope`" in p.stderr
 
 
-def test_the_readme_python_example_runs(tmp_path: Path) -> None:
-    readme = (REPO / "README.md").read_text()
-    block = readme.split("\n## Python\n", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
+def test_the_guide_python_example_runs(tmp_path: Path) -> None:
+    guide = (REPO / "docs" / "GUIDE.md").read_text()
+    block = guide.split("\n## Python\n", 1)[1].split("```python\n", 1)[1].split("```", 1)[0]
     shutil.copytree(REPO / "scenarios", tmp_path / "scenarios")
     p = subprocess.run([sys.executable, "-c", block], capture_output=True, text=True, cwd=tmp_path)
     assert p.returncode == 0, p.stdout + p.stderr
     assert sorted(x.name for x in (tmp_path / "results" / "ride_bump" / "active").iterdir()) == [
         "channels.csv",
+        "provenance.json",
+        "scenario.yaml",
         "summary.json",
     ]
 

@@ -19,9 +19,15 @@ VARIANTS = ["conventional_passive", "conventional_active", "hev_passive", "hev_a
 
 
 @pytest.mark.parametrize("variant", VARIANTS)
-def test_bumpy_ece_writes_three_files_and_the_mcap_holds_the_channels(cli_out: Path, variant: str) -> None:
+def test_bumpy_ece_writes_its_files_and_the_mcap_holds_the_channels(cli_out: Path, variant: str) -> None:
     d = cli_out / "bumpy_ece" / variant
-    assert sorted(p.name for p in d.iterdir()) == ["channels.csv", "channels.mcap", "summary.json"]
+    assert sorted(p.name for p in d.iterdir()) == [
+        "channels.csv",
+        "channels.mcap",
+        "provenance.json",
+        "scenario.yaml",
+        "summary.json",
+    ]
     with open(d / "channels.csv", newline="") as f:
         rows = csv.reader(f)
         header = next(rows)

@@ -134,14 +134,7 @@ pub fn load_result(py: Python<'_>, path: PathBuf) -> PyResult<PyRunResult> {
                 .map(|n| v.channels.get(n).unwrap_or(&[]).to_vec())
                 .collect();
             let rows = v.channels.len();
-            let scenario_path = path.join(output::SCENARIO_FILE);
-            let spec_yaml = match scenario_path.exists() {
-                true => ashev_core::input::read_text(
-                    &scenario_path,
-                    ashev_core::input::FileKind::Scenario,
-                )?,
-                false => String::new(),
-            };
+            let spec_yaml = v.scenario_yaml.clone().unwrap_or_default();
             Ok(PyRunResult {
                 scenario: field("scenario"),
                 variant: field("variant"),

@@ -26,6 +26,8 @@ struct Row {
 struct Setting {
     name: String,
     text: String,
+    /// The variant's `scenario.yaml` ("" if its folder has none).
+    scenario_yaml: String,
 }
 
 #[derive(Serialize)]
@@ -126,6 +128,7 @@ fn scenario_view<'a>(s: &'a ScenarioResults, figures: &'a [Figure]) -> ScenarioV
             Setting {
                 name: v.name.clone(),
                 text: parts.join("; "),
+                scenario_yaml: v.scenario_yaml.clone().unwrap_or_default(),
             }
         })
         .collect();

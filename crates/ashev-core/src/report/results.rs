@@ -50,6 +50,8 @@ pub struct VariantResult {
     pub summary: Value,
     /// `channels.csv`.
     pub channels: Channels,
+    /// `scenario.yaml` (the variant as it ran), if the folder has one.
+    pub scenario_yaml: Option<String>,
 }
 
 impl VariantResult {
@@ -194,7 +196,16 @@ pub fn read_variant(dir: &Path) -> Result<VariantResult> {
         });
     }
     let channels = read_channels(&csv_path)?;
+    let yaml_path = dir.join(crate::output::SCENARIO_FILE);
+    let scenario_yaml = match yaml_path.exists() {
+        true => Some(crate::input::read_text(
+            &yaml_path,
+            crate::input::FileKind::Scenario,
+        )?),
+        false => None,
+    };
     Ok(VariantResult {
+        scenario_yaml,
         name: file_name(dir),
         dir: dir.to_path_buf(),
         summary,

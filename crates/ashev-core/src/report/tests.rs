@@ -276,3 +276,33 @@ fn a_sweep_gets_each_metric_against_each_swept_value_and_the_pareto_scatter() {
     );
     fs::remove_dir_all(&out).unwrap();
 }
+
+/// The run settings show each variant's scenario.yaml, read from its folder.
+#[test]
+fn the_page_shows_each_variants_scenario_yaml() {
+    let out = scratch("scenario-yaml");
+    let text = "version: 1\nname: ride\nvehicle: {base: small_car}\nroad: {bumps: {}}\n\
+                cycle: {constant: {speed_kmh: 30, duration_s: 2}}\n";
+    let file = out.join("ride.yaml");
+    fs::write(&file, text).unwrap();
+    let s = scenario::load(&file).unwrap();
+    let v = &s.variants[0];
+    let yaml = crate::output::scenario_yaml(&s.name, v, &s.base_dir);
+    let p = Prepared::new(&s.name, v, &s.base_dir).unwrap();
+    let dir = out.join("results").join(&s.name).join(&v.name);
+    crate::output::write_result_described(
+        &dir,
+        &[Format::Summary, Format::Csv],
+        (&s.name, &yaml),
+        |sink| p.run(sink),
+    )
+    .unwrap();
+    assert_eq!(fs::read_to_string(dir.join("scenario.yaml")).unwrap(), yaml);
+    let w = write(&out.join("results"), None).unwrap();
+    let html = fs::read_to_string(&w.html).unwrap();
+    assert!(html.contains("scenario.yaml: the variant as it ran"));
+    // The resolved document, defaults filled in (the file did not write `suspension` or `simulation`).
+    assert!(html.contains("version: 1\nname: ride\n"), "{html}");
+    assert!(html.contains("simulation:\n  dt_s: 0.001"), "{html}");
+    fs::remove_dir_all(&out).unwrap();
+}
