@@ -33,7 +33,7 @@ struct Request {
 struct Job {
     id: RunId,
     prepared: Prepared,
-    /// The variant's layered spec as YAML (`Result.spec_yaml`, the MCAP's `scenario` record).
+    /// The variant as a scenario file of its own (`Result.spec_yaml`, `scenario.yaml`, the MCAP's `scenario` record).
     spec_yaml: String,
 }
 
@@ -100,7 +100,7 @@ fn plan(req: &Request, decimate: Option<u64>) -> Result<Vec<Job>, Failure> {
         if let Some(n) = decimate {
             prepared.set_decimation(n);
         }
-        let spec_yaml = ashev_core::output::variant_yaml(v);
+        let spec_yaml = ashev_core::output::scenario_yaml(&core.name, v, &core.base_dir);
         jobs.push(Job {
             id,
             prepared,
