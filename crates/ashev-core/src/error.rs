@@ -59,6 +59,15 @@ pub enum Error {
         /// The quantity that became non-finite.
         channel: String,
     },
+    /// A sampled control law written outside the core (e.g. in Python) failed: it raised, or returned
+    /// forces that are not four finite numbers; the run stops at the control period's start.
+    #[error("the control law failed at t = {t_s} s: {message}")]
+    Law {
+        /// Simulated time of the call that failed (the start of its control period), s.
+        t_s: f64,
+        /// The law's own message.
+        message: String,
+    },
     /// The run was stopped from outside (its [`Observer`](crate::sim::Observer)'s cancel flag: Ctrl-C
     /// in Python) before it finished; nothing of it is kept.
     #[error("run cancelled at t = {t_s} s")]

@@ -2,6 +2,7 @@
 //! exhaustive `match` over the control kinds, [`RideModel::assemble`]), then the LQR gain designed on that
 //! open loop ([`super::lqr`]) and the closed loop of any law with a lagged actuator checked stable.
 
+use super::feedback::FeedbackGain;
 use super::law::{Actuation, Law, SemiActive, Velocity};
 use super::layout::Corners;
 use super::lqr;
@@ -126,6 +127,9 @@ impl RideModel {
                     a: s.alpha * s.c_sky_n_s_per_m,
                     b: (1.0 - s.alpha) * s.c_gnd_n_s_per_m,
                 }),
+                ControlSpec::StateFeedback(sf) => {
+                    Law::StateFeedback(Box::new(FeedbackGain::new(sf, &model.x_c, &model.y_c)))
+                }
             },
             force_max_n: a.force_max_n.unwrap_or(f64::INFINITY),
             limited: a.force_max_n.is_some(),

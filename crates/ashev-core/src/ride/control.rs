@@ -10,13 +10,22 @@
 //! | `hybrid` | `F = α (-C_sky ż_b,i) + (1 - α) (C_gnd ż_w,i)` |
 //! | `semi_active` | the desired law's force clipped to the dissipative band of a variable damper that replaces the passive one |
 //! | `lqr` | `u = -K x`, `K` from the continuous algebraic Riccati equation of the linear 7-DOF model ([`super::lqr`]) |
+//! | `state_feedback` | `F_i = Σ_j G_ij s_j` over named states `s_j` ([`super::feedback`]) |
 
+pub use super::feedback::StateFeedbackSpec;
 use crate::check;
 use crate::error::Invalid;
 use serde::{Deserialize, Serialize};
 
 /// The keys naming a control law: `control:` holds exactly one of them.
-pub const CONTROL_KINDS: [&str; 5] = ["skyhook", "groundhook", "hybrid", "semi_active", "lqr"];
+pub const CONTROL_KINDS: [&str; 6] = [
+    "skyhook",
+    "groundhook",
+    "hybrid",
+    "semi_active",
+    "lqr",
+    "state_feedback",
+];
 
 /// Largest gain accepted for any law, N s/m (the shorthand's `c_sky_n_s_per_m` too).
 const GAIN_MAX: f64 = 1e6;
@@ -38,6 +47,8 @@ pub enum ControlSpec {
     SemiActive(SemiActiveSpec),
     /// Full-state feedback from the linear 7-DOF model.
     Lqr(LqrSpec),
+    /// A gain matrix over named states, from the file.
+    StateFeedback(StateFeedbackSpec),
 }
 
 /// `skyhook: {c_sky_n_s_per_m}`.
@@ -189,6 +200,9 @@ pub struct RawControlSpec {
     /// `lqr: {...}` (`lqr: {}` takes the default weights).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lqr: Option<LqrSpec>,
+    /// `state_feedback: {states, gain}`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub state_feedback: Option<StateFeedbackSpec>,
 }
 
 impl TryFrom<RawControlSpec> for ControlSpec {
@@ -200,6 +214,7 @@ impl TryFrom<RawControlSpec> for ControlSpec {
             hybrid,
             semi_active,
             lqr,
+            state_feedback,
         } = raw;
         let kinds: Vec<(&str, ControlSpec)> = [
             skyhook.map(|s| ("skyhook", ControlSpec::Skyhook(s))),
@@ -207,6 +222,7 @@ impl TryFrom<RawControlSpec> for ControlSpec {
             hybrid.map(|s| ("hybrid", ControlSpec::Hybrid(s))),
             semi_active.map(|s| ("semi_active", ControlSpec::SemiActive(s))),
             lqr.map(|s| ("lqr", ControlSpec::Lqr(s))),
+            state_feedback.map(|s| ("state_feedback", ControlSpec::StateFeedback(s))),
         ]
         .into_iter()
         .flatten()
@@ -224,6 +240,7 @@ impl From<ControlSpec> for RawControlSpec {
             ControlSpec::Hybrid(s) => raw.hybrid = Some(s),
             ControlSpec::SemiActive(s) => raw.semi_active = Some(s),
             ControlSpec::Lqr(s) => raw.lqr = Some(s),
+            ControlSpec::StateFeedback(s) => raw.state_feedback = Some(s),
         }
         raw
     }
@@ -334,6 +351,7 @@ impl ControlSpec {
             ControlSpec::Hybrid(_) => "hybrid",
             ControlSpec::SemiActive(_) => "semi_active",
             ControlSpec::Lqr(_) => "lqr",
+            ControlSpec::StateFeedback(_) => "state_feedback",
         }
     }
 
@@ -347,6 +365,7 @@ impl ControlSpec {
                 .and_then(|_| check::in_range("alpha", s.alpha, 0.0, 1.0, "")),
             ControlSpec::SemiActive(s) => s.validate(),
             ControlSpec::Lqr(s) => s.weights.validate().map_err(|e| e.within("weights")),
+            ControlSpec::StateFeedback(s) => s.validate(),
         };
         r.map_err(|e| e.within(self.kind()))
     }
@@ -358,7 +377,8 @@ impl ControlSpec {
             ControlSpec::Skyhook(_)
             | ControlSpec::Groundhook(_)
             | ControlSpec::Hybrid(_)
-            | ControlSpec::Lqr(_) => true,
+            | ControlSpec::Lqr(_)
+            | ControlSpec::StateFeedback(_) => true,
             ControlSpec::SemiActive(_) => false,
         }
     }
@@ -368,7 +388,9 @@ impl ControlSpec {
         match self {
             ControlSpec::Skyhook(_) | ControlSpec::Hybrid(_) => true,
             ControlSpec::SemiActive(s) => s.c_sky_n_s_per_m.is_some(),
-            ControlSpec::Groundhook(_) | ControlSpec::Lqr(_) => false,
+            ControlSpec::Groundhook(_) | ControlSpec::Lqr(_) | ControlSpec::StateFeedback(_) => {
+                false
+            }
         }
     }
 
@@ -388,6 +410,7 @@ impl ControlSpec {
                 s.c_max_n_s_per_m
             ),
             ControlSpec::Lqr(_) => "lqr".to_string(),
+            ControlSpec::StateFeedback(s) => format!("state feedback on {}", s.states.join(", ")),
         }
     }
 }

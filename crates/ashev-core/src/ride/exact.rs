@@ -150,7 +150,11 @@ impl ExactStep {
                 unclipped.act.law = Law::Velocity(sa.desired.clone());
                 unclipped.state_matrix()
             }
-            Law::Passive | Law::Velocity(_) | Law::Lqr(_) => model.state_matrix(),
+            // A gain on the tyre deflection feeds the road through: not the road hold below.
+            Law::StateFeedback(f) if f.reads_road => return None,
+            Law::Passive | Law::Velocity(_) | Law::Lqr(_) | Law::StateFeedback(_) => {
+                model.state_matrix()
+            }
         };
         let mut e = SMatrix::<f64, N_MECH, 4>::zeros();
         for c in 0..4 {
@@ -274,6 +278,12 @@ impl RideModel {
                     law, law, exact, carry, x, k, corners, roads,
                 )
             }
+            (StateExtent::Ideal, Law::StateFeedback(law)) => {
+                let law = &**law;
+                self.exact_of::<N_IDEAL, true, false, _, _>(
+                    law, law, exact, carry, x, k, corners, roads,
+                )
+            }
             (StateExtent::Unlagged, Law::SemiActive(law)) => self
                 .exact_of::<N_IDEAL, false, true, _, _>(
                     law,
@@ -376,9 +386,10 @@ impl RideModel {
         if N == N_PASSIVE {
             return [damper, 0.0, 0.0, 0.0];
         }
-        // F of the state and Ḟ, the same linear law on the derivative.
-        let (f, _) = law.ask(x, &kx.body_velocity_m_per_s, v);
-        let (fd, _) = law.ask(d, &kd.body_velocity_m_per_s, a);
+        // F of the state and Ḟ, the same linear law on the derivative (a law the exact step covers
+        // reads no road).
+        let (f, _) = law.ask(x, &kx.body_velocity_m_per_s, v, &[0.0; 4]);
+        let (fd, _) = law.ask(d, &kd.body_velocity_m_per_s, a, &[0.0; 4]);
         let (p, pd) = (f.component_mul(v), fd.component_mul(v) + f.component_mul(a));
         if SEMI {
             return [damper, sum4(&pd), 0.0, 0.0];

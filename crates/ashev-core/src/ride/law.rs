@@ -4,11 +4,12 @@
 //! Each law is its own type with the [`Ask`] formula, so the ride step can pick the law once per step
 //! and run its stages on that law's formula alone ([`Law`] itself asks by matching on the kind).
 
+use super::feedback::FeedbackGain;
 use super::layout::{Corners, StateExtent, I_ACT_FORCE, I_WHEEL_VEL, N_MECH, N_STATE};
 use nalgebra::{SMatrix, SVector};
 
 /// A law's force at the corners of one state whose body-corner velocities are `v_b` and relative
-/// velocities `v_rel = v_b - v_w` (m/s): `(asked, bounded)`, what it asks and what it asks within its
+/// velocities `v_rel = v_b - v_w` (m/s), on road heights `z_road_m` (m, corner order): `(asked, bounded)`, what it asks and what it asks within its
 /// own bounds (the semi-active damper's band; the asked force for every other law), before the
 /// actuator's limit, N (up on the body).
 pub(crate) trait Ask {
@@ -18,6 +19,7 @@ pub(crate) trait Ask {
         x: &SVector<f64, N>,
         v_b: &Corners,
         v_rel: &Corners,
+        z_road_m: &[f64; 4],
     ) -> (Corners, Corners);
 }
 
@@ -43,6 +45,7 @@ impl Ask for Velocity {
         x: &SVector<f64, N>,
         v_b: &Corners,
         _v_rel: &Corners,
+        _z_road_m: &[f64; 4],
     ) -> (Corners, Corners) {
         let mut asked = v_b * -self.a;
         if self.b != 0.0 {
@@ -71,12 +74,21 @@ impl Ask for SemiActive {
         x: &SVector<f64, N>,
         v_b: &Corners,
         v_rel: &Corners,
+        z_road_m: &[f64; 4],
     ) -> (Corners, Corners) {
-        let (asked, _) = self.desired.ask(x, v_b, v_rel);
-        // The band's edges -c_min v_rel and -c_max v_rel, ordered; the desired force clipped into it
-        // by compare and select, corner by corner.
+        let (asked, _) = self.desired.ask(x, v_b, v_rel, z_road_m);
+        (asked, self.clip(&asked, v_rel))
+    }
+}
+
+impl SemiActive {
+    /// `f` clipped into the band `-[c_min, c_max] v_rel` (N; `v_rel` in m/s), corner by corner.
+    #[inline(always)]
+    fn clip(&self, f: &Corners, v_rel: &Corners) -> Corners {
+        // The band's edges -c_min v_rel and -c_max v_rel, ordered; the force clipped into it by
+        // compare and select.
         let (soft, hard) = (v_rel * -self.c_min, v_rel * -self.c_max);
-        let band = asked.zip_zip_map(&soft, &hard, |f, s, h| {
+        f.zip_zip_map(&soft, &hard, |f, s, h| {
             let (lo, hi) = if s < h { (s, h) } else { (h, s) };
             if f < lo {
                 lo
@@ -85,8 +97,7 @@ impl Ask for SemiActive {
             } else {
                 f
             }
-        });
-        (asked, band)
+        })
     }
 }
 
@@ -117,6 +128,7 @@ impl Ask for LqrGain {
         x: &SVector<f64, N>,
         _v_b: &Corners,
         _v_rel: &Corners,
+        _z_road_m: &[f64; 4],
     ) -> (Corners, Corners) {
         // -K x as four independent dot products (K's rows, one per corner).
         let xm = x.fixed_rows::<N_MECH>(0);
@@ -141,6 +153,8 @@ pub(crate) enum Law {
     SemiActive(SemiActive),
     /// `u = -K x` over the mechanical state, N per state unit.
     Lqr(Box<LqrGain>),
+    /// `F = G_x x + G_r z_r` from the file's gain over named states.
+    StateFeedback(Box<FeedbackGain>),
 }
 
 impl Ask for Law {
@@ -150,12 +164,65 @@ impl Ask for Law {
         x: &SVector<f64, N>,
         v_b: &Corners,
         v_rel: &Corners,
+        z_road_m: &[f64; 4],
     ) -> (Corners, Corners) {
         match self {
             Law::Passive => (Corners::zeros(), Corners::zeros()),
-            Law::Velocity(l) => l.ask(x, v_b, v_rel),
-            Law::SemiActive(l) => l.ask(x, v_b, v_rel),
-            Law::Lqr(l) => l.ask(x, v_b, v_rel),
+            Law::Velocity(l) => l.ask(x, v_b, v_rel, z_road_m),
+            Law::SemiActive(l) => l.ask(x, v_b, v_rel, z_road_m),
+            Law::Lqr(l) => l.ask(x, v_b, v_rel, z_road_m),
+            Law::StateFeedback(l) => l.ask(x, v_b, v_rel, z_road_m),
+        }
+    }
+}
+
+impl Ask for FeedbackGain {
+    #[inline(always)]
+    fn ask<const N: usize>(
+        &self,
+        x: &SVector<f64, N>,
+        _v_b: &Corners,
+        _v_rel: &Corners,
+        z_road_m: &[f64; 4],
+    ) -> (Corners, Corners) {
+        // G_x x as four dot products (one per corner), then G_r z_r where the gain reads the road.
+        let xm = x.fixed_rows::<N_MECH>(0);
+        let mut asked = Corners::new(
+            self.rows[0].dot(&xm),
+            self.rows[1].dot(&xm),
+            self.rows[2].dot(&xm),
+            self.rows[3].dot(&xm),
+        );
+        if self.reads_road {
+            asked += self.road * Corners::from(*z_road_m);
+        }
+        (asked, asked)
+    }
+}
+
+/// A sampled law's force, held over its control period (zero-order hold): what the law asked on the
+/// state at the period's start, N; the semi-active damper's band still acts on it continuously (it is
+/// the damper's physics, not the law's).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Held<'a> {
+    /// The held force by corner, N (up on the body).
+    pub force: Corners,
+    /// The semi-active damper whose band clips the held force (`None` for a powered actuator).
+    pub band: Option<&'a SemiActive>,
+}
+
+impl Ask for Held<'_> {
+    #[inline(always)]
+    fn ask<const N: usize>(
+        &self,
+        _x: &SVector<f64, N>,
+        _v_b: &Corners,
+        v_rel: &Corners,
+        _z_road_m: &[f64; 4],
+    ) -> (Corners, Corners) {
+        match self.band {
+            Some(sa) => (self.force, sa.clip(&self.force, v_rel)),
+            None => (self.force, self.force),
         }
     }
 }
@@ -242,7 +309,7 @@ impl Actuation {
 
     /// The forces of state `x` (its first `N` entries, [`StateExtent`]: the lag's states are read only
     /// from the full state) whose body-corner velocities are `v_b` and relative velocities
-    /// `v_rel = v_b - v_w` (m/s), asked by `law` (the actuation's own law, or the same law as its own
+    /// `v_rel = v_b - v_w` (m/s) on road heights `z_road_m` (m), asked by `law` (the actuation's own law, or the same law as its own
     /// type). `IDEAL`: the actuation is known to have no limit and no lag ([`StateExtent::Ideal`]).
     #[inline(always)]
     pub fn forces<const N: usize, const IDEAL: bool, L: Ask>(
@@ -251,6 +318,7 @@ impl Actuation {
         x: &SVector<f64, N>,
         v_b: &Corners,
         v_rel: &Corners,
+        z_road_m: &[f64; 4],
     ) -> ActuatorForces {
         let f_max = self.force_max_n;
         // Compare and select (a NaN passes, for the divergence check); the identity without a limit.
@@ -263,7 +331,7 @@ impl Actuation {
                 f
             }
         };
-        let (asked, bounded) = law.ask(x, v_b, v_rel);
+        let (asked, bounded) = law.ask(x, v_b, v_rel, z_road_m);
         let limited = if !IDEAL && self.limited {
             bounded.map(limit)
         } else {

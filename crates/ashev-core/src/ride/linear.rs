@@ -80,7 +80,7 @@ impl RideModel {
         m[(I_ROLL, I_ROLL)] = self.i_x;
         let c_semi = match self.act.law {
             Law::SemiActive(ref l) => l.c_max,
-            Law::Passive | Law::Velocity(_) | Law::Lqr(_) => 0.0,
+            Law::Passive | Law::Velocity(_) | Law::Lqr(_) | Law::StateFeedback(_) => 0.0,
         };
         for (corner, &w) in I_WHEEL.iter().enumerate() {
             m[(w, w)] = self.m_u[corner];
@@ -131,7 +131,9 @@ impl RideModel {
     }
 
     /// The law's linear gain `G` (4 × 14): the force asked `F = G [q, q̇]` (skyhook, groundhook and hybrid
-    /// from the corner velocities, `-K` for the LQR; zero for the passive and semi-active suspension).
+    /// from the corner velocities, `-K` for the LQR, the file's gain for `state_feedback` (its
+    /// tyre-deflection terms on the wheel heights, the road a disturbance at zero); zero for the passive
+    /// and semi-active suspension).
     pub fn law_gain(&self) -> SMatrix<f64, 4, N_MECH> {
         let mut g = SMatrix::<f64, 4, N_MECH>::zeros();
         match &self.act.law {
@@ -146,6 +148,7 @@ impl RideModel {
                 }
             }
             Law::Lqr(k) => g = -k.k,
+            Law::StateFeedback(f) => g = f.state_gain(),
             Law::Passive | Law::SemiActive(_) => {}
         }
         g

@@ -46,6 +46,10 @@
 //! - `model`: [`RideModel`], its state layout and derivative, stepped by [`crate::numerics::rk4`].
 //! - `exact`: [`ExactStep`], the exact discretisation of the ride in contact (`simulation.integrator:
 //!   exact`), handing over to RK4 where a tyre lifts off or a limit bites.
+//! - `feedback`: `state_feedback`, the file's gain over named states ([`STATE_NAMES`]), resolved to a
+//!   gain on the mechanical state and the road.
+//! - `sampled`: a law run sampled (zero-order hold over its control period), built in or
+//!   [`ExternalLaw`] (written outside the core).
 //! - `linear`: the linearised matrices, [`Mode`]s and the step limit ([`RideModel::max_step_s`]).
 
 mod actuator;
@@ -53,11 +57,13 @@ mod build;
 mod control;
 mod energy;
 mod exact;
+mod feedback;
 mod law;
 mod layout;
 mod linear;
 pub mod lqr;
 mod model;
+mod sampled;
 mod spec;
 
 pub use actuator::{
@@ -65,10 +71,11 @@ pub use actuator::{
 };
 pub use control::{
     ControlSpec, DesiredLaw, GroundhookSpec, HybridSpec, LqrSpec, LqrWeights, RawControlSpec,
-    SemiActiveSpec, SkyhookSpec, CONTROL_KINDS,
+    SemiActiveSpec, SkyhookSpec, StateFeedbackSpec, CONTROL_KINDS,
 };
 pub use energy::{ActuatorAccounting, ActuatorEnergy, ActuatorStep};
 pub use exact::{Carry, ExactStep, StepKind};
+pub use feedback::{N_NAMED, STATE_NAMES};
 pub use layout::state_name;
 pub use layout::{
     Corners, State, CORNERS, FL, FR, I_ACT_FORCE, I_ACT_NEG_J, I_ACT_NET_J, I_ACT_POS_J, I_BOUNCE,
@@ -77,6 +84,7 @@ pub use layout::{
 };
 pub use linear::{DofMatrix, Mode};
 pub use model::{CornerOutputs, RideModel};
+pub use sampled::{CornerForces, ExternalLaw};
 pub use spec::{RawSuspensionSpec, Shorthand, SuspensionMode, SuspensionSpec};
 
 #[cfg(test)]

@@ -134,7 +134,7 @@ impl RideModel {
     pub fn lqr_gain(&self) -> Option<SMatrix<f64, 4, N_MECH>> {
         match &self.act.law {
             Law::Lqr(k) => Some(k.k),
-            Law::Passive | Law::Velocity(_) | Law::SemiActive(_) => None,
+            Law::Passive | Law::Velocity(_) | Law::SemiActive(_) | Law::StateFeedback(_) => None,
         }
     }
 
@@ -187,6 +187,7 @@ impl RideModel {
                 x,
                 &k.body_velocity_m_per_s,
                 &k.rel_velocity_m_per_s,
+                z_road_m,
             )
         } else {
             ActuatorForces::none()
@@ -316,6 +317,9 @@ impl RideModel {
             (StateExtent::Ideal, Law::Lqr(law)) => {
                 self.prefix_rk4_step::<N_IDEAL, true, _>(&**law, x, k, corners, road)
             }
+            (StateExtent::Ideal, Law::StateFeedback(law)) => {
+                self.prefix_rk4_step::<N_IDEAL, true, _>(&**law, x, k, corners, road)
+            }
             (StateExtent::Unlagged, law) => {
                 self.prefix_rk4_step::<N_IDEAL, false, _>(law, x, k, corners, road)
             }
@@ -328,7 +332,7 @@ impl RideModel {
     /// [`RideModel::rk4_step`] on the first `N` entries of the state under `law` (`IDEAL` as
     /// [`Actuation::forces`]); `road` is `(h, z_road_mid_m, z_road_end_m)`.
     #[inline(always)]
-    fn prefix_rk4_step<const N: usize, const IDEAL: bool, L: Ask>(
+    pub(super) fn prefix_rk4_step<const N: usize, const IDEAL: bool, L: Ask>(
         &self,
         law: &L,
         x: &mut State,
@@ -346,7 +350,7 @@ impl RideModel {
     /// The RK4 step of the `N` entries `x` with derivative `k` under `law`, in place as
     /// [`RideModel::rk4_step`]; `road` as [`RideModel::prefix_rk4_step`].
     #[inline(always)]
-    fn step_of<const N: usize, const IDEAL: bool, L: Ask>(
+    pub(super) fn step_of<const N: usize, const IDEAL: bool, L: Ask>(
         &self,
         law: &L,
         x: &mut SVector<f64, N>,
@@ -380,7 +384,7 @@ impl RideModel {
 
     /// The derivative of the first `N` entries of a state under `law` (`IDEAL` as [`Actuation::forces`]).
     #[inline(always)]
-    fn prefix_derivative<const N: usize, const IDEAL: bool, L: Ask>(
+    pub(super) fn prefix_derivative<const N: usize, const IDEAL: bool, L: Ask>(
         &self,
         law: &L,
         x: &SVector<f64, N>,

@@ -67,6 +67,19 @@ pub struct RawSuspensionSpec {
     /// Regeneration of the actuators' negative electrical power (default efficiency 0).
     #[serde(default, skip_serializing_if = "is_default_regeneration")]
     pub regeneration: RegenerationSpec,
+    /// Run the law sampled: evaluated once per control period on the state at the period's start, its
+    /// force held over the period (zero-order hold), the actuator's limit and lag after (default
+    /// false: the law acts continuously). The period is `control_period_s`, else the simulation step.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub sampled: bool,
+    /// The control period of a sampled law, s, in (0, 1] and a whole multiple of `simulation.dt_s`;
+    /// giving it makes the law sampled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub control_period_s: Option<f64>,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 fn is_default_actuator(a: &ActuatorSpec) -> bool {
@@ -95,6 +108,11 @@ pub struct SuspensionSpec {
     pub regeneration: RegenerationSpec,
     /// What the file wrote of the shorthand's keys (no physics reads it).
     pub shorthand: Shorthand,
+    /// `sampled` as written (see [`RawSuspensionSpec::sampled`]; [`SuspensionSpec::sampled`] is the
+    /// law's mode).
+    pub sampled: bool,
+    /// The control period of a sampled law, s (see [`RawSuspensionSpec::control_period_s`]).
+    pub control_period_s: Option<f64>,
 }
 
 /// The paper's shorthand keys `mode` and `c_sky_n_s_per_m` as the file wrote them, beside the law in
@@ -131,6 +149,8 @@ impl From<RawSuspensionSpec> for SuspensionSpec {
             control,
             actuator,
             regeneration,
+            sampled,
+            control_period_s,
         } = raw;
         let (control, shorthand) = match (mode, control) {
             (SuspensionMode::Passive, control) => (control, Shorthand::Passive { c_sky_n_s_per_m }),
@@ -147,6 +167,8 @@ impl From<RawSuspensionSpec> for SuspensionSpec {
             actuator,
             regeneration,
             shorthand,
+            sampled,
+            control_period_s,
         }
     }
 }
@@ -164,6 +186,8 @@ impl From<SuspensionSpec> for RawSuspensionSpec {
             },
             actuator: s.actuator,
             regeneration: s.regeneration,
+            sampled: s.sampled,
+            control_period_s: s.control_period_s,
         }
     }
 }
@@ -179,6 +203,8 @@ impl Default for SuspensionSpec {
             shorthand: Shorthand::Passive {
                 c_sky_n_s_per_m: default_c_sky(),
             },
+            sampled: false,
+            control_period_s: None,
         }
     }
 }
@@ -259,14 +285,21 @@ impl SuspensionSpec {
         self.regeneration
             .validate()
             .map_err(|e| e.within("regeneration"))?;
+        if let Some(p) = self.control_period_s {
+            check::in_range_open_low("control_period_s", p, 0.0, 1.0, "s")?;
+        }
         let regen = self.regeneration.efficiency > 0.0;
         match &self.control {
-            None if self.actuator.is_set() || regen => {
+            None if self.actuator.is_set() || regen || self.sampled() => {
                 return Err(Invalid::new(
                     if self.actuator.is_set() {
                         "actuator"
-                    } else {
+                    } else if regen {
                         "regeneration.efficiency"
+                    } else if self.sampled {
+                        "sampled"
+                    } else {
+                        "control_period_s"
                     },
                     "the passive suspension has no actuator; set `mode: skyhook` or a `control` law, or remove this",
                 ));
@@ -292,7 +325,8 @@ impl SuspensionSpec {
                 ControlSpec::Skyhook(_)
                 | ControlSpec::Groundhook(_)
                 | ControlSpec::Hybrid(_)
-                | ControlSpec::Lqr(_),
+                | ControlSpec::Lqr(_)
+                | ControlSpec::StateFeedback(_),
             ) => {}
         }
         if self.actuator_efficiency != 1.0 {
@@ -310,6 +344,34 @@ impl SuspensionSpec {
             }
         }
         Ok(())
+    }
+
+    /// `true` if the law runs sampled (`sampled: true` or a `control_period_s`).
+    pub fn sampled(&self) -> bool {
+        self.sampled || self.control_period_s.is_some()
+    }
+
+    /// The control period in steps of `dt_s` (s) of a sampled law (`None`: the law acts
+    /// continuously): `control_period_s / dt_s`, refused at `control_period_s` unless a whole number
+    /// (to 1e-9 of the period).
+    pub fn control_steps(&self, dt_s: f64) -> Result<Option<u64>, Invalid> {
+        if !self.sampled() {
+            return Ok(None);
+        }
+        let Some(p) = self.control_period_s else {
+            return Ok(Some(1));
+        };
+        let n = (p / dt_s).round();
+        if n < 1.0 || (n * dt_s - p).abs() > 1e-9 * p {
+            return Err(Invalid::new(
+                "control_period_s",
+                format!(
+                    "must be a whole multiple of simulation.dt_s = {dt_s} s, got {p} s ({} steps)",
+                    p / dt_s
+                ),
+            ));
+        }
+        Ok(Some(n as u64))
     }
 
     /// The control law in force (`control`; `None`: passive).
@@ -346,6 +408,8 @@ impl SuspensionSpec {
                 "actuator_efficiency",
                 "actuator",
                 "regeneration",
+                "sampled",
+                "control_period_s",
             ];
         };
         let mut unused = Vec::new();
@@ -398,6 +462,11 @@ impl SuspensionSpec {
         }
         if self.regeneration.efficiency > 0.0 {
             s.push_str(&format!(", regen {}", self.regeneration.efficiency));
+        }
+        match (self.sampled(), self.control_period_s) {
+            (true, Some(p)) => s.push_str(&format!(", sampled every {p} s")),
+            (true, None) => s.push_str(", sampled every step"),
+            (false, _) => {}
         }
         s
     }

@@ -18,9 +18,10 @@ fn derivative_reference(m: &RideModel, x: &State, zr: &[f64; 4]) -> State {
     // The law's gains from the spec side: skyhook `a = C_sky`, groundhook `b = C_gnd`.
     let (a, b) = match &m.act.law {
         super::law::Law::Velocity(l) => (l.a, l.b),
-        super::law::Law::Passive | super::law::Law::SemiActive(_) | super::law::Law::Lqr(_) => {
-            (0.0, 0.0)
-        }
+        super::law::Law::Passive
+        | super::law::Law::SemiActive(_)
+        | super::law::Law::Lqr(_)
+        | super::law::Law::StateFeedback(_) => (0.0, 0.0),
     };
     let mut d = State::zeros();
     for k in 0..N_DOF {
@@ -585,7 +586,9 @@ fn the_keys_a_suspension_does_not_read_and_the_law_key_that_replaces_one() {
             "active_spring_scale",
             "actuator_efficiency",
             "actuator",
-            "regeneration"
+            "regeneration",
+            "sampled",
+            "control_period_s"
         ]
     );
 }

@@ -120,6 +120,9 @@ pub(crate) fn ride_model(v: &Variant) -> Result<Option<RideModel>, Refused> {
     let model = RideModel::build(&v.vehicle.ride, &spec.suspension, g)
         .map_err(|e| at(e.within("suspension")))?;
     let dt = spec.simulation.dt_s;
+    spec.suspension
+        .control_steps(dt)
+        .map_err(|e| at(e.within("suspension")))?;
     let max_dt = model.max_step_s();
     if dt > max_dt {
         let two_pi = 2.0 * std::f64::consts::PI;

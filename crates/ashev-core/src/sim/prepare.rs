@@ -24,6 +24,8 @@ pub(super) struct RidePart {
     wheelbase_m: f64,
     /// The actuators' energy accounting (supply and regeneration efficiency, force limit).
     pub(super) actuator: ActuatorAccounting,
+    /// The control period in steps of a sampled law (`None`: the law acts continuously).
+    pub(super) control_steps: Option<u64>,
 }
 
 impl RidePart {
@@ -90,14 +92,18 @@ impl Prepared {
         let dt = spec.simulation.dt_s;
         let steps = built.steps;
         let wheelbase = v.vehicle.wheelbase_m();
+        // Checked by the build (`sim/build.rs`, `ride_model`).
+        let control_steps = spec.suspension.control_steps(dt).unwrap_or(None);
         let ride = built
             .ride
             .zip(spec.road.as_ref())
             .map(|((model, road, length), road_spec)| RidePart {
-                exact: match spec.simulation.integrator {
-                    Integrator::Exact => ExactStep::new(&model, dt),
-                    Integrator::Rk4 => None,
+                // A sampled law is stepped by RK4 under its held force (`ride/sampled.rs`).
+                exact: match (spec.simulation.integrator, control_steps) {
+                    (Integrator::Exact, None) => ExactStep::new(&model, dt),
+                    _ => None,
                 },
+                control_steps,
                 road,
                 road_spec: road_spec.clone(),
                 road_length_m: length,
@@ -156,9 +162,9 @@ impl Prepared {
     /// [`Error::Diverged`](crate::error::Error::Diverged)). Without a road it changes nothing.
     pub fn with_ride_model(mut self, model: RideModel) -> Self {
         if let Some(ride) = &mut self.ride {
-            ride.exact = match self.integrator {
-                Integrator::Exact => ExactStep::new(&model, self.dt_s),
-                Integrator::Rk4 => None,
+            ride.exact = match (self.integrator, ride.control_steps) {
+                (Integrator::Exact, None) => ExactStep::new(&model, self.dt_s),
+                _ => None,
             };
             ride.model = model;
         }

@@ -21,12 +21,25 @@ use crate::record::{
     write_channels, BaseFrame, NullSink, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS,
     RIDE_CHANNELS,
 };
-use crate::ride::{Carry, State, N_MECH};
+use crate::ride::{Carry, CornerForces, ExternalLaw, State, N_MECH};
 use std::sync::atomic::AtomicU64;
+
+/// A sampled law's clock and held force: the law (the model's own, or `external`) is asked at the
+/// start of every `every`-th step and its force held until the next.
+struct Sampler<'a> {
+    /// The control period, steps.
+    every: u64,
+    /// Steps left of the current period (0: a new period starts at the next step).
+    left: u64,
+    /// The force held over the current period, N.
+    held: CornerForces,
+    /// A law written outside the core in place of the model's (its actuator and springs kept).
+    external: Option<&'a mut dyn ExternalLaw>,
+}
 
 /// The ride's running state during a run: the frame of the last step (with its actuators accounted)
 /// and its recorder.
-struct RideRun {
+struct RideRun<'a> {
     frame: RideFrame,
     recorder: RideRecorder,
     /// Supply energy at the last powertrain hand-over, J.
@@ -39,11 +52,14 @@ struct RideRun {
     cursor: Cursor,
     /// What the last exact ride step left for the next (`simulation.integrator: exact`).
     carry: Carry,
+    /// The sampled law's clock (`None`: the law acts continuously).
+    sampler: Option<Sampler<'a>>,
 }
 
-impl RideRun {
-    /// At rest in static equilibrium at the start of the road.
-    fn new(part: &RidePart, dt_s: f64) -> Result<Self> {
+impl<'a> RideRun<'a> {
+    /// At rest in static equilibrium at the start of the road; `external` in place of the model's law
+    /// (sampled every step unless the variant gives a control period).
+    fn new(part: &RidePart, dt_s: f64, external: Option<&'a mut dyn ExternalLaw>) -> Result<Self> {
         let state = State::zeros();
         let road_m = part.road_at(0.0);
         let (derivative, corners) = part.model.derivative_and_corners(&state, &road_m);
@@ -64,6 +80,15 @@ impl RideRun {
             copper_handed_j: 0.0,
             cursor: Cursor::default(),
             carry: Carry::default(),
+            sampler: match (part.control_steps, external) {
+                (None, None) => None,
+                (every, external) => Some(Sampler {
+                    every: every.unwrap_or(1),
+                    left: 0,
+                    held: [0.0; 4],
+                    external,
+                }),
+            },
         })
     }
 
@@ -74,8 +99,27 @@ impl RideRun {
         let f = &mut self.frame;
         let road_start = f.road_m;
         f.road_m = part.road_at(cycle.distance_m_from(t, &mut self.cursor));
-        match &part.exact {
-            Some(exact) => {
+        match (&part.exact, &mut self.sampler) {
+            (_, Some(s)) => {
+                let fresh = s.left == 0;
+                if fresh {
+                    s.held = sample(part, s, &f.state, &road_start, t - h)?;
+                    s.left = s.every;
+                }
+                s.left -= 1;
+                part.model.rk4_step_held(
+                    &s.held,
+                    fresh,
+                    &mut f.state,
+                    &mut f.derivative,
+                    &mut f.corners,
+                    h,
+                    &road_start,
+                    &road_mid,
+                    &f.road_m,
+                );
+            }
+            (Some(exact), None) => {
                 part.model.exact_step(
                     exact,
                     &mut self.carry,
@@ -87,7 +131,7 @@ impl RideRun {
                     &f.road_m,
                 );
             }
-            None => part.model.rk4_step(
+            (None, None) => part.model.rk4_step(
                 &mut f.state,
                 &mut f.derivative,
                 &mut f.corners,
@@ -141,6 +185,36 @@ impl RideRun {
     }
 }
 
+/// The force a sampled law holds over the period starting at `t_s` (s) from state `x` on road heights
+/// `road_m` (m): the model's own law's asked force, or the external law's, refused unless four finite
+/// numbers ([`Error::Law`], as is the law's own error).
+fn sample(
+    part: &RidePart,
+    s: &mut Sampler<'_>,
+    x: &State,
+    road_m: &[f64; 4],
+    t_s: f64,
+) -> Result<CornerForces> {
+    let Some(law) = s.external.as_mut() else {
+        return Ok(part.model.asked_force_n(x, road_m));
+    };
+    let states = part.model.named_states(x, road_m);
+    let forces = law
+        .forces(t_s, &states, road_m)
+        .map_err(|message| Error::Law { t_s, message })?;
+    if let Some(c) = forces.iter().position(|f| !f.is_finite()) {
+        return Err(Error::Law {
+            t_s,
+            message: format!(
+                "returned a force that is not finite at corner {}: {:?} N",
+                crate::ride::CORNERS[c],
+                forces
+            ),
+        });
+    }
+    Ok(forces)
+}
+
 /// The ride of one run as the powertrain saw it: the energies handed over at each powertrain step, in
 /// order, and the ride's metrics; recorded by a live run, replayed by a run of the same variant from
 /// another initial SOC (see the module docs).
@@ -157,7 +231,7 @@ const MAX_TAPE_LOADS: u64 = 2_000_000;
 #[allow(clippy::large_enum_variant)]
 enum RideSource<'a> {
     /// Simulated as the run goes.
-    Live(&'a RidePart, RideRun),
+    Live(&'a RidePart, RideRun<'a>),
     /// Replayed from a tape: `next` is the next hand-over's index.
     Taped { tape: &'a RideTape, next: usize },
 }
@@ -256,9 +330,40 @@ impl Prepared {
     /// The ride simulated as the run goes (None without a road).
     fn live_ride(&self) -> Result<Option<RideSource<'_>>> {
         match &self.ride {
-            Some(part) => Ok(Some(RideSource::Live(part, RideRun::new(part, self.dt_s)?))),
+            Some(part) => Ok(Some(RideSource::Live(
+                part,
+                RideRun::new(part, self.dt_s, None)?,
+            ))),
             None => Ok(None),
         }
+    }
+
+    /// As [`Prepared::run_watched`] with `law` in place of the variant's control law: a sampled law
+    /// called once per control period (the variant's `suspension.control_period_s`, else every step)
+    /// with the time, the named states and the road under the wheels, its forces held over the
+    /// period; the variant's actuator (limit, lag, electrical model), springs and accounting are
+    /// kept. The variant needs a ride with a control law (its actuator) and no
+    /// `simulation.soc_balance` (an [`Error::Argument`] for `law` otherwise); the law's error or a
+    /// force that is not finite stops the run ([`Error::Law`]).
+    pub fn run_with_law(
+        &self,
+        sink: &mut dyn Sink,
+        progress: Observer<'_>,
+        law: &mut dyn ExternalLaw,
+    ) -> Result<Summary> {
+        let refuse = |why: &str| Err(Error::argument("law", "a callable", why.to_string()));
+        let Some(part) = &self.ride else {
+            return refuse("the variant simulates no ride (it has no road); give it a road");
+        };
+        if !part.model.has_law() {
+            return refuse("the variant's suspension is passive (no actuator to hold the law's force); give it a control law, whose actuator and springs the law then uses");
+        }
+        if self.soc_balance.is_some() {
+            return refuse("a law given here does not run with simulation.soc_balance; remove it");
+        }
+        let run = RideRun::new(part, self.dt_s, Some(law))?;
+        let ride = Some(RideSource::Live(part, run));
+        self.run_with(self.powertrain.clone(), ride, sink, progress, None)
     }
 
     /// The loop: `ride` live or taped (a taped ride streams no ride channels: its sink keeps nothing),
