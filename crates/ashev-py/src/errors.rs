@@ -225,6 +225,11 @@ fn core_error(py: Python<'_>, error: &Error, at: Option<&RunId>, edited: bool) -
             set_opt_str(py, &err, "file", Some(path.display().to_string()));
             err
         }
+        Error::Law { t_s, .. } => {
+            let err = SimulationError::new_err(format!("{prefix}{error}"));
+            set_run_attrs(py, &err, at, Some(*t_s), None);
+            err
+        }
         Error::Diverged { t_s, channel } => {
             let err = SimulationError::new_err(format!("{prefix}{error}"));
             set_run_attrs(py, &err, at, Some(*t_s), Some(channel.clone()));

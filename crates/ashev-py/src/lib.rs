@@ -12,6 +12,7 @@ use std::path::PathBuf;
 
 mod errors;
 mod interrupt;
+mod law;
 mod map_arrays;
 mod perf;
 mod result;
@@ -247,5 +248,6 @@ fn ashev_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(version, m)?)?;
     m.add_function(wrap_pyfunction!(_raise_for_test, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("STATE_NAMES", ashev_core::ride::STATE_NAMES.to_vec())?;
     Ok(())
 }

@@ -4,6 +4,7 @@
 
 use crate::errors::{guarded, Failure, RunId};
 use crate::interrupt::{interruptible, steps_done, Progress};
+use crate::law::PyLaw;
 use crate::result::PyRunResult;
 use crate::scenario::{variant_index, PyScenario, ScenarioData};
 use ashev_core::batch;
@@ -167,6 +168,33 @@ fn execute_all(
     interruptible(py, &cancel, work, progress, || steps_done(&counters), total)
 }
 
+/// Run every job one after the other on this thread with `law` in place of each variant's control law
+/// (the GIL held: the law is Python); outputs in job order, stopping at the first failure (raised as
+/// [`PyLaw::raise_failure`] makes it).
+fn execute_with_law(jobs: &[Job], record: bool, law: &mut PyLaw<'_>) -> PyResult<Vec<Output>> {
+    let mut outputs = Vec::with_capacity(jobs.len());
+    for job in jobs {
+        let obs = Observer {
+            steps: None,
+            cancel: None,
+        };
+        let out = guarded(Some(&job.id), || {
+            let mut sink = MemorySink::default();
+            let summary = if record {
+                job.prepared.run_with_law(&mut sink, obs, &mut *law)?
+            } else {
+                job.prepared.run_with_law(&mut NullSink, obs, &mut *law)?
+            };
+            Ok((summary, sink, job.spec_yaml.clone()))
+        });
+        match out {
+            Ok(o) => outputs.push(Ok(o)),
+            Err(f) => return Err(law.raise_failure(f)),
+        }
+    }
+    Ok(outputs)
+}
+
 fn positive(name: &str, v: Option<i64>) -> PyResult<Option<u64>> {
     match v {
         None => Ok(None),
@@ -203,7 +231,14 @@ fn into_results(py: Python<'_>, outputs: Vec<Output>) -> PyResult<Vec<Py<PyRunRe
 ///         long run needs no memory for them; the summary is the same.
 ///     progress: None; a callable `progress(done_steps, total_steps)`, called from this thread about
 ///         every 50 ms while the runs go on (an exception from it stops the runs and is raised); or True
-///         for a tqdm bar (needs tqdm).
+///         for a tqdm bar (needs tqdm). Not with `law`.
+///     law: None (the variants' own control laws), or a callable `law(t_s, state, road_m)` run in place
+///         of each variant's law: a sampled controller called once per control period (the variant's
+///         `suspension.control_period_s`, else every step) with the period's start time (s), a dict of
+///         the named states (`ashev.STATE_NAMES`, SI units) and the road heights under the wheels
+///         (fl, fr, rl, rr, m); it returns four forces (N, up on the body), held over the period. The
+///         variant keeps its actuator and springs, so it needs a control law; the runs go on this
+///         thread with the GIL held.
 ///
 /// Returns:
 ///     Result | list[Result]: one Result if `variant` is given, else a list with one Result per
@@ -212,10 +247,13 @@ fn into_results(py: Python<'_>, outputs: Vec<Output>) -> PyResult<Vec<Py<PyRunRe
 /// Raises:
 ///     ScenarioError: the scenario is not valid, a file it names is missing or wrong, or there is no
 ///         variant of that name.
-///     SimulationError: a run failed (e.g. the solution diverged).
+///     SimulationError: a run failed (e.g. the solution diverged; the law raised, with its exception
+///         as `__cause__`, or returned a force that is not finite: the message names the time).
+///     TypeError: `law` is not callable.
 ///     KeyboardInterrupt: Ctrl-C while running (the runs stop within about 0.1 s; nothing is kept).
 #[pyfunction]
-#[pyo3(signature = (scenario, variant = None, *, decimate = None, record = true, progress = None))]
+#[pyo3(signature = (scenario, variant = None, *, decimate = None, record = true, progress = None, law = None))]
+#[allow(clippy::too_many_arguments)]
 pub fn run<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
@@ -223,8 +261,15 @@ pub fn run<'py>(
     decimate: Option<i64>,
     record: bool,
     progress: Option<Bound<'py, PyAny>>,
+    law: Option<Bound<'py, PyAny>>,
 ) -> PyResult<Py<PyAny>> {
     let decimate = positive("decimate", decimate)?;
+    let mut law = law.map(PyLaw::new).transpose()?;
+    if law.is_some() && progress.is_some() {
+        return Err(PyValueError::new_err(
+            "progress is not reported for a run with law; give one of them",
+        ));
+    }
     let req = Request {
         source: source_of(scenario)?,
         variant,
@@ -233,7 +278,10 @@ pub fn run<'py>(
     let jobs = py
         .detach(|| plan(&req, decimate))
         .map_err(|f| f.into_py(py))?;
-    let outputs = execute_all(py, &jobs, 1, record, progress)?;
+    let outputs = match &mut law {
+        Some(law) => execute_with_law(&jobs, record, law)?,
+        None => execute_all(py, &jobs, 1, record, progress)?,
+    };
     let mut results = into_results(py, outputs)?;
     if single {
         if let Some(r) = results.pop() {

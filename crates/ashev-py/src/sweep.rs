@@ -126,13 +126,19 @@ fn run_task(
 }
 
 /// Run one sweep task (from `_sweep_plan`) with the GIL released; the metrics' values (None where the
-/// summary has none).
+/// summary has none). With `law` (a Python law, `ashev.sweep(..., law=f)`): run with it in place of
+/// the variant's law, on this thread with the GIL held ([`crate::law::sweep_task`]).
 #[pyfunction]
+#[pyo3(signature = (task, metrics, law = None))]
 pub fn _run_sweep_task(
     py: Python<'_>,
     task: Task,
     metrics: Vec<String>,
+    law: Option<Bound<'_, PyAny>>,
 ) -> PyResult<Vec<Option<f64>>> {
+    if let Some(law) = law {
+        return crate::law::sweep_task(&task, &metrics, law);
+    }
     let cancel = AtomicBool::new(false);
     let obs = Observer {
         steps: None,

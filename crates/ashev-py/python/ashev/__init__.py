@@ -28,6 +28,7 @@ from ._ashev import (
     ScenarioError,
     ShadowedSettingWarning,
     SimulationError,
+    STATE_NAMES,
     __version__,
     _raise_for_test,  # noqa: F401  (a test hook for tests/python, not public API)
     cycle,
@@ -129,6 +130,7 @@ __all__ = [
     "Mode",
     "Scenario",
     "ScenarioError",
+    "STATE_NAMES",
     "ShadowedSettingWarning",
     "SimulationError",
     "Summary",
@@ -167,6 +169,7 @@ def sweep(
     metrics: Optional[List[str]] = None,
     executor: Any = None,
     threads: Optional[int] = None,
+    law: Any = None,
 ) -> Any:
     """Run every variant of `scenario` at every point of a sweep; one DataFrame row per run.
 
@@ -185,6 +188,9 @@ def sweep(
             `concurrent.futures.Executor` (a `ProcessPoolExecutor`, or a Dask cluster's
             `distributed.Client(...).get_executor()`): each run is sent as a small text task.
         threads: Worker threads when `executor` is None (default: one per CPU core).
+        law: None, or a Python control law `law(t_s, state, road_m)` run in place of every run's own
+            law, as for `ashev.run` (sampled; the runs go one after the other in this process, so
+            not with `executor`).
 
     Returns:
         pandas.DataFrame: columns `variant`, `point`, the swept keys and the metrics (NaN where a run
@@ -194,14 +200,25 @@ def sweep(
         ScenarioError: a bad axis (unknown key, empty list, num < 1, a value out of range, a key a
             variant does not use), located in the sweep section.
         SimulationError: a run failed.
+        TypeError: `law` is not callable.
     """
     import pandas as pd
+
+    if law is not None and not callable(law):
+        raise TypeError(
+            "law must be a callable law(t_s, state, road_m) returning four forces (N), "
+            f"got {type(law).__name__}"
+        )
+    if law is not None and executor is not None:
+        raise ValueError("law runs in this process, one run after the other: give executor=None")
 
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     plan = _sweep_plan(scenario, axes, metrics)
     names = plan["metrics"]
-    if executor is None:
+    if law is not None:
+        rows = [_run_sweep_task(t, names, law) for t in plan["tasks"]]
+    elif executor is None:
         rows = _run_sweep_tasks(plan["tasks"], names, threads)
     else:
         rows = list(executor.map(_sweep_task, [(t, names) for t in plan["tasks"]]))

@@ -9,6 +9,9 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+STATE_NAMES: list[str]
+"""The named states a Python control law is handed (`ashev.run(..., law=f)`), SI units in the names."""
+_Law = Callable[[float, dict[str, float], tuple[float, float, float, float]], Sequence[float]]
 __all__ = [
     "ActiveSuspensionMetrics",
     "AshevError",
@@ -18,6 +21,7 @@ __all__ = [
     "Mode",
     "Scenario",
     "ScenarioError",
+    "STATE_NAMES",
     "ShadowedSettingWarning",
     "SimulationError",
     "Summary",
@@ -236,6 +240,7 @@ def run(
     decimate: int | None = None,
     record: bool = True,
     progress: _Progress = None,
+    law: _Law | None = None,
 ) -> Result: ...
 @overload
 def run(
@@ -245,6 +250,7 @@ def run(
     decimate: int | None = None,
     record: bool = True,
     progress: _Progress = None,
+    law: _Law | None = None,
 ) -> list[Result]: ...
 def run_many(
     items: Iterable[_Item],
@@ -287,6 +293,7 @@ def sweep(
     metrics: list[str] | None = None,
     executor: Any = None,
     threads: int | None = None,
+    law: _Law | None = None,
 ) -> Any:
     """Run every variant at every point of a sweep; a pandas.DataFrame, one row per run."""
 
