@@ -139,3 +139,44 @@ fn sigint_and_sigterm_remove_the_staging_folders() {
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+#[test]
+fn a_bad_state_feedback_gain_or_state_name_is_one_located_line_exit_2_nothing_written() {
+    let d = dir("gain");
+    for (tag, control, field) in [
+        (
+            "shape",
+            "{state_feedback: {states: [body_bounce_vel_m_per_s], gain: [[-1], [-1], [-1]]}}",
+            "variants[0].suspension.control.state_feedback.gain",
+        ),
+        (
+            "name",
+            "{state_feedback: {states: [body_speed], gain: [[-1], [-1], [-1], [-1]]}}",
+            "variants[0].suspension.control.state_feedback.states[0]",
+        ),
+    ] {
+        let text = format!(
+            "version: 1\nname: s\nvehicle: {{base: small_car}}\nroad: {{flat: {{}}}}\n\
+             cycle: {{constant: {{speed_kmh: 40, duration_s: 1}}}}\nvariants:\n  - name: v\n    \
+             suspension: {{control: {control}}}\n"
+        );
+        let file = d.join(format!("{tag}.yaml"));
+        std::fs::write(&file, text).unwrap();
+        let out = bin()
+            .args(["run", "-q", "--out"])
+            .arg(d.join("out"))
+            .arg(&file)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{tag}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{tag}: {err}");
+        assert!(
+            err.starts_with(&format!("error: {}:8:", file.display())),
+            "{tag}: {err}"
+        );
+        assert!(err.contains(field), "{tag}: {err}");
+        assert!(!d.join("out").exists(), "{tag}: nothing written");
+    }
+    std::fs::remove_dir_all(&d).unwrap();
+}
