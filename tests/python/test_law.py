@@ -103,9 +103,9 @@ def test_a_law_that_is_not_callable_is_a_type_error_naming_the_argument(
     scenario: ashev.Scenario,
 ) -> None:
     with pytest.raises(TypeError, match="^law must be a callable"):
-        ashev.run(scenario, "host", law=3)
+        ashev.run(scenario, "host", law=3)  # type: ignore[call-overload]
     with pytest.raises(TypeError, match="^law must be a callable"):
-        ashev.sweep(scenario, {"cycle.constant.speed_kmh": [30]}, law="skyhook")
+        ashev.sweep(scenario, {"cycle.constant.speed_kmh": [30]}, law="skyhook")  # type: ignore[arg-type]
 
 
 def test_a_passive_variant_has_no_actuator_for_the_law(scenario: ashev.Scenario) -> None:
