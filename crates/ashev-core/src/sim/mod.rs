@@ -19,6 +19,7 @@ mod observe;
 mod prepare;
 mod run;
 mod run_length;
+mod sampler;
 
 pub use observe::{Observer, CHECK_EVERY};
 pub use prepare::Prepared;

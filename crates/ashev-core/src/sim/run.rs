@@ -13,6 +13,7 @@
 use super::finite;
 use super::observe::Observer;
 use super::prepare::{Prepared, RidePart};
+use super::sampler::{sample, Sampler};
 use crate::cycle::{Cursor, DriveCycle};
 use crate::error::{Error, Result};
 use crate::powertrain::{AsLoad, Powertrain, PowertrainStep};
@@ -21,21 +22,8 @@ use crate::record::{
     write_channels, BaseFrame, NullSink, RideFrame, RunInfo, Sink, Summary, BASE_CHANNELS,
     RIDE_CHANNELS,
 };
-use crate::ride::{Carry, CornerForces, ExternalLaw, State, N_MECH};
+use crate::ride::{Carry, ExternalLaw, State, N_MECH};
 use std::sync::atomic::AtomicU64;
-
-/// A sampled law's clock and held force: the law (the model's own, or `external`) is asked at the
-/// start of every `every`-th step and its force held until the next.
-struct Sampler<'a> {
-    /// The control period, steps.
-    every: u64,
-    /// Steps left of the current period (0: a new period starts at the next step).
-    left: u64,
-    /// The force held over the current period, N.
-    held: CornerForces,
-    /// A law written outside the core in place of the model's (its actuator and springs kept).
-    external: Option<&'a mut dyn ExternalLaw>,
-}
 
 /// The ride's running state during a run: the frame of the last step (with its actuators accounted)
 /// and its recorder.
@@ -183,36 +171,6 @@ impl<'a> RideRun<'a> {
         self.copper_handed_j = copper;
         load
     }
-}
-
-/// The force a sampled law holds over the period starting at `t_s` (s) from state `x` on road heights
-/// `road_m` (m): the model's own law's asked force, or the external law's, refused unless four finite
-/// numbers ([`Error::Law`], as is the law's own error).
-fn sample(
-    part: &RidePart,
-    s: &mut Sampler<'_>,
-    x: &State,
-    road_m: &[f64; 4],
-    t_s: f64,
-) -> Result<CornerForces> {
-    let Some(law) = s.external.as_mut() else {
-        return Ok(part.model.asked_force_n(x, road_m));
-    };
-    let states = part.model.named_states(x, road_m);
-    let forces = law
-        .forces(t_s, &states, road_m)
-        .map_err(|message| Error::Law { t_s, message })?;
-    if let Some(c) = forces.iter().position(|f| !f.is_finite()) {
-        return Err(Error::Law {
-            t_s,
-            message: format!(
-                "returned a force that is not finite at corner {}: {:?} N",
-                crate::ride::CORNERS[c],
-                forces
-            ),
-        });
-    }
-    Ok(forces)
 }
 
 /// The ride of one run as the powertrain saw it: the energies handed over at each powertrain step, in
