@@ -330,6 +330,7 @@ fn a_bad_gain_or_state_name_or_period_is_one_located_line() {
         ("{control: {state_feedback: {states: [body_bounce_m, body_height_m], gain: [[1, 1], [1, 1], [1, 1], [1, 1]]}}}", "control.state_feedback.states[1]", "unknown state `body_height_m`; allowed: body_bounce_m"),
         ("{control: {state_feedback: {states: [body_bounce_m, body_bounce_m], gain: [[1, 1], [1, 1], [1, 1], [1, 1]]}}}", "control.state_feedback.states[1]", "given twice"),
         ("{control: {state_feedback: {states: [body_bounce_m], gain: [[.nan], [1], [1], [1]]}}}", "control.state_feedback.gain[0][0]", "[-1000000000, 1000000000]"),
+        ("{control: {state_feedback: {states: [body_bounce_vel_m_per_s], gain: [[3000], [3000], [3000], [3000]]}}}", "control.state_feedback.gain", "the closed loop is not stable"),
         ("{mode: skyhook, control_period_s: 0.0015}", "control_period_s", "whole multiple of simulation.dt_s"),
         ("{mode: skyhook, control_period_s: 0}", "control_period_s", "(0, 1] s"),
         ("{sampled: true}", "sampled", "no actuator"),

@@ -40,6 +40,10 @@ impl RideModel {
             let k = lqr::design(&model, &l.weights).map_err(|m| Invalid::new("control.lqr", m))?;
             model.set_lqr_gain(k);
             lqr::check_closed_loop(&model).map_err(|m| Invalid::new("control.lqr", m))?;
+        } else if let Some(ControlSpec::StateFeedback(_)) = &s.law() {
+            // The file's gain, checked as the LQR's is (the lag included if there is one).
+            lqr::check_closed_loop(&model)
+                .map_err(|m| Invalid::new("control.state_feedback.gain", m))?;
         } else if model.lagged() {
             lqr::check_closed_loop(&model).map_err(|m| Invalid::new("actuator.bandwidth_hz", m))?;
         }
