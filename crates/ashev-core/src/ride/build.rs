@@ -2,6 +2,7 @@
 //! exhaustive `match` over the control kinds, [`RideModel::assemble`]), then the LQR gain designed on that
 //! open loop ([`super::lqr`]) and the closed loop of any law with a lagged actuator checked stable.
 
+use super::feedback::FeedbackGain;
 use super::law::{Actuation, Law, SemiActive, Velocity};
 use super::layout::Corners;
 use super::lqr;
@@ -39,6 +40,10 @@ impl RideModel {
             let k = lqr::design(&model, &l.weights).map_err(|m| Invalid::new("control.lqr", m))?;
             model.set_lqr_gain(k);
             lqr::check_closed_loop(&model).map_err(|m| Invalid::new("control.lqr", m))?;
+        } else if let Some(ControlSpec::StateFeedback(_)) = &s.law() {
+            // The file's gain, checked as the LQR's is (the lag included if there is one).
+            lqr::check_closed_loop(&model)
+                .map_err(|m| Invalid::new("control.state_feedback.gain", m))?;
         } else if model.lagged() {
             lqr::check_closed_loop(&model).map_err(|m| Invalid::new("actuator.bandwidth_hz", m))?;
         }
@@ -126,6 +131,9 @@ impl RideModel {
                     a: s.alpha * s.c_sky_n_s_per_m,
                     b: (1.0 - s.alpha) * s.c_gnd_n_s_per_m,
                 }),
+                ControlSpec::StateFeedback(sf) => {
+                    Law::StateFeedback(Box::new(FeedbackGain::new(sf, &model.x_c, &model.y_c)))
+                }
             },
             force_max_n: a.force_max_n.unwrap_or(f64::INFINITY),
             limited: a.force_max_n.is_some(),

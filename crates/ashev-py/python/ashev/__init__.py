@@ -28,6 +28,7 @@ from ._ashev import (
     ScenarioError,
     ShadowedSettingWarning,
     SimulationError,
+    STATE_NAMES,
     __version__,
     _raise_for_test,  # noqa: F401  (a test hook for tests/python, not public API)
     cycle,
@@ -129,6 +130,7 @@ __all__ = [
     "Mode",
     "Scenario",
     "ScenarioError",
+    "STATE_NAMES",
     "ShadowedSettingWarning",
     "SimulationError",
     "Summary",
@@ -168,6 +170,18 @@ def _sweep_task(
         return [], str(e)
 
 
+def _law_sweep_task(
+    task: Tuple[str, str, str], metrics: List[str], law: Any, raise_on_error: bool
+) -> Tuple[List[Optional[float]], Optional[str]]:
+    """One sweep task run with a Python law, on this thread: as `_sweep_task`."""
+    if raise_on_error:
+        return _run_sweep_task(task, metrics, law), None
+    try:
+        return _run_sweep_task(task, metrics, law), None
+    except AshevError as e:
+        return [], str(e)
+
+
 def sweep(
     scenario: Any,
     axes: Any,
@@ -176,6 +190,7 @@ def sweep(
     executor: Any = None,
     threads: Optional[int] = None,
     raise_on_error: bool = False,
+    law: Any = None,
 ) -> Any:
     """Run every variant of `scenario` at every point of a sweep; one DataFrame row per run.
 
@@ -198,6 +213,9 @@ def sweep(
             and its `error` the message of the exception it raised, as in the command line's
             `sweep.csv`. True: the first failed run (in expansion order) raises, and no frame is
             returned.
+        law: None, or a Python control law `law(t_s, state, road_m)` run in place of every run's own
+            law, as for `ashev.run` (sampled; the runs go one after the other in this process, so
+            not with `executor`).
 
     Returns:
         pandas.DataFrame: columns `variant`, `point`, the swept keys, the metrics (NaN where a run
@@ -208,14 +226,25 @@ def sweep(
         ScenarioError: a bad axis (unknown key, empty list, num < 1, a value out of range, a key a
             variant does not use), located in the sweep section.
         SimulationError: with `raise_on_error`, a run failed.
+        TypeError: `law` is not callable.
     """
     import pandas as pd
+
+    if law is not None and not callable(law):
+        raise TypeError(
+            "law must be a callable law(t_s, state, road_m) returning four forces (N), "
+            f"got {type(law).__name__}"
+        )
+    if law is not None and executor is not None:
+        raise ValueError("law runs in this process, one run after the other: give executor=None")
 
     if not isinstance(scenario, Scenario):
         scenario = load_scenario(scenario)
     plan = _sweep_plan(scenario, axes, metrics)
     names = plan["metrics"]
-    if executor is None:
+    if law is not None:
+        rows = [_law_sweep_task(t, names, law, raise_on_error) for t in plan["tasks"]]
+    elif executor is None:
         rows = _run_sweep_tasks(plan["tasks"], names, threads, raise_on_error)
     else:
         jobs = [(t, names, raise_on_error) for t in plan["tasks"]]
