@@ -297,6 +297,8 @@ fn run_reports_a_setting_that_takes_no_effect() {
         "{err}"
     );
     assert!(err.contains("its suspension: passive"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}
 
 #[test]
 fn a_bad_state_feedback_gain_or_state_name_is_one_located_line_exit_2_nothing_written() {
