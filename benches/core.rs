@@ -394,8 +394,9 @@ fn report(c: &mut Criterion) {
     }
     let mut g = c.benchmark_group("report");
     g.sample_size(10);
+    let style = ashev_core::report::FigureStyle::default();
     g.bench_function("study_8_variants", |b| {
-        b.iter(|| ashev_core::report::write(black_box(&out), None).unwrap())
+        b.iter(|| ashev_core::report::write(black_box(&out), None, &style).unwrap())
     });
     g.finish();
     std::fs::remove_dir_all(&out).ok();

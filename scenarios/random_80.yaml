@@ -44,3 +44,8 @@ variants:
         thermal: {start: hot}
     simulation:
       soc_balance: {tolerance: 1.0e-6, max_runs: 12}
+# Table 3's Δ % and the report's drawing order: each car's active variant against its own passive
+# twin, the HEV's passive variant against the conventional car's (the baseline).
+compare:
+  baseline: conventional_passive
+  pairs: {conventional_active: conventional_passive, hev_active: hev_passive}

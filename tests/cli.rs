@@ -285,12 +285,14 @@ fn run_writes_summary_and_channels_with_units() {
         // 30 s at 1 ms, every 10th step, plus t = 0.
         assert_eq!(csv.lines().count(), 1 + 3001);
     }
-    // Nothing but the two finished folders: no staging leftovers.
-    let entries: Vec<_> = std::fs::read_dir(out.join("ride_bump"))
+    // Nothing but the two finished folders and the scenario's comparison (its order and baseline, for
+    // the report): no staging leftovers.
+    let mut entries: Vec<String> = std::fs::read_dir(out.join("ride_bump"))
         .unwrap()
-        .map(|e| e.unwrap().file_name())
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
         .collect();
-    assert_eq!(entries.len(), 2, "{entries:?}");
+    entries.sort();
+    assert_eq!(entries, ["active", "comparison.json", "passive"]);
     // validate and list work too.
     assert!(ashev(&["validate", scenario.to_str().unwrap()])
         .status
@@ -376,4 +378,112 @@ fn a_bad_sweep_axis_is_refused_before_anything_runs() {
             "num must be an integer in [1, 100000], got 0",
         ],
     );
+}
+
+/// GOOD with a passive and an active variant, and `compare_yaml` after them.
+fn compared(compare_yaml: &str) -> String {
+    format!(
+        "{GOOD}variants:\n  - name: passive\n  - name: active\n    suspension: {{mode: skyhook}}\n{compare_yaml}"
+    )
+}
+
+#[test]
+fn a_comparison_naming_an_unknown_variant_is_refused_at_its_line() {
+    refused(
+        "compare-baseline",
+        &compared("compare:\n  baseline: nope\n"),
+        &[
+            ":15:",
+            "compare.baseline",
+            "`nope` is not a variant",
+            "passive, active",
+        ],
+    );
+    refused(
+        "compare-pair",
+        &compared("compare:\n  pairs: {active: nope}\n"),
+        &[":15:", "compare.pairs.active", "`nope` is not a variant"],
+    );
+    refused(
+        "compare-key",
+        &compared("compare:\n  base: passive\n"),
+        &["compare", "baseline"],
+    );
+}
+
+#[test]
+fn the_table_follows_the_declared_baseline_and_csv_and_json_name_metrics_by_summary_path() {
+    let dir = scratch("table-forms");
+    let file = dir.join("s.yaml");
+    std::fs::write(&file, compared("compare:\n  baseline: active\n")).unwrap();
+    let out = dir.join("out");
+    let run = |form: &str| {
+        let o = ashev(&[
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--formats",
+            "none",
+            "--table",
+            form,
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (
+            String::from_utf8_lossy(&o.stdout).into_owned(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let (csv, err) = run("csv");
+    assert!(err.contains("results written"), "{err}");
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("scenario,metric,label,variant,value,reference,delta_pct")
+    );
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let bounce: Vec<&Vec<&str>> = rows
+        .iter()
+        .filter(|r| r[1] == "ride.bounce_acc_rms_m_per_s2")
+        .collect();
+    // The file's variant order; passive measured against the declared baseline, which has no Δ %.
+    assert_eq!(bounce.len(), 2);
+    assert_eq!((bounce[0][3], bounce[0][5]), ("passive", "active"));
+    assert_eq!(
+        (bounce[1][3], bounce[1][5], bounce[1][6]),
+        ("active", "", "")
+    );
+    assert_eq!(bounce[0][2], "bounce acc RMS");
+    let (p, a): (f64, f64) = (bounce[0][4].parse().unwrap(), bounce[1][4].parse().unwrap());
+    let d: f64 = bounce[0][6].parse().unwrap();
+    assert!((d - 100.0 * (p - a) / a.abs()).abs() < 1e-9, "{d}");
+    // The AS energy as the summary holds it (J), not in the table's kJ.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("s/active/summary.json")).unwrap())
+            .unwrap();
+    let energy = rows
+        .iter()
+        .find(|r| r[1] == "active_suspension.energy_j" && r[3] == "active")
+        .unwrap();
+    assert_eq!(
+        energy[4].parse::<f64>().unwrap(),
+        summary["active_suspension"]["energy_j"].as_f64().unwrap()
+    );
+
+    let (json, _) = run("json");
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(doc[0]["variants"], serde_json::json!(["passive", "active"]));
+    assert_eq!(doc[0]["references"], serde_json::json!(["active", null]));
+    let metrics = doc[0]["metrics"].as_array().unwrap();
+    assert!(metrics
+        .iter()
+        .any(|m| m["metric"] == "ride.iso2631_wk_rms_m_per_s2" && m["label"] == "ISO 2631 Wk RMS"));
+
+    // Markdown is a table only: the "results written" line goes to standard error.
+    let (md, err) = run("markdown");
+    assert!(!md.contains("results written"), "{md}");
+    assert!(err.contains("results written"), "{err}");
+    assert!(md.starts_with("| s | passive | Δ % | active |"), "{md}");
+    assert!(md.contains("Δ %: against active"), "{md}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }

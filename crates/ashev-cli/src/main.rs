@@ -20,6 +20,7 @@ use stdout::say;
 
 mod modes;
 mod perf;
+mod report_cmd;
 mod schema;
 mod table;
 mod validate;
@@ -59,9 +60,13 @@ enum Command {
         #[arg(long, short)]
         quiet: bool,
         /// Then write the report of the output folder (`OUT/report.html`, `OUT/<scenario>/figures/`);
-        /// needs the CSV channels.
+        /// needs the CSV channels, except for a sweep (its figures need only `sweep.csv`).
         #[arg(long)]
         report: bool,
+        /// The report's figure style: a YAML file of width_mm, panel_height_mm, font_family, font_pt,
+        /// title_pt, line_pt, palette (default: a journal's single column, 85 mm, 7.5 pt).
+        #[arg(long, value_name = "FILE", requires = "report")]
+        figure_style: Option<PathBuf>,
         /// The step budget of every run (overrides `simulation.max_steps`; default 2e8).
         #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
         max_steps: Option<u64>,
@@ -70,14 +75,18 @@ enum Command {
         #[arg(long, value_enum, default_value = "text")]
         table: table::TableForm,
     },
-    /// Write the report of an output folder: `figures/*.svg` beside each scenario's variants and one
-    /// HTML page (Table 3, the figures, the run settings).
+    /// Write the report of an output folder: `figures/*.svg`, `.pdf` and `.png` (300 dpi) beside each
+    /// scenario's variants and one HTML page (Table 3, the figures, the run settings).
     Report {
         /// The output folder of `ashev run` (`OUT/<scenario>/<variant>/summary.json, channels.csv`).
         results: PathBuf,
         /// The HTML page to write (default `RESULTS/report.html`).
         #[arg(long, short)]
         output: Option<PathBuf>,
+        /// The figure style: a YAML file of width_mm, panel_height_mm, font_family, font_pt,
+        /// title_pt, line_pt, palette (default: a journal's single column, 85 mm, 7.5 pt).
+        #[arg(long, value_name = "FILE")]
+        figure_style: Option<PathBuf>,
     },
     /// Vehicle performance (PNGV): full-load 0-60, 40-60, 0-85 mph, maximum speed and the grade held
     /// at 55 mph of every variant with a powertrain; a table and `OUT/<scenario>/<variant>/performance.json`.
@@ -135,13 +144,14 @@ fn main() -> ExitCode {
             threads,
             quiet,
             report,
+            figure_style,
             max_steps,
             table,
         } => {
-            if report && !formats.contains(&ChannelFormat::Csv) {
-                eprintln!("error: --report needs the CSV channels: add csv to --formats");
-                return ExitCode::from(EXIT_BAD_INPUT);
-            }
+            let style = match report_cmd::load_style(figure_style.as_deref()) {
+                Ok(s) => s,
+                Err(code) => return code,
+            };
             interrupt::clean_up_on_signal(&out);
             let options = RunOptions {
                 decimate,
@@ -150,15 +160,23 @@ fn main() -> ExitCode {
                 quiet,
                 max_steps,
                 table,
+                report,
             };
             let code = run(&files, &out, &options);
             if report && code == ExitCode::SUCCESS {
-                write_report(&out, None, quiet)
+                report_cmd::write_report(&out, None, quiet, &style)
             } else {
                 code
             }
         }
-        Command::Report { results, output } => write_report(&results, output.as_deref(), false),
+        Command::Report {
+            results,
+            output,
+            figure_style,
+        } => match report_cmd::load_style(figure_style.as_deref()) {
+            Ok(style) => report_cmd::write_report(&results, output.as_deref(), false, &style),
+            Err(code) => code,
+        },
         Command::Perf { files, out, quiet } => perf::perf(&files, &out, quiet),
         Command::Validate { files, max_steps } => validate::validate(&files, max_steps),
         Command::List => {
@@ -184,29 +202,6 @@ fn main() -> ExitCode {
             }
             Err(code) => code,
         },
-    }
-}
-
-fn write_report(
-    results: &std::path::Path,
-    html: Option<&std::path::Path>,
-    quiet: bool,
-) -> ExitCode {
-    match ashev_core::report::write(results, html) {
-        Ok(w) => {
-            if !quiet {
-                say!(
-                    "report written to {} ({} figure(s))",
-                    w.html.display(),
-                    w.figures.len()
-                );
-            }
-            ExitCode::SUCCESS
-        }
-        Err(e) => {
-            eprintln!("error: {e}");
-            ExitCode::from(EXIT_BAD_INPUT)
-        }
     }
 }
 
@@ -266,6 +261,8 @@ struct RunOptions<'a> {
     quiet: bool,
     max_steps: Option<u64>,
     table: table::TableForm,
+    /// A report follows: every scenario that is not a sweep needs its CSV channels.
+    report: bool,
 }
 
 fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> ExitCode {
@@ -276,6 +273,7 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
         quiet,
         max_steps,
         table,
+        report,
     } = options;
     // A file that cannot be read or whose base is wrong stops everything before anything is written; a
     // variant whose own overrides are wrong is reported and the others still run.
@@ -299,6 +297,15 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
     }
     if bad_file {
         return ExitCode::from(EXIT_BAD_INPUT);
+    }
+    if report && !formats.contains(&ChannelFormat::Csv) {
+        if let Some(s) = scenarios.iter().find(|s| s.sweep.is_none()) {
+            eprintln!(
+                "error: --report needs the CSV channels of `{}` (not a sweep): add csv to --formats",
+                s.name
+            );
+            return ExitCode::from(EXIT_BAD_INPUT);
+        }
     }
     let n_threads = threads
         .map(|t| t as usize)
@@ -439,13 +446,28 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
             }
         }
     }
+    let ran: Vec<(&str, &str)> = done
+        .iter()
+        .map(|(j, _)| (j.scenario.as_str(), j.variant.as_str()))
+        .collect();
+    failed += report_cmd::write_comparisons(&scenarios, &ran, out);
     if !quiet && !done.is_empty() {
         let rows: Vec<(&str, &str, Summary)> = done
             .iter()
             .map(|(j, s)| (j.scenario.as_str(), j.variant.as_str(), s.clone()))
             .collect();
-        say!("{}", (table::render(&rows, table)).trim_end_matches('\n'));
-        if matches!(table, table::TableForm::Text | table::TableForm::Markdown) {
+        let compares: Vec<(&str, &scenario::Compare)> = scenarios
+            .iter()
+            .filter(|s| s.sweep.is_none())
+            .map(|s| (s.name.as_str(), &s.compare))
+            .collect();
+        say!(
+            "{}",
+            (table::render(&rows, table, &compares)).trim_end_matches('\n')
+        );
+        // Only the text table is followed by this line on standard output: the other forms are data
+        // (a Markdown table pasted into a document, csv and json read by programs).
+        if matches!(table, table::TableForm::Text) {
             say!("results written to {}", out.display());
         } else {
             eprintln!("results written to {}", out.display());

@@ -1,15 +1,20 @@
 //! The comparison table of `ashev run`, laid out as the study's Table 3: a block per scenario, one row
-//! per [headline metric](ashev_core::record::headline) (its unit beside it), one column per variant and, after each variant but the first, its
-//! change in per cent against the first variant of the block.
+//! per [headline metric](ashev_core::record::headline) (its unit beside it), one column per variant in
+//! the scenario's order and, after each variant that has a reference, its change in per cent against
+//! it: the reference its scenario's `compare: {pairs: ...}` gives it, else the baseline (`compare:
+//! {baseline: ...}`, default the first variant; a sweep's runs: the first run).
 //!
 //! Forms (`--table`): `text` (aligned, values to [`SIGNIFICANT`] significant digits, under 100 columns
-//! for four variants), `markdown` (the same cells as a GitHub table), `csv` (one row per scenario, metric
-//! and variant, full precision, for Python's `csv` module or pandas) and `json` (the blocks as data, full
-//! precision). Δ % is `100 (v - v_first) / |v_first|`, absent when the first variant's value is 0 or
-//! either value is missing.
+//! for four variants, a line under the block naming the references), `markdown` (the same cells as a
+//! GitHub table), `csv` (one row per scenario, metric and variant, full precision, for Python's `csv`
+//! module or pandas) and `json` (the blocks as data, full precision). The csv and json forms name a
+//! metric by its summary path (`metric`, its value as the summary holds it, in the unit the path
+//! spells) and give the table's label beside it (`label`). Δ % is `100 (v - v_ref) / |v_ref|`, absent
+//! when the reference's value is 0 or either value is missing.
 use ashev_core::output::metric_values;
 use ashev_core::record::headline::{Headline, HEADLINE_METRICS};
 use ashev_core::record::Summary;
+use ashev_core::scenario::Compare;
 use serde_json::json;
 
 /// Significant digits of the text and Markdown forms.
@@ -22,7 +27,7 @@ pub enum TableForm {
     Text,
     /// A GitHub Markdown table per scenario.
     Markdown,
-    /// Comma-separated values: scenario, metric, unit, variant, value, delta_pct.
+    /// Comma-separated values: scenario, metric, label, variant, value, reference, delta_pct.
     Csv,
     /// The blocks as one JSON document.
     Json,
@@ -33,11 +38,20 @@ pub enum TableForm {
 struct Block<'a> {
     scenario: &'a str,
     variants: Vec<(&'a str, &'a Summary)>,
-    metrics: Vec<(&'static Headline, Vec<Option<f64>>)>,
+    /// Per variant, the index of its reference among `variants`.
+    refs: Vec<Option<usize>>,
+    /// Per metric, the values per variant in the shown unit and as the summary holds them.
+    metrics: Vec<MetricRow>,
 }
 
+/// A metric, its values per variant in the shown unit, and as the summary holds them.
+type MetricRow = (&'static Headline, Vec<Option<f64>>, Vec<Option<f64>>);
+
 /// Group `(scenario, variant, summary)` rows into blocks, scenarios in order of first appearance.
-fn blocks<'a>(done: &'a [(&'a str, &'a str, Summary)]) -> Vec<Block<'a>> {
+fn blocks<'a>(
+    done: &'a [(&'a str, &'a str, Summary)],
+    compares: &[(&str, &Compare)],
+) -> Vec<Block<'a>> {
     let mut out: Vec<Block<'a>> = Vec::new();
     for (scenario, variant, summary) in done {
         let at = match out.iter().position(|b| b.scenario == *scenario) {
@@ -46,6 +60,7 @@ fn blocks<'a>(done: &'a [(&'a str, &'a str, Summary)]) -> Vec<Block<'a>> {
                 out.push(Block {
                     scenario,
                     variants: Vec::new(),
+                    refs: Vec::new(),
                     metrics: Vec::new(),
                 });
                 out.len() - 1
@@ -58,6 +73,14 @@ fn blocks<'a>(done: &'a [(&'a str, &'a str, Summary)]) -> Vec<Block<'a>> {
         .map(|m| m.path.to_string())
         .collect();
     for b in &mut out {
+        let compare = compares.iter().find(|(n, _)| *n == b.scenario).map(|c| c.1);
+        let pos = |n: &str| b.variants.iter().position(|(v, _)| *v == n);
+        b.refs = (0..b.variants.len())
+            .map(|i| match compare {
+                Some(c) => pos(c.reference_of(b.variants[i].0)?),
+                None => (i > 0).then_some(0),
+            })
+            .collect();
         // Per variant, every metric's value (one pass over its summary).
         let per_variant: Vec<Vec<Option<f64>>> = b
             .variants
@@ -68,19 +91,17 @@ fn blocks<'a>(done: &'a [(&'a str, &'a str, Summary)]) -> Vec<Block<'a>> {
             .iter()
             .enumerate()
             .map(|(i, m)| {
-                let vals: Vec<Option<f64>> = per_variant
-                    .iter()
-                    .map(|v| v[i].map(|x| x * m.scale))
-                    .collect();
-                (m, vals)
+                let raw: Vec<Option<f64>> = per_variant.iter().map(|v| v[i]).collect();
+                let vals: Vec<Option<f64>> = raw.iter().map(|v| v.map(|x| x * m.scale)).collect();
+                (m, vals, raw)
             })
-            .filter(|(_, vals)| vals.iter().any(Option::is_some))
+            .filter(|(_, vals, _)| vals.iter().any(Option::is_some))
             .collect();
     }
     out
 }
 
-/// `100 (v - first) / |first|`; None when either is missing or `first` is 0.
+/// `100 (v - reference) / |reference|`; None when either is missing or the reference is 0.
 fn delta_pct(first: Option<f64>, v: Option<f64>) -> Option<f64> {
     match (first, v) {
         (Some(a), Some(b)) if a != 0.0 => Some(100.0 * (b - a) / a.abs()),
@@ -128,22 +149,47 @@ fn grid(b: &Block<'_>) -> Vec<Vec<String>> {
     let mut header = vec![b.scenario.to_string()];
     for (i, (name, _)) in b.variants.iter().enumerate() {
         header.push((*name).to_string());
-        if i > 0 {
-            header.push("Δ %".to_string());
+        if b.refs[i].is_some() {
+            header.push(DELTA.to_string());
         }
     }
     let mut rows = vec![header];
-    for (m, vals) in &b.metrics {
+    for (m, vals, _) in &b.metrics {
         let mut row = vec![format!("{} [{}]", m.label, m.unit)];
         for (i, v) in vals.iter().enumerate() {
             row.push(cell(*v));
-            if i > 0 {
-                row.push(delta_cell(delta_pct(vals[0], *v)));
+            if let Some(r) = b.refs[i] {
+                row.push(delta_cell(delta_pct(vals[r], *v)));
             }
         }
         rows.push(row);
     }
     rows
+}
+
+/// The header of a Δ % column.
+const DELTA: &str = "Δ %";
+
+/// The line under a block naming each Δ %'s reference, grouped by reference; empty without Δ %.
+fn references(b: &Block<'_>) -> String {
+    let mut groups: Vec<(usize, Vec<&str>)> = Vec::new();
+    for (i, r) in b.refs.iter().enumerate() {
+        let Some(r) = *r else { continue };
+        match groups.iter_mut().find(|(g, _)| *g == r) {
+            Some((_, names)) => names.push(b.variants[i].0),
+            None => groups.push((r, vec![b.variants[i].0])),
+        }
+    }
+    match groups.as_slice() {
+        [] => return String::new(),
+        [(r, _)] => return format!("{DELTA}: against {}\n", b.variants[*r].0),
+        _ => {}
+    }
+    let parts: Vec<String> = groups
+        .iter()
+        .map(|(r, names)| format!("{} against {}", names.join(", "), b.variants[*r].0))
+        .collect();
+    format!("{DELTA}: {}\n", parts.join("; "))
 }
 
 /// Width a header name may take on one line before it wraps at its underscores.
@@ -200,7 +246,7 @@ fn text(blocks: &[Block<'_>]) -> String {
             body.max(head)
         };
         let widths: Vec<usize> = (0..n).map(width).collect();
-        let is_delta = |c: usize| c >= 3 && (c - 3).is_multiple_of(2);
+        let is_delta = |c: usize| c > 0 && rows[0][c] == DELTA;
         let line = |cells: &[String]| {
             let mut l = String::new();
             for (c, s) in cells.iter().enumerate() {
@@ -248,6 +294,7 @@ fn text(blocks: &[Block<'_>]) -> String {
             out.push_str(&line(row));
             out.push('\n');
         }
+        out.push_str(&references(b));
     }
     out
 }
@@ -268,6 +315,11 @@ fn markdown(blocks: &[Block<'_>]) -> String {
                 out.push_str(&format!("|{}|\n", rule.join("|")));
             }
         }
+        let refs = references(b);
+        if !refs.is_empty() {
+            out.push('\n');
+            out.push_str(&refs);
+        }
     }
     out
 }
@@ -286,17 +338,19 @@ fn number(v: Option<f64>) -> String {
 }
 
 fn csv(blocks: &[Block<'_>]) -> String {
-    let mut out = String::from("scenario,metric,unit,variant,value,delta_pct\n");
+    let mut out = String::from("scenario,metric,label,variant,value,reference,delta_pct\n");
     for b in blocks {
-        for (m, vals) in &b.metrics {
-            for (i, ((variant, _), v)) in b.variants.iter().zip(vals).enumerate() {
-                let d = if i == 0 { None } else { delta_pct(vals[0], *v) };
+        for (m, _, raw) in &b.metrics {
+            for (i, ((variant, _), v)) in b.variants.iter().zip(raw).enumerate() {
+                let r = b.refs[i];
+                let d = r.and_then(|r| delta_pct(raw[r], *v));
                 let fields = [
                     csv_field(b.scenario),
+                    csv_field(m.path),
                     csv_field(m.label),
-                    csv_field(m.unit),
                     csv_field(variant),
                     number(*v),
+                    csv_field(r.map_or("", |r| b.variants[r].0)),
                     number(d),
                 ];
                 out.push_str(&fields.join(","));
@@ -314,17 +368,17 @@ fn json_form(blocks: &[Block<'_>]) -> String {
             let metrics: Vec<serde_json::Value> = b
                 .metrics
                 .iter()
-                .map(|(m, vals)| {
-                    let deltas: Vec<Option<f64>> = vals
-                        .iter()
-                        .enumerate()
-                        .map(|(i, v)| if i == 0 { None } else { delta_pct(vals[0], *v) })
+                .map(|(m, _, raw)| {
+                    let deltas: Vec<Option<f64>> = (0..raw.len())
+                        .map(|i| b.refs[i].and_then(|r| delta_pct(raw[r], raw[i])))
                         .collect();
-                    json!({"metric": m.label, "unit": m.unit, "values": vals, "delta_pct": deltas})
+                    json!({"metric": m.path, "label": m.label, "values": raw, "delta_pct": deltas})
                 })
                 .collect();
             let variants: Vec<&str> = b.variants.iter().map(|(n, _)| *n).collect();
-            json!({"scenario": b.scenario, "variants": variants, "metrics": metrics})
+            let refs: Vec<Option<&str>> =
+                b.refs.iter().map(|r| r.map(|r| b.variants[r].0)).collect();
+            json!({"scenario": b.scenario, "variants": variants, "references": refs, "metrics": metrics})
         })
         .collect();
     let mut s = serde_json::to_string_pretty(&doc).unwrap_or_else(|_| "[]".to_string());
@@ -333,8 +387,14 @@ fn json_form(blocks: &[Block<'_>]) -> String {
 }
 
 /// The table of `(scenario, variant, summary)` rows in the form asked for.
-pub fn render(done: &[(&str, &str, Summary)], form: TableForm) -> String {
-    let b = blocks(done);
+/// `compares` holds each scenario's declared comparison (a scenario not in it: against its first
+/// variant).
+pub fn render(
+    done: &[(&str, &str, Summary)],
+    form: TableForm,
+    compares: &[(&str, &Compare)],
+) -> String {
+    let b = blocks(done, compares);
     match form {
         TableForm::Text => text(&b),
         TableForm::Markdown => markdown(&b),
@@ -361,7 +421,7 @@ mod tests {
     }
 
     #[test]
-    fn delta_is_against_the_first_and_absent_for_a_zero_base() {
+    fn delta_is_against_the_reference_and_absent_for_a_zero_base() {
         assert_eq!(delta_pct(Some(2.0), Some(3.0)), Some(50.0));
         assert_eq!(delta_pct(Some(-2.0), Some(-1.0)), Some(50.0));
         assert_eq!(delta_pct(Some(0.0), Some(1.0)), None);

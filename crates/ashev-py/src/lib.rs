@@ -214,7 +214,12 @@ fn _raise_for_test(py: Python<'_>, kind: &str) -> PyResult<()> {
 fn _report(py: Python<'_>, results: PathBuf, html: Option<PathBuf>) -> PyResult<String> {
     py.detach(|| {
         errors::guarded(None, || {
-            ashev_core::report::write(&results, html.as_deref()).map(|w| w.html)
+            ashev_core::report::write(
+                &results,
+                html.as_deref(),
+                &ashev_core::report::FigureStyle::default(),
+            )
+            .map(|w| w.html)
         })
     })
     .map(|p| p.display().to_string())

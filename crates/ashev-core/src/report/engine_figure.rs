@@ -1,13 +1,17 @@
 //! Figs 14-15: the engine's operating points of every variant over its map: bands of brake efficiency,
-//! the maximum-torque curve and the Eq. (6) optimal line (default weights), from the engine map named in
+//! labelled contours and a colour bar, the maximum-torque curve and the Eq. (6) optimal line (default weights), from the engine map named in
 //! the summary (`powertrain.engine_map`, scaled to `powertrain.engine_max_power_kw`).
 
 use plotters::prelude::*;
 
-use super::chart::{colour, legend};
+use super::chart::{
+    colour_bar, colour_bar_px, draw_error, tick_linear, with_physical_size, ColourBar, Kind, Line,
+};
 use super::figures::Figure;
+use super::legend;
 use super::results::ScenarioResults;
-use crate::error::{Error, Result};
+use super::style::FigureStyle;
+use crate::error::Result;
 use crate::map_file;
 use crate::powertrain::engine::map::EngineMap;
 use crate::powertrain::strategy::optimal_line::{OptimalLine, OptimalLineSpec};
@@ -48,8 +52,42 @@ fn band_colour(eff: f64) -> RGBColor {
     RGBColor(mix(245.0, 30.0), mix(248.0, 120.0), mix(240.0, 60.0))
 }
 
+/// Top of the colour bar, as an efficiency.
+const BAR_TOP: f64 = 0.40;
+
+/// Efficiency levels drawn as labelled contours.
+const CONTOURS: [f64; 4] = [0.20, 0.25, 0.30, 0.35];
+
+/// The points where the brake efficiency crosses `level`, found along speed columns and torque rows
+/// of a fine grid (linear interpolation between neighbours), inside the full-load curve.
+fn contour(map: &EngineMap, level: f64, w: (f64, f64), t_hi: f64) -> Vec<(f64, f64)> {
+    const N: usize = 160;
+    let at = |i: usize, n: usize, lo: f64, hi: f64| lo + (hi - lo) * i as f64 / n as f64;
+    let eff = |w: f64, t: f64| (t <= map.torque_max_n_m(w)).then(|| map.brake_efficiency(w, t));
+    let mut out = Vec::new();
+    for i in 0..=N {
+        let wi = at(i, N, w.0, w.1);
+        for j in 0..N {
+            let (t0, t1) = (at(j, N, 0.0, t_hi), at(j + 1, N, 0.0, t_hi));
+            if let (Some(a), Some(b)) = (eff(wi, t0), eff(wi, t1)) {
+                if (a - level) * (b - level) < 0.0 {
+                    out.push((wi, t0 + (t1 - t0) * (level - a) / (b - a)));
+                }
+            }
+            let tj = at(j, N, 0.0, t_hi);
+            let (w0, w1) = (at(j, N, w.0, w.1), at(j + 1, N, w.0, w.1));
+            if let (Some(a), Some(b)) = (eff(w0, tj), eff(w1, tj)) {
+                if (a - level) * (b - level) < 0.0 {
+                    out.push((w0 + (w1 - w0) * (level - a) / (b - a), tj));
+                }
+            }
+        }
+    }
+    out
+}
+
 /// The figure, or `None` when no variant ran an engine.
-pub fn engine_figure(s: &ScenarioResults) -> Result<Option<Figure>> {
+pub fn engine_figure(s: &ScenarioResults, style: &FigureStyle) -> Result<Option<Figure>> {
     let Some(map) = engine_map(s)? else {
         return Ok(None);
     };
@@ -64,31 +102,86 @@ pub fn engine_figure(s: &ScenarioResults) -> Result<Option<Figure>> {
         * 1.05;
     let rpm = |w: f64| w * RPM_PER_RAD_PER_S;
     let name = "fig14_15_engine_operating_points";
-    let bad = |e: String| Error::Data {
-        file: name.into(),
-        field: String::new(),
-        message: format!("could not draw the figure: {e}"),
-    };
+    let bad = |e: String| draw_error(name, e);
+    let mut keyed = vec![
+        Line {
+            label: "maximum torque".into(),
+            points: Vec::new(),
+            kind: Kind::Solid,
+            colour: BLACK,
+            reference: false,
+        },
+        Line {
+            label: "optimal line, Eq. (6)".into(),
+            points: Vec::new(),
+            kind: Kind::Dashed,
+            colour: BLACK,
+            reference: false,
+        },
+    ];
+    let mut operating = Vec::new();
+    for (k, v) in s.variants.iter().enumerate() {
+        let ch = &v.channels;
+        let (Some(w), Some(t), Some(on)) = (
+            ch.get("engine_speed_rad_per_s"),
+            ch.get("engine_torque_n_m"),
+            ch.get("engine_on"),
+        ) else {
+            continue;
+        };
+        let points: Vec<(f64, f64)> = w
+            .iter()
+            .zip(t)
+            .zip(on)
+            .filter(|(_, &on)| on > 0.5)
+            .map(|((&w, &t), _)| (rpm(w), t))
+            .collect();
+        let step = points.len().div_ceil(MAX_POINTS).max(1);
+        let points: Vec<(f64, f64)> = points.into_iter().step_by(step).collect();
+        keyed.push(Line {
+            label: v.name.clone(),
+            points: Vec::new(),
+            kind: Kind::Shape(0),
+            colour: style.colour(k),
+            reference: false,
+        });
+        operating.push((style.colour(k), points));
+    }
+    let entries = legend::entries(keyed.iter());
+    let w_px = style.width_px();
+    let legend_h = legend::height(&entries, w_px, style);
+    let h_px = legend_h + (style.panel_px() as f64 * 1.5) as u32;
+    let font = (style.font_family.as_str(), style.font_px());
     let mut svg = String::new();
-    let mut series = 0;
     {
-        let root = SVGBackend::with_string(&mut svg, (960, 520)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (w_px, h_px)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| bad(e.to_string()))?;
-        let mut chart = ChartBuilder::on(&root)
+        let (top, body) = root.split_vertically(legend_h);
+        legend::draw(&top, &entries, style).map_err(bad)?;
+        let bar_w = colour_bar_px(style);
+        let (plot, bar_area) = body.split_horizontally(w_px - bar_w);
+        let mut chart = ChartBuilder::on(&plot)
             .caption(
-                format!("Figs 14-15: engine operating points on {}", map.info().name),
-                ("sans-serif", 18),
+                format!("operating points on {}", map.info().name),
+                (style.font_family.as_str(), style.title_px()),
             )
-            .margin(12)
-            .x_label_area_size(44)
-            .y_label_area_size(74)
+            .margin(style.px(3.0))
+            .margin_right(style.px(2.0))
+            .x_label_area_size(style.px(style.font_pt * 2.6))
+            .y_label_area_size(style.px(style.font_pt * 4.4))
             .build_cartesian_2d(rpm(w_lo)..rpm(w_hi), 0.0..t_hi)
             .map_err(|e| bad(e.to_string()))?;
         chart
             .configure_mesh()
             .x_desc("engine speed (rpm)")
             .y_desc("engine torque (N m)")
-            .label_style(("sans-serif", 13))
+            .x_labels(6)
+            .y_labels(5)
+            .x_label_formatter(&|v| tick_linear(*v, rpm(w_hi) - rpm(w_lo)))
+            .y_label_formatter(&|v| tick_linear(*v, t_hi))
+            .label_style(font)
+            .axis_desc_style(font)
+            .disable_mesh()
             .draw()
             .map_err(|e| bad(e.to_string()))?;
         let (nw, nt) = GRID;
@@ -103,77 +196,95 @@ pub fn engine_figure(s: &ScenarioResults) -> Result<Option<Figure>> {
                 );
                 let (wm, tm) = (0.5 * (w0 + w1), 0.5 * (t0 + t1));
                 (tm <= map.torque_max_n_m(wm)).then(|| {
+                    // A little wider than the cell, so no seam shows between neighbours.
+                    let (dw, dt) = (0.02 * (w1 - w0), 0.02 * (t1 - t0));
                     Rectangle::new(
-                        [(rpm(w0), t0), (rpm(w1), t1)],
+                        [(rpm(w0 - dw), t0 - dt), (rpm(w1 + dw), t1 + dt)],
                         band_colour(map.brake_efficiency(wm, tm)).filled(),
                     )
                 })
             });
         chart.draw_series(cells).map_err(|e| bad(e.to_string()))?;
+        // Labelled contours of brake efficiency, as fine dots along the crossing points.
+        let dot = style.px(0.35);
+        for level in CONTOURS {
+            let pts = contour(&map, level, (w_lo, w_hi), t_hi);
+            if pts.is_empty() {
+                continue;
+            }
+            chart
+                .draw_series(
+                    pts.iter().map(|&(w, t)| {
+                        Circle::new((rpm(w), t), dot, RGBColor(60, 60, 60).filled())
+                    }),
+                )
+                .map_err(|e| bad(e.to_string()))?;
+            // The label at the crossing nearest the middle of the speed range, above the contour.
+            let mid = 0.5 * (w_lo + w_hi);
+            if let Some(&(w, t)) = pts
+                .iter()
+                .min_by(|a, b| (a.0 - mid).abs().total_cmp(&(b.0 - mid).abs()))
+            {
+                chart
+                    .draw_series(std::iter::once(Text::new(
+                        format!("{:.0} %", level * 100.0),
+                        (rpm(w), t),
+                        font.into_font().color(&RGBColor(30, 30, 30)),
+                    )))
+                    .map_err(|e| bad(e.to_string()))?;
+            }
+        }
         let speeds: Vec<f64> = (0..=100)
             .map(|i| w_lo + (w_hi - w_lo) * i as f64 / 100.0)
             .collect();
+        let thick = BLACK.stroke_width(style.px(style.line_pt * 1.6));
         chart
             .draw_series(LineSeries::new(
                 speeds.iter().map(|&w| (rpm(w), map.torque_max_n_m(w))),
-                BLACK.stroke_width(2),
+                thick,
             ))
-            .map_err(|e| bad(e.to_string()))?
-            .label("maximum torque")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+            .map_err(|e| bad(e.to_string()))?;
         chart
             .draw_series(DashedLineSeries::new(
                 speeds.iter().map(|&w| (rpm(w), line.torque_n_m(w))),
-                6,
-                4,
-                BLACK.stroke_width(1),
+                style.px(2.5),
+                style.px(1.5),
+                BLACK.stroke_width(style.line_px()),
             ))
-            .map_err(|e| bad(e.to_string()))?
-            .label("optimal line, Eq. (6)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
-        for (k, v) in s.variants.iter().enumerate() {
-            let ch = &v.channels;
-            let (Some(w), Some(t), Some(on)) = (
-                ch.get("engine_speed_rad_per_s"),
-                ch.get("engine_torque_n_m"),
-                ch.get("engine_on"),
-            ) else {
-                continue;
-            };
-            let points: Vec<(f64, f64)> = w
-                .iter()
-                .zip(t)
-                .zip(on)
-                .filter(|(_, &on)| on > 0.5)
-                .map(|((&w, &t), _)| (rpm(w), t))
-                .collect();
-            let step = points.len().div_ceil(MAX_POINTS).max(1);
-            let c = colour(k);
+            .map_err(|e| bad(e.to_string()))?;
+        let r = style.px(style.line_pt * 1.5);
+        for (c, points) in &operating {
             chart
                 .draw_series(
                     points
                         .iter()
-                        .step_by(step)
-                        .map(|&p| Circle::new(p, 2, c.filled())),
+                        .map(|&p| Circle::new(p, r, c.mix(0.7).filled())),
                 )
-                .map_err(|e| bad(e.to_string()))?
-                .label(v.name.clone())
-                .legend(move |(x, y)| Circle::new((x + 10, y), 4, c.filled()));
-            series += 1;
+                .map_err(|e| bad(e.to_string()))?;
         }
-        legend(&mut chart).map_err(bad)?;
+        let bar = ColourBar {
+            label: "brake efficiency (%)".into(),
+            range: 0.0..BAR_TOP * 100.0,
+            map: |t| band_colour(t * BAR_TOP),
+            ticks: BANDS
+                .iter()
+                .chain(std::iter::once(&BAR_TOP))
+                .map(|b| (b * 100.0, format!("{:.0}", b * 100.0)))
+                .collect(),
+        };
+        colour_bar(&bar_area, &bar, style).map_err(bad)?;
         root.present().map_err(|e| bad(e.to_string()))?;
     }
     Ok(Some(Figure {
         name: name.into(),
         caption: format!(
-            "Figs 14-15: engine operating points over the map {} (bands of brake efficiency from \
-             {:.0} % in steps of 5 %), its maximum-torque curve and the Eq. (6) optimal line with \
-             default weights",
+            "Figs 14-15: engine operating points over the map {} (brake efficiency in bands from \
+             {:.0} % in steps of 5 %, labelled contours at 20-35 %), its maximum-torque curve and \
+             the Eq. (6) optimal line with default weights",
             map.info().name,
             BANDS[1] * 100.0
         ),
-        svg,
-        series,
+        svg: with_physical_size(&svg, w_px, h_px, style),
+        series: operating.len(),
     }))
 }

@@ -1,25 +1,31 @@
-//! The report of an output folder: per scenario, SVG figures named after the paper's (`figures/*.svg`
-//! beside its variants), each comparing the variants on shared axes, and one self-contained HTML page
-//! for the whole folder with Table 3, the figures inline and the run settings.
+//! The report of an output folder: per scenario, figures named after the paper's (`figures/NAME.svg`,
+//! `.pdf` and `.png` beside its variants), each comparing the variants on shared axes, and one
+//! self-contained HTML page for the whole folder with Table 3, the figures inline and the run settings.
 //!
-//! Reads what [`crate::output`] wrote (`results`: `summary.json` and `channels.csv` of every variant, and
-//! a sweep's `sweep.csv`), draws with plotters' SVG backend (`chart`, `figures`, `engine_figure`;
-//! `sweep_figures`: each metric against each swept value, comfort against energy; long runs thinned by
-//! a min/max envelope so peaks survive, spectra by Welch's method, `series`) and fills the page's
-//! template with
-//! minijinja (`page`). Everything is made in memory first; then each scenario's `figures` folder is
-//! replaced whole and the page is written to a temporary file and renamed, so an error leaves nothing
-//! half-written.
+//! Reads what [`crate::output`] wrote (`results`: `summary.json` and `channels.csv` of every variant, a
+//! sweep's `sweep.csv`, and `comparison`: the scenario's order, baseline and pairs), draws with
+//! plotters' SVG backend in a [`FigureStyle`] (`style`; `chart`, `legend`, `figures` with the zoom
+//! `windows`, `engine_figure`; `sweep_figures` with its axis `labels`; long runs as min/max bands,
+//! spectra by Welch's method, `series`), converts each SVG to PDF and PNG (`export`) and fills the
+//! page's template with minijinja (`page`). Everything is made in memory first; then each scenario's
+//! `figures` folder is replaced whole and the page is written to a temporary file and renamed, so an
+//! error leaves nothing half-written.
 
 mod chart;
+pub mod comparison;
 mod engine_figure;
+mod export;
 mod figures;
+mod labels;
+mod legend;
 mod page;
 mod results;
 mod series;
+pub mod style;
 mod sweep_figures;
 #[cfg(test)]
 mod tests;
+mod windows;
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -32,52 +38,76 @@ pub use results::{
     read, read_variant, Channels, ScenarioResults, SweepRow, SweepTable, VariantResult,
 };
 pub use series::{min_max_envelope, welch_psd};
+pub use style::FigureStyle;
 
 /// What [`write()`] wrote.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Written {
     /// The HTML page.
     pub html: PathBuf,
-    /// Every figure file.
+    /// Every figure file: each figure as SVG, PDF and PNG.
     pub figures: Vec<PathBuf>,
 }
 
-/// The figures of one scenario, in the paper's order.
-pub fn scenario_figures(s: &ScenarioResults) -> Result<Vec<Figure>> {
-    let mut figs = figures::scenario_figures(s)?;
-    if let Some(engine) = engine_figure::engine_figure(s)? {
+/// The figures of one scenario, in the paper's order, and the notes for its page (a sweep's metrics
+/// left out as constant).
+pub fn scenario_figures(
+    s: &ScenarioResults,
+    style: &FigureStyle,
+) -> Result<(Vec<Figure>, Vec<String>)> {
+    let mut figs = figures::scenario_figures(s, style)?;
+    if let Some(engine) = engine_figure::engine_figure(s, style)? {
         let at = figs
             .iter()
             .position(|f| f.name.as_str() > engine.name.as_str() && f.name.starts_with("fig"))
             .unwrap_or(figs.len());
         figs.insert(at, engine);
     }
+    let mut notes = Vec::new();
     if let Some(t) = &s.sweep {
-        figs.extend(sweep_figures::sweep_figures(t)?);
+        let (sweep, constant) = sweep_figures::sweep_figures(t, style)?;
+        figs.extend(sweep);
+        if !constant.is_empty() {
+            notes.push(format!(
+                "Not drawn, the same in every run of the sweep: {}.",
+                constant.join(", ")
+            ));
+        }
     }
-    Ok(figs)
+    Ok((figs, notes))
 }
 
-/// The report of the output folder `results_dir`: `figures/*.svg` in each scenario's folder and the page
-/// at `html` (default `results_dir/report.html`). Errors name the file: a folder with no results, a
-/// result without channels, a summary that is not ashev's.
-pub fn write(results_dir: &Path, html: Option<&Path>) -> Result<Written> {
+/// The report of the output folder `results_dir`: `figures/NAME.svg`, `.pdf` and `.png` in each
+/// scenario's folder and the page at `html` (default `results_dir/report.html`), the figures in
+/// `style`. Errors name the file: a folder with no results, a result without channels, a summary that
+/// is not ashev's.
+pub fn write(results_dir: &Path, html: Option<&Path>, style: &FigureStyle) -> Result<Written> {
     let scenarios = read(results_dir)?;
     let mut made = Vec::with_capacity(scenarios.len());
     for s in scenarios {
-        let figs = scenario_figures(&s)?;
-        made.push((s, figs));
+        let (figs, notes) = scenario_figures(&s, style)?;
+        made.push((s, figs, notes));
     }
     let page = page::html(&results_dir.display().to_string(), &made)?;
     let mut written = Vec::new();
-    for (s, figs) in &made {
+    for (s, figs, _) in &made {
         let staged = StagedDir::new(s.dir.join("figures"))?;
+        let mut names = Vec::new();
         for f in figs {
-            let p = staged.path().join(format!("{}.svg", f.name));
-            fs::write(&p, &f.svg).map_err(Error::io(&p))?;
+            let files: [(&str, Vec<u8>); 3] = [
+                ("svg", f.svg.clone().into_bytes()),
+                ("pdf", export::pdf(&f.name, &f.svg)?),
+                ("png", export::png(&f.name, &f.svg)?),
+            ];
+            for (ext, bytes) in files {
+                let name = format!("{}.{ext}", f.name);
+                let p = staged.path().join(&name);
+                fs::write(&p, bytes).map_err(Error::io(&p))?;
+                names.push(name);
+            }
         }
         let dir = staged.commit()?;
-        written.extend(figs.iter().map(|f| dir.join(format!("{}.svg", f.name))));
+        written.extend(names.iter().map(|n| dir.join(n)));
     }
     let html = html.map_or_else(|| results_dir.join("report.html"), Path::to_path_buf);
     write_file_atomic(&html, &page)?;

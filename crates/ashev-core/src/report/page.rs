@@ -1,12 +1,12 @@
-//! The HTML page: per scenario Table 3 (the [headline metrics](crate::record::headline), variants as columns, Δ % of each active
-//! variant against its passive twin), the figures inline and the run settings, from the template
+//! The HTML page: per scenario Table 3 (the [headline metrics](crate::record::headline), variants as columns in the scenario's
+//! order, Δ % of each variant against its reference: its `compare:` pair's, else the baseline), the figures inline and the run settings, from the template
 //! `report.html.j2` (minijinja, HTML auto-escaping). One self-contained file: no script, no network.
 
 use minijinja::{context, Environment};
 use serde::Serialize;
 
 use super::figures::Figure;
-use super::results::{ScenarioResults, VariantResult};
+use super::results::ScenarioResults;
 use crate::error::{Error, Result};
 use crate::record::headline::HEADLINE_METRICS;
 
@@ -42,6 +42,7 @@ struct ScenarioView<'a> {
     rows: Vec<Row>,
     figures: Vec<FigureView<'a>>,
     settings: Vec<Setting>,
+    notes: &'a [String],
 }
 
 /// A number with 4 significant digits (no exponent in the table's usual range).
@@ -53,30 +54,25 @@ fn sig4(v: f64) -> String {
     format!("{v:.digits$}")
 }
 
-/// The passive twin of an active variant: `x_active` -> `x_passive`, `active` -> `passive`.
-fn twin<'a>(v: &VariantResult, all: &'a [VariantResult]) -> Option<&'a VariantResult> {
-    if !v.name.contains("active") || v.name.contains("passive") {
-        return None;
-    }
-    let want = v.name.replace("active", "passive");
-    all.iter().find(|o| o.name == want)
-}
-
-fn scenario_view<'a>(s: &'a ScenarioResults, figures: &'a [Figure]) -> ScenarioView<'a> {
+fn scenario_view<'a>(
+    s: &'a ScenarioResults,
+    figures: &'a [Figure],
+    notes: &'a [String],
+) -> ScenarioView<'a> {
+    // Each variant with a reference gets its Δ % column: against its pair's, else the baseline.
+    let compare = s.comparison.compare();
+    let pos = |n: &str| s.variants.iter().position(|o| o.name == n);
     let pairs: Vec<(usize, usize)> = s
         .variants
         .iter()
         .enumerate()
-        .filter_map(|(i, v)| {
-            let t = twin(v, &s.variants)?;
-            Some((i, s.variants.iter().position(|o| o.name == t.name)?))
-        })
+        .filter_map(|(i, v)| Some((i, pos(compare.reference_of(&v.name)?)?)))
         .collect();
     let mut columns: Vec<String> = s.variants.iter().map(|v| v.name.clone()).collect();
     columns.extend(
         pairs
             .iter()
-            .map(|&(a, _)| format!("Δ % {}", s.variants[a].name)),
+            .map(|&(a, r)| format!("Δ % {} vs {}", s.variants[a].name, s.variants[r].name)),
     );
     let rows = HEADLINE_METRICS
         .iter()
@@ -131,6 +127,7 @@ fn scenario_view<'a>(s: &'a ScenarioResults, figures: &'a [Figure]) -> ScenarioV
         .collect();
     ScenarioView {
         name: &s.name,
+        notes,
         columns,
         rows,
         figures: figures
@@ -146,14 +143,20 @@ fn scenario_view<'a>(s: &'a ScenarioResults, figures: &'a [Figure]) -> ScenarioV
 }
 
 /// The page for `scenarios` (each with its figures), read from `source`.
-pub fn html(source: &str, scenarios: &[(ScenarioResults, Vec<Figure>)]) -> Result<String> {
+pub fn html(
+    source: &str,
+    scenarios: &[(ScenarioResults, Vec<Figure>, Vec<String>)],
+) -> Result<String> {
     let mut env = Environment::new();
     env.add_template("report.html", include_str!("report.html.j2"))
         .map_err(|e| template_error(&e))?;
-    let views: Vec<ScenarioView> = scenarios.iter().map(|(s, f)| scenario_view(s, f)).collect();
+    let views: Vec<ScenarioView> = scenarios
+        .iter()
+        .map(|(s, f, n)| scenario_view(s, f, n))
+        .collect();
     let title = scenarios
         .iter()
-        .map(|(s, _)| s.name.as_str())
+        .map(|(s, _, _)| s.name.as_str())
         .collect::<Vec<_>>()
         .join(", ");
     env.get_template("report.html")

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::comparison::{self, Comparison};
 use crate::csv_table::CsvTable;
 use crate::error::{Error, Result};
 
@@ -68,7 +69,8 @@ impl VariantResult {
     }
 }
 
-/// The variants of one scenario, sorted by name, and its sweep's table if it ran one.
+/// The variants of one scenario, in the scenario's order (its `comparison.json`; else by name), and its
+/// sweep's table if it ran one.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenarioResults {
     /// The scenario's name (its folder's name).
@@ -79,6 +81,8 @@ pub struct ScenarioResults {
     pub variants: Vec<VariantResult>,
     /// `sweep.csv`, when the scenario is a sweep.
     pub sweep: Option<SweepTable>,
+    /// The order, the baseline and the pairs the scenario declared.
+    pub comparison: Comparison,
 }
 
 /// A sweep's `sweep.csv`: per run its variant, its point, the swept values and the metrics.
@@ -141,11 +145,28 @@ pub fn read(dir: &Path) -> Result<Vec<ScenarioResults>> {
             None
         };
         if !variants.is_empty() || sweep.is_some() {
+            let names: Vec<String> = variants.iter().map(|v| v.name.clone()).collect();
+            let comparison = match comparison::read(&scenario_dir)? {
+                // Only the variants that are here, in the declared order, then any others by name.
+                Some(mut c) => {
+                    c.variants.retain(|v| names.contains(v));
+                    let rest: Vec<String> = names
+                        .iter()
+                        .filter(|n| !c.variants.contains(n))
+                        .cloned()
+                        .collect();
+                    c.variants.extend(rest);
+                    c
+                }
+                None => Comparison::by_name(names),
+            };
+            variants.sort_by_key(|v| comparison.variants.iter().position(|n| *n == v.name));
             scenarios.push(ScenarioResults {
                 name: file_name(&scenario_dir),
                 dir: scenario_dir,
                 variants,
                 sweep,
+                comparison,
             });
         }
     }

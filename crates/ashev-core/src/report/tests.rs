@@ -3,28 +3,31 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use super::*;
+
+mod look;
 use crate::output::{write_result_with, Format};
 use crate::scenario;
 use crate::sim::Prepared;
 
 /// A fresh empty folder under the system's temporary directory (a passing test removes it).
-fn scratch(name: &str) -> PathBuf {
+pub(super) fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("ashev-report-{name}-{}", std::process::id()));
     let _ = fs::remove_dir_all(&d);
     fs::create_dir_all(&d).unwrap();
     d
 }
 
-/// The study's bumpy road on both cars, passive and active, cut to 20 s: written as `ashev run` writes.
-/// Without the HEV's zero-ΔSOC iteration: the first 20 s of ECE-15 (idling, then one acceleration) have
+/// The study's bumpy road on both cars, passive and active, cut to 30 s (the first bumps; a spectrum's
+/// 20 s segment): written as `ashev run` writes, with its `comparison.json`.
+/// Without the HEV's zero-ΔSOC iteration: the first 30 s of ECE-15 (idling, then one acceleration) have
 /// no start SOC that ends where it began to the study's 1e-6, and the figures do not need one.
-fn study_results(name: &str) -> PathBuf {
+pub(super) fn study_results(name: &str) -> PathBuf {
     let out = scratch(name);
     let mut text = fs::read_to_string(
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/bumpy_ece.yaml"),
     )
     .unwrap();
-    text = text.replace("  dt_s: 0.001\n", "  dt_s: 0.001\n  duration_s: 20.0\n");
+    text = text.replace("  dt_s: 0.001\n", "  dt_s: 0.001\n  duration_s: 30.0\n");
     let balance = "    simulation:\n      soc_balance: {tolerance: 1.0e-6, max_runs: 12}\n";
     assert!(
         text.contains(balance),
@@ -39,6 +42,9 @@ fn study_results(name: &str) -> PathBuf {
         let dir = out.join("results").join(&s.name).join(&v.name);
         write_result_with(&dir, &[Format::Summary, Format::Csv], |sink| p.run(sink)).unwrap();
     }
+    let names = s.variants.iter().map(|v| v.name.clone()).collect();
+    let c = comparison::Comparison::new(names, &s.compare);
+    comparison::write(&out.join("results").join(&s.name), &c).unwrap();
     out.join("results")
 }
 
@@ -97,7 +103,7 @@ fn min_max_envelope_keeps_every_bucket_extreme_and_bounds_the_points() {
 }
 
 /// Every text of an SVG document.
-fn texts(svg: &str) -> Vec<String> {
+pub(super) fn texts(svg: &str) -> Vec<String> {
     let doc = roxmltree::Document::parse(svg).expect("the figure is well-formed XML");
     doc.descendants()
         .filter(|n| n.is_text())
@@ -109,7 +115,7 @@ fn texts(svg: &str) -> Vec<String> {
 #[test]
 fn report_of_the_study_has_every_figure_with_labels_and_a_series_per_variant() {
     let results = study_results("study");
-    let w = write(&results, None).unwrap();
+    let w = write(&results, None, &FigureStyle::default()).unwrap();
     let s = &read(&results).unwrap()[0];
     let names: Vec<String> = w
         .figures
@@ -136,7 +142,7 @@ fn report_of_the_study_has_every_figure_with_labels_and_a_series_per_variant() {
         .iter()
         .filter(|v| v.name.starts_with("hev"))
         .count();
-    for f in scenario_figures(s).unwrap() {
+    for f in scenario_figures(s, &FigureStyle::default()).unwrap().0 {
         let on_disk =
             fs::read_to_string(s.dir.join("figures").join(format!("{}.svg", f.name))).unwrap();
         assert_eq!(on_disk, f.svg);
@@ -147,13 +153,18 @@ fn report_of_the_study_has_every_figure_with_labels_and_a_series_per_variant() {
             "{}: {t:?}",
             f.name
         );
-        let per_variant = match f.name.as_str() {
-            "fig07_09_road_and_cycle" => 2 * s.variants.len(),
+        // A series per variant and panel (the ride figures: the whole run and the zoom windows).
+        let per_panel = match f.name.as_str() {
             "fig18_19_soc" => hev,
             "bounce_acceleration_psd" => 2 * s.variants.len(),
             _ => s.variants.len(),
         };
-        assert_eq!(f.series, per_variant, "{}", f.name);
+        assert!(
+            f.series >= per_panel && f.series % per_panel == 0,
+            "{}: {} series",
+            f.name,
+            f.series
+        );
         for v in &s.variants {
             if f.name != "fig18_19_soc" || v.name.starts_with("hev") {
                 assert!(
@@ -167,7 +178,7 @@ fn report_of_the_study_has_every_figure_with_labels_and_a_series_per_variant() {
     }
     let html = fs::read_to_string(&w.html).unwrap();
     assert!(html.contains("<table id=\"table3-bumpy_ece\">"));
-    assert_eq!(html.matches("<svg").count(), w.figures.len());
+    assert_eq!(html.matches("<svg").count(), w.figures.len() / 3);
     // Self-contained: no script, nothing loaded from elsewhere.
     assert!(!html.contains("<script") && !html.contains("src=") && !html.contains("<link"));
     fs::remove_dir_all(results.parent().unwrap()).unwrap();
@@ -177,7 +188,9 @@ fn report_of_the_study_has_every_figure_with_labels_and_a_series_per_variant() {
 fn bad_folders_are_refused_naming_the_file_and_nothing_is_written() {
     // No results at all.
     let empty = scratch("empty");
-    let e = write(&empty, None).unwrap_err().to_string();
+    let e = write(&empty, None, &FigureStyle::default())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains(&empty.display().to_string()) && e.contains("no results"),
         "{e}"
@@ -188,11 +201,15 @@ fn bad_folders_are_refused_naming_the_file_and_nothing_is_written() {
     let results = study_results("bad");
     let variant = results.join("bumpy_ece/hev_active");
     fs::remove_file(variant.join("channels.csv")).unwrap();
-    let e = write(&results, None).unwrap_err().to_string();
+    let e = write(&results, None, &FigureStyle::default())
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("hev_active/channels.csv"), "{e}");
     fs::write(variant.join("channels.csv"), "time_s,x\n0,1\n").unwrap();
     fs::write(variant.join("summary.json"), "{\"run\": {").unwrap();
-    let e = write(&results, None).unwrap_err().to_string();
+    let e = write(&results, None, &FigureStyle::default())
+        .unwrap_err()
+        .to_string();
     assert!(
         e.contains("hev_active/summary.json") && e.contains("line 1"),
         "{e}"
@@ -210,15 +227,15 @@ fn bad_folders_are_refused_naming_the_file_and_nothing_is_written() {
 }
 
 #[test]
-fn a_sweep_gets_each_metric_against_each_swept_value_and_the_pareto_scatter() {
+fn a_sweep_puts_the_class_on_x_the_speed_in_colour_and_leaves_constant_metrics_out() {
     let out = scratch("sweep");
     let dir = out.join("road_class_sweep");
     fs::create_dir_all(&dir).unwrap();
     // As `ashev run --formats none` writes a sweep: no variant folders, one sweep.csv (a class axis of
-    // names and a speed axis of numbers; one run failed).
+    // names and a speed axis of numbers; one run failed; the start SOC the same everywhere).
     let mut csv = String::from(
         "variant,point,road.iso8608.class,cycle.constant.speed_kmh,active_suspension.energy_j,\
-         ride.iso2631_wk_rms_m_per_s2,error\n",
+         ride.iso2631_wk_rms_m_per_s2,powertrain.soc_start,error\n",
     );
     for (k, class) in ["A", "B", "C"].iter().enumerate() {
         for speed in [40, 80] {
@@ -230,46 +247,55 @@ fn a_sweep_gets_each_metric_against_each_swept_value_and_the_pareto_scatter() {
                 };
                 let wk = 0.1 * (k + 1) as f64 * if v == "active" { 0.7 } else { 1.0 };
                 csv.push_str(&format!(
-                    "{v},class_{class}--speed_kmh_{speed},{class},{speed},{e},{wk},\n"
+                    "{v},class_{class}--speed_kmh_{speed},{class},{speed},{e},{wk},0.65,\n"
                 ));
             }
         }
     }
-    csv.push_str("active,class_D--speed_kmh_40,D,40,,,diverged\n");
+    csv.push_str("active,class_D--speed_kmh_40,D,40,,,,diverged\n");
     fs::write(dir.join("sweep.csv"), csv).unwrap();
-    let w = write(&out, None).unwrap();
+    let w = write(&out, None, &FigureStyle::default()).unwrap();
     let s = &read(&out).unwrap()[0];
     let t = s.sweep.as_ref().unwrap();
     assert_eq!(t.keys, ["road.iso8608.class", "cycle.constant.speed_kmh"]);
     assert_eq!(t.rows.len(), 13);
-    let figs = scenario_figures(s).unwrap();
-    // 2 keys x 2 metrics, and the Pareto scatter; nothing of the time series (no channels).
+    let (figs, notes) = scenario_figures(s, &FigureStyle::default()).unwrap();
+    // Each varying metric against the class, and the Pareto scatter; the constant SOC is listed.
     let names: Vec<&str> = figs.iter().map(|f| f.name.as_str()).collect();
     assert_eq!(
         names,
         [
             "sweep_energy_j_vs_class",
             "sweep_iso2631_wk_rms_m_per_s2_vs_class",
-            "sweep_energy_j_vs_speed_kmh",
-            "sweep_iso2631_wk_rms_m_per_s2_vs_speed_kmh",
             "sweep_pareto_comfort_vs_energy"
         ]
     );
+    assert_eq!(notes.len(), 1);
+    assert!(notes[0].contains("SOC start (-)"), "{notes:?}");
     for f in &figs {
-        assert_eq!(f.series, 2, "{}: a series per variant", f.name);
         let t = texts(&f.svg);
+        // The variants in the legend, the speed's colour bar with its label and its values.
         assert!(t.iter().any(|x| x == "passive") && t.iter().any(|x| x == "active"));
+        assert!(t.iter().any(|x| x == "constant speed (km/h)"), "{t:?}");
+        assert!(t.iter().any(|x| x == "40") && t.iter().any(|x| x == "80"));
+        // Each speed a colour of its own (viridis at both ends of the bar).
+        assert!(
+            f.svg.contains("#440154") && f.svg.contains("#FDE725"),
+            "{}",
+            f.name
+        );
     }
-    // A swept name is placed by its order, the names in the axis label.
+    // The class axis shows the classes as categories, not as 0-3 with half-class ticks.
     let class = texts(&figs[0].svg);
-    assert!(
-        class
-            .iter()
-            .any(|x| x.contains("0 = A, 1 = B, 2 = C, 3 = D")),
-        "{class:?}"
-    );
+    for c in ["A", "B", "C", "D"] {
+        assert!(class.iter().any(|x| x == c), "{c} missing: {class:?}");
+    }
+    assert!(class.iter().any(|x| x == "ISO 8608 road class (A-H)"));
+    assert!(!class.iter().any(|x| x == "0.5" || x == "1.5"), "{class:?}");
+    assert!(class.iter().any(|x| x == "AS energy (kJ)"), "{class:?}");
     let html = fs::read_to_string(&w.html).unwrap();
-    assert_eq!(html.matches("<svg").count(), 5);
+    assert_eq!(html.matches("<svg").count(), 3);
+    assert!(html.contains("Not drawn, the same in every run of the sweep: SOC start (-)."));
     assert!(
         !html.contains("table3-road_class_sweep"),
         "no Table 3 without variant results"

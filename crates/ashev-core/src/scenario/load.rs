@@ -1,6 +1,7 @@
 //! Loading: a scenario file read, its variants split off, each layered and checked ([`load`],
 //! [`load_lenient`] and their `_str` forms).
 
+use super::compare;
 use super::layer;
 use super::locate::{NotIndexed, Positions, MAX_DEPTH};
 use super::path::FieldPath;
@@ -166,6 +167,8 @@ pub(super) fn load_document(
         Some(raw) => Some(sweep::expand(src, &raw)?),
         None => None,
     };
+    let declared: Vec<String> = overlays.iter().map(|(n, _)| n.clone()).collect();
+    let compare = compare::read(src, base.remove("compare").as_ref(), &declared)?;
     let mut variants = Vec::with_capacity(overlays.len());
     let mut failed = Vec::new();
     for (i, (name, overlay)) in overlays.iter().enumerate() {
@@ -208,6 +211,7 @@ pub(super) fn load_document(
             name,
             variants,
             sweep,
+            compare,
         },
         failed,
     ))

@@ -24,6 +24,7 @@
 mod axes;
 mod builder;
 mod builtin;
+pub mod compare;
 mod edit;
 mod layer;
 mod load;
@@ -42,6 +43,7 @@ pub use builder::ScenarioBuilder;
 pub use builtin::{
     builtin_text, load_any, load_any_lenient, load_any_lenient_with, read_text, BUILTIN_PREFIX,
 };
+pub use compare::{Compare, CompareSpec};
 pub use edit::Edited;
 pub use load::{
     load, load_lenient, load_lenient_with, load_str, load_str_lenient, load_str_lenient_with,

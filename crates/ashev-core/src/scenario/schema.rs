@@ -8,6 +8,7 @@
 //! as `<Name>Override`, since a variant overrides key by key). Ranges are checked by the loader, not by
 //! the schema (it says which keys and kinds exist and what type each value is).
 
+use super::compare::CompareSpec;
 use super::spec::ScenarioSpec;
 use super::sweep::RawSweep;
 use serde_json::{json, Map, Value};
@@ -33,6 +34,11 @@ pub fn scenario_schema() -> Value {
     let mut sweep_schema = sweep;
     if let Value::Object(m) = &mut sweep_schema {
         m.remove("$defs");
+        m.remove("$schema");
+        m.remove("title");
+    }
+    let mut compare_schema = schemars::schema_for!(CompareSpec).to_value();
+    if let Value::Object(m) = &mut compare_schema {
         m.remove("$schema");
         m.remove("title");
     }
@@ -64,6 +70,7 @@ pub fn scenario_schema() -> Value {
                 json!({"type": "array", "items": variant, "description": "Variants of the base scenario, run side by side."}),
             );
             props.insert("sweep".into(), sweep_schema);
+            props.insert("compare".into(), compare_schema);
         }
     }
     root
@@ -146,6 +153,7 @@ mod tests {
         assert_eq!(
             keys,
             [
+                "compare",
                 "cycle",
                 "description",
                 "name",

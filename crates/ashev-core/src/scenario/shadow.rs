@@ -29,7 +29,14 @@ pub struct Shadowed {
 }
 
 /// Top-level keys that are not settings of a run.
-const NOT_SETTINGS: [&str; 5] = ["version", "name", "description", "variants", "sweep"];
+const NOT_SETTINGS: [&str; 6] = [
+    "version",
+    "name",
+    "description",
+    "variants",
+    "sweep",
+    "compare",
+];
 
 /// Sections that hold exactly one kind: a variant that writes another kind replaces the base's.
 const KIND_CHOICE: [&str; 3] = ["road", "cycle", "powertrain"];

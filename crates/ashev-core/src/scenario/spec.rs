@@ -254,6 +254,8 @@ pub struct Scenario {
     /// The expanded `sweep:` section, if the file has one: which variant and point each entry of
     /// `variants` is.
     pub sweep: Option<Sweep>,
+    /// The `compare:` section, checked: the baseline and the pairs by declared variant name.
+    pub compare: super::compare::Compare,
 }
 
 impl VehicleSelection {
