@@ -28,6 +28,11 @@ simulation:
   dt_s: 0.001
   output_decimation: 10
   powertrain_every_n_steps: 1
+# Table 3's Δ % and the report's drawing order: each car's active variant against its own passive
+# twin, the HEV's passive variant against the conventional car's (the baseline).
+compare:
+  baseline: conventional_passive
+  pairs: {conventional_active: conventional_passive, hev_active: hev_passive}
 variants:
   - name: conventional_passive
     suspension: {mode: passive}
@@ -47,8 +52,3 @@ variants:
         thermal: {start: cold, ambient_c: 20}
     simulation:
       soc_balance: {tolerance: 1.0e-6, max_runs: 12}
-# Table 3's Δ % and the report's drawing order: each car's active variant against its own passive
-# twin, the HEV's passive variant against the conventional car's (the baseline).
-compare:
-  baseline: conventional_passive
-  pairs: {conventional_active: conventional_passive, hev_active: hev_passive}

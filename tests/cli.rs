@@ -414,8 +414,10 @@ fn a_comparison_naming_an_unknown_variant_is_refused_at_its_line() {
 #[test]
 fn the_table_follows_the_declared_baseline_and_csv_and_json_name_metrics_by_summary_path() {
     let dir = scratch("table-forms");
+    // The shipped bump (passive, active; 30 s), the active variant declared the baseline.
+    let shipped = std::fs::read_to_string(repo().join("scenarios/ride_bump.yaml")).unwrap();
     let file = dir.join("s.yaml");
-    std::fs::write(&file, compared("compare:\n  baseline: active\n")).unwrap();
+    std::fs::write(&file, format!("{shipped}compare:\n  baseline: active\n")).unwrap();
     let out = dir.join("out");
     let run = |form: &str| {
         let o = ashev(&[
@@ -458,9 +460,10 @@ fn the_table_follows_the_declared_baseline_and_csv_and_json_name_metrics_by_summ
     let d: f64 = bounce[0][6].parse().unwrap();
     assert!((d - 100.0 * (p - a) / a.abs()).abs() < 1e-9, "{d}");
     // The AS energy as the summary holds it (J), not in the table's kJ.
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("s/active/summary.json")).unwrap())
-            .unwrap();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("ride_bump/active/summary.json")).unwrap(),
+    )
+    .unwrap();
     let energy = rows
         .iter()
         .find(|r| r[1] == "active_suspension.energy_j" && r[3] == "active")
@@ -483,7 +486,10 @@ fn the_table_follows_the_declared_baseline_and_csv_and_json_name_metrics_by_summ
     let (md, err) = run("markdown");
     assert!(!md.contains("results written"), "{md}");
     assert!(err.contains("results written"), "{err}");
-    assert!(md.starts_with("| s | passive | Δ % | active |"), "{md}");
+    assert!(
+        md.starts_with("| ride_bump | passive | Δ % | active |"),
+        "{md}"
+    );
     assert!(md.contains("Δ %: against active"), "{md}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
