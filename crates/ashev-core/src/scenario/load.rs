@@ -1,6 +1,7 @@
 //! Loading: a scenario file read, its variants split off, each layered and checked ([`load`],
 //! [`load_lenient`] and their `_str` forms).
 
+use super::compare;
 use super::layer;
 use super::locate::{NotIndexed, Positions};
 use super::path::FieldPath;
@@ -164,6 +165,8 @@ pub(super) fn load_document(
         Some(raw) => Some(sweep::expand(src, &raw)?),
         None => None,
     };
+    let declared: Vec<String> = overlays.iter().map(|(n, _)| n.clone()).collect();
+    let compare = compare::read(src, base.remove("compare").as_ref(), &declared)?;
     let mut variants = Vec::with_capacity(overlays.len());
     let mut failed = Vec::new();
     for (i, (name, overlay)) in overlays.iter().enumerate() {
@@ -206,6 +209,7 @@ pub(super) fn load_document(
             name,
             variants,
             sweep,
+            compare,
         },
         failed,
     ))
