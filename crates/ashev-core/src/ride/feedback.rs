@@ -26,7 +26,7 @@ use serde::{Deserialize, Serialize};
 pub const N_NAMED: usize = 6 + 5 * 4;
 
 /// The names of the states a gain (or a sampled external law) reads, in the order of
-/// [`named_states`].
+/// `named_states` (the values a law is handed each control period).
 pub const STATE_NAMES: [&str; N_NAMED] = [
     "body_bounce_m",
     "body_pitch_rad",
