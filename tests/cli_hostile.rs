@@ -340,3 +340,43 @@ fn a_bad_state_feedback_gain_or_state_name_is_one_located_line_exit_2_nothing_wr
     }
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// A result folder an earlier run left (a variant since dropped or failing) is not drawn as if
+/// current: the report leaves it out and says so, on stderr and on the page.
+#[test]
+fn the_report_leaves_out_what_only_an_earlier_run_wrote() {
+    let d = dir("stale");
+    let head =
+        "version: 1\nname: st\nvehicle: {base: small_car}\nroad: {bumps: {height_m: 0.05}}\n\
+                cycle: {constant: {speed_kmh: 40, duration_s: 1}}\nvariants:\n  - name: kept\n";
+    let two = d.join("two.yaml");
+    std::fs::write(&two, format!("{head}  - name: dropped\n")).unwrap();
+    let one = d.join("one.yaml");
+    std::fs::write(&one, head).unwrap();
+    let out = d.join("out");
+    let first = bin()
+        .args(["run", "-q", "--out"])
+        .arg(&out)
+        .arg(&two)
+        .status()
+        .unwrap();
+    assert!(first.success());
+    let o = bin()
+        .args(["run", "-q", "--report", "--out"])
+        .arg(&out)
+        .arg(&one)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(
+        err.contains("left out of the report") && err.contains("st/dropped"),
+        "{err}"
+    );
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        page.contains("Left out, results of an earlier run"),
+        "the page says nothing"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}

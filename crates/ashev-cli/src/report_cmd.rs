@@ -29,6 +29,18 @@ pub fn write_report(
 ) -> ExitCode {
     match ashev_core::report::write(results, html, style) {
         Ok(w) => {
+            if !w.left_out.is_empty() {
+                let shown: Vec<&str> = w.left_out.iter().take(8).map(String::as_str).collect();
+                let more = match w.left_out.len() > shown.len() {
+                    true => format!(" and {} more", w.left_out.len() - shown.len()),
+                    false => String::new(),
+                };
+                eprintln!(
+                    "note: left out of the report, results of an earlier run that the last run did \
+                     not write: {}{more}",
+                    shown.join(", ")
+                );
+            }
             if !quiet {
                 say!(
                     "report written to {} ({} figure(s), each as SVG, PDF and PNG)",
@@ -50,6 +62,7 @@ pub fn write_report(
 /// finished), in the scenario's order. Returns how many could not be written (each reported).
 pub fn write_comparisons(scenarios: &[Scenario], ran: &[(&str, &str)], out: &Path) -> usize {
     let mut failed = 0;
+    let ran: std::collections::HashSet<&(&str, &str)> = ran.iter().collect();
     for s in scenarios.iter().filter(|s| s.sweep.is_none()) {
         let names: Vec<String> = s
             .variants

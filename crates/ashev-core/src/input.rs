@@ -17,6 +17,10 @@ pub enum FileKind {
     Map,
     /// A road profile or drive cycle (CSV).
     Csv,
+    /// A result's `summary.json` (or a report's `comparison.json`), read back by `ashev report`.
+    Summary,
+    /// A result's `channels.csv`, read back by `ashev report` in one streamed pass ([`open_regular`]).
+    Channels,
 }
 
 impl FileKind {
@@ -29,6 +33,11 @@ impl FileKind {
             FileKind::Map => 4 << 20,
             // A road sampled every 5 cm over 100 km, or a cycle at 10 Hz over 100 h, in some 64 MiB.
             FileKind::Csv => 64 << 20,
+            // A summary is some 10 KB.
+            FileKind::Summary => 16 << 20,
+            // A ride + powertrain row is about 1 KB, 100 rows a simulated second at the default
+            // decimation: 16 GiB is some 45 h of simulated time.
+            FileKind::Channels => 16 << 30,
         }
     }
 
@@ -37,6 +46,8 @@ impl FileKind {
             FileKind::Scenario => "a scenario or vehicle file",
             FileKind::Map => "a map or rule-base file",
             FileKind::Csv => "a CSV file",
+            FileKind::Summary => "a result's summary",
+            FileKind::Channels => "a result's channels.csv",
         }
     }
 }
@@ -86,6 +97,17 @@ pub fn read_text(path: &Path, kind: FileKind) -> Result<String> {
             ),
         )
     })
+}
+
+/// Open the regular file at `path` for a streamed read of at most `kind.cap_bytes()` bytes (checked
+/// on the path and on what was opened, as [`read_text`] does); the caller reads it through
+/// `Read::take(kind.cap_bytes())`.
+pub fn open_regular(path: &Path, kind: FileKind) -> Result<std::fs::File> {
+    let meta = std::fs::metadata(path).map_err(Error::io(path))?;
+    check_meta(path, &meta, kind)?;
+    let file = std::fs::File::open(path).map_err(Error::io(path))?;
+    check_meta(path, &file.metadata().map_err(Error::io(path))?, kind)?;
+    Ok(file)
 }
 
 fn check_meta(path: &Path, meta: &std::fs::Metadata, kind: FileKind) -> Result<()> {

@@ -3,7 +3,6 @@
 //! measures each variant against the reference the scenario declares. Without the file (a folder
 //! written by hand or by an older ashev) the variants are in name order and the first is the baseline.
 
-use std::fs;
 use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -75,7 +74,7 @@ pub fn read(dir: &Path) -> Result<Option<Comparison>> {
     if !path.is_file() {
         return Ok(None);
     }
-    let text = fs::read_to_string(&path).map_err(Error::io(&path))?;
+    let text = crate::input::read_text(&path, crate::input::FileKind::Summary)?;
     serde_json::from_str(&text)
         .map(Some)
         .map_err(|e| Error::Data {

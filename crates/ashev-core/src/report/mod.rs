@@ -11,6 +11,7 @@
 //! `figures` folder is replaced whole and the page is written to a temporary file and renamed, so an
 //! error leaves nothing half-written.
 
+mod channels;
 mod chart;
 pub mod comparison;
 mod engine_figure;
@@ -47,6 +48,9 @@ pub struct Written {
     pub html: PathBuf,
     /// Every figure file: each figure as SVG, PDF and PNG.
     pub figures: Vec<PathBuf>,
+    /// Result folders left out as an earlier run's (`scenario/variant`): the last run did not write
+    /// them. The page says so too.
+    pub left_out: Vec<String>,
 }
 
 /// The figures of one scenario, in the paper's order, and the notes for its page (a sweep's metrics
@@ -64,6 +68,19 @@ pub fn scenario_figures(
         figs.insert(at, engine);
     }
     let mut notes = Vec::new();
+    if !s.left_out.is_empty() {
+        const SHOWN: usize = 8;
+        let mut names: Vec<&str> = s.left_out.iter().take(SHOWN).map(String::as_str).collect();
+        let more = format!("and {} more", s.left_out.len().saturating_sub(SHOWN));
+        if s.left_out.len() > SHOWN {
+            names.push(&more);
+        }
+        notes.push(format!(
+            "Left out, results of an earlier run that the last run did not write (a variant that \
+             failed or was dropped since, a sweep point no longer swept): {}.",
+            names.join(", ")
+        ));
+    }
     if let Some(t) = &s.sweep {
         let (sweep, constant) = sweep_figures::sweep_figures(t, style)?;
         figs.extend(sweep);
@@ -83,6 +100,10 @@ pub fn scenario_figures(
 /// is not ashev's.
 pub fn write(results_dir: &Path, html: Option<&Path>, style: &FigureStyle) -> Result<Written> {
     let scenarios = read(results_dir)?;
+    let left_out: Vec<String> = scenarios
+        .iter()
+        .flat_map(|s| s.left_out.iter().map(move |v| format!("{}/{v}", s.name)))
+        .collect();
     let mut made = Vec::with_capacity(scenarios.len());
     for s in scenarios {
         let (figs, notes) = scenario_figures(&s, style)?;
@@ -114,5 +135,6 @@ pub fn write(results_dir: &Path, html: Option<&Path>, style: &FigureStyle) -> Re
     Ok(Written {
         html,
         figures: written,
+        left_out,
     })
 }

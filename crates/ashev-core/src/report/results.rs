@@ -1,6 +1,7 @@
 //! Reading an output folder back: `OUT/<scenario>/<variant>/summary.json` and `channels.csv`, as
 //! [`crate::output`] writes them.
 
+use std::collections::HashSet;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -18,6 +19,11 @@ pub struct Channels {
 }
 
 impl Channels {
+    /// Channels from their names and columns (one per name, of one length).
+    pub(super) fn new(names: Vec<String>, columns: Vec<Vec<f64>>) -> Channels {
+        Channels { names, columns }
+    }
+
     /// The column named `name`, if the file has it.
     pub fn get(&self, name: &str) -> Option<&[f64]> {
         let i = self.names.iter().position(|n| n == name)?;
@@ -85,6 +91,9 @@ pub struct ScenarioResults {
     pub sweep: Option<SweepTable>,
     /// The order, the baseline and the pairs the scenario declared.
     pub comparison: Comparison,
+    /// Variant folders left out: results of an earlier run that the last one did not write (a variant
+    /// that failed or was dropped since, a sweep point no longer swept), by folder name.
+    pub left_out: Vec<String>,
 }
 
 /// A sweep's `sweep.csv`: per run its variant, its point, the swept values and the metrics.
@@ -134,27 +143,47 @@ fn subfolders(dir: &Path) -> Result<Vec<PathBuf>> {
 pub fn read(dir: &Path) -> Result<Vec<ScenarioResults>> {
     let mut scenarios = Vec::new();
     for scenario_dir in subfolders(dir)? {
-        let mut variants = Vec::new();
-        for variant_dir in subfolders(&scenario_dir)? {
-            if variant_dir.join("summary.json").is_file() {
-                variants.push(read_variant(&variant_dir)?);
-            }
-        }
         let sweep_csv = scenario_dir.join("sweep.csv");
         let sweep = if sweep_csv.is_file() {
             Some(read_sweep(&sweep_csv)?)
         } else {
             None
         };
+        // What the last run wrote: a sweep's runs are its sweep.csv's rows, another scenario's
+        // variants are comparison.json's; a folder neither names is an earlier run's.
+        let declared = comparison::read(&scenario_dir)?;
+        let written: Option<HashSet<String>> = match (&sweep, &declared) {
+            (Some(t), _) => Some(
+                t.rows
+                    .iter()
+                    .flat_map(|r| [r.point.clone(), format!("{}--{}", r.variant, r.point)])
+                    .collect(),
+            ),
+            (None, Some(c)) => Some(c.variants.iter().cloned().collect()),
+            (None, None) => None,
+        };
+        let mut variants = Vec::new();
+        let mut left_out = Vec::new();
+        for variant_dir in subfolders(&scenario_dir)? {
+            if variant_dir.join("summary.json").is_file() {
+                let name = file_name(&variant_dir);
+                match &written {
+                    Some(w) if !w.contains(&name) => left_out.push(name),
+                    _ => variants.push(read_variant(&variant_dir)?),
+                }
+            }
+        }
         if !variants.is_empty() || sweep.is_some() {
             let names: Vec<String> = variants.iter().map(|v| v.name.clone()).collect();
-            let comparison = match comparison::read(&scenario_dir)? {
+            let comparison = match declared {
                 // Only the variants that are here, in the declared order, then any others by name.
                 Some(mut c) => {
-                    c.variants.retain(|v| names.contains(v));
+                    let here: HashSet<&String> = names.iter().collect();
+                    c.variants.retain(|v| here.contains(v));
+                    let listed: HashSet<String> = c.variants.iter().cloned().collect();
                     let rest: Vec<String> = names
                         .iter()
-                        .filter(|n| !c.variants.contains(n))
+                        .filter(|n| !listed.contains(*n))
                         .cloned()
                         .collect();
                     c.variants.extend(rest);
@@ -162,13 +191,20 @@ pub fn read(dir: &Path) -> Result<Vec<ScenarioResults>> {
                 }
                 None => Comparison::by_name(names),
             };
-            variants.sort_by_key(|v| comparison.variants.iter().position(|n| *n == v.name));
+            let order: std::collections::HashMap<&str, usize> = comparison
+                .variants
+                .iter()
+                .enumerate()
+                .map(|(i, n)| (n.as_str(), i))
+                .collect();
+            variants.sort_by_key(|v| order.get(v.name.as_str()).copied());
             scenarios.push(ScenarioResults {
                 name: file_name(&scenario_dir),
                 dir: scenario_dir,
                 variants,
                 sweep,
                 comparison,
+                left_out,
             });
         }
     }
@@ -193,7 +229,7 @@ fn file_name(p: &Path) -> String {
 /// One variant folder: its summary and its channels.
 pub fn read_variant(dir: &Path) -> Result<VariantResult> {
     let path = dir.join("summary.json");
-    let text = fs::read_to_string(&path).map_err(Error::io(&path))?;
+    let text = crate::input::read_text(&path, crate::input::FileKind::Summary)?;
     let summary: Value = serde_json::from_str(&text).map_err(|e| Error::Data {
         file: path.display().to_string(),
         field: format!("line {}, column {}", e.line(), e.column()),
@@ -216,7 +252,7 @@ pub fn read_variant(dir: &Path) -> Result<VariantResult> {
                 .into(),
         });
     }
-    let channels = read_channels(&csv_path)?;
+    let channels = super::channels::read(&csv_path)?;
     let yaml_path = dir.join(crate::output::SCENARIO_FILE);
     let scenario_yaml = match yaml_path.exists() {
         true => Some(crate::input::read_text(
@@ -232,23 +268,6 @@ pub fn read_variant(dir: &Path) -> Result<VariantResult> {
         summary,
         channels,
     })
-}
-
-/// `channels.csv`: a header of names, then rows of numbers.
-fn read_channels(path: &Path) -> Result<Channels> {
-    let t = CsvTable::read(path)?;
-    let names: Vec<String> = t.header().map(str::to_owned).collect();
-    // Row by row (each row is one record in memory), into one column per channel.
-    let mut columns = vec![Vec::with_capacity(t.len()); names.len()];
-    for row in 0..t.len() {
-        for (k, column) in columns.iter_mut().enumerate() {
-            column.push(t.number(row, k, &names[k])?);
-        }
-    }
-    if t.len() == 0 {
-        return Err(t.error("", "no rows"));
-    }
-    Ok(Channels { names, columns })
 }
 
 /// `sweep.csv`: `variant`, `point`, the swept keys (as many as the point name has `--`-joined parts),

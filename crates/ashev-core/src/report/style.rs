@@ -74,7 +74,7 @@ const RANGES: [(&str, f64, f64, &str); 5] = [
 impl FigureStyle {
     /// Read and check a style file (YAML, keys of [`FigureStyle`], every key optional).
     pub fn load(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(Error::io(path))?;
+        let text = crate::input::read_text(path, crate::input::FileKind::Scenario)?;
         Self::parse(&text, path)
     }
 
