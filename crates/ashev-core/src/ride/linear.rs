@@ -261,8 +261,70 @@ impl RideModel {
     /// Largest step the simulation accepts: at most 1/20 of the period of the fastest mode and inside
     /// RK4's stability region with margin (|λ| h ≤ 2.5), s.
     pub fn max_step_s(&self) -> f64 {
-        let lam = self.max_eigen_rad_per_s();
-        let f_max = lam / (2.0 * std::f64::consts::PI);
-        (1.0 / (20.0 * f_max)).min(2.5 / lam)
+        step_limit_s(self.max_eigen_rad_per_s())
     }
+
+    /// Whether the step `dt_s` (s) is at most [`RideModel::max_step_s`]. Decided first by an upper bound
+    /// on the largest eigenvalue magnitude (the largest absolute row sum of the balanced closed-loop
+    /// matrix, see [`balanced_radius_bound`]): a step within the limit of that bound is within the exact
+    /// limit, since the limit falls as |λ| grows. Only a step the bound cannot decide costs the
+    /// eigen-analysis, so a sweep's points are checked in a few microseconds each.
+    pub fn step_within_limit(&self, dt_s: f64) -> bool {
+        let bound = balanced_radius_bound(self.closed_loop_matrix());
+        dt_s <= step_limit_s(bound) || dt_s <= self.max_step_s()
+    }
+}
+
+/// The step limit for a fastest eigenvalue magnitude `lam_rad_per_s`: 1/20 of its period and
+/// |λ| h ≤ 2.5 (RK4's stability region with margin), s.
+fn step_limit_s(lam_rad_per_s: f64) -> f64 {
+    let f_max = lam_rad_per_s / (2.0 * std::f64::consts::PI);
+    (1.0 / (20.0 * f_max)).min(2.5 / lam_rad_per_s)
+}
+
+/// An upper bound on the spectral radius of `a`: Osborne's diagonal balancing (rows and columns scaled
+/// by powers of 2 until their off-diagonal norms agree to a factor 0.95, as LAPACK's `gebal` does; a
+/// similarity, so the eigenvalues stay), then the largest absolute row sum (every eigenvalue lies in a
+/// Gershgorin disc). For a ride model the balancing takes a stiffness row k/m to about its frequency
+/// sqrt(k/m), so the bound is close to the fastest mode. NaN entries give NaN (never within a limit).
+pub(super) fn balanced_radius_bound(mut a: DMatrix<f64>) -> f64 {
+    let n = a.nrows();
+    for _sweep in 0..32 {
+        let mut changed = false;
+        for i in 0..n {
+            let (mut c, mut r) = (0.0, 0.0);
+            for j in (0..n).filter(|&j| j != i) {
+                c += a[(j, i)].abs();
+                r += a[(i, j)].abs();
+            }
+            if c == 0.0 || r == 0.0 || !(c + r).is_finite() {
+                continue;
+            }
+            let mut f = 1.0;
+            let (mut cs, mut rs) = (c, r);
+            while cs < rs / 2.0 {
+                cs *= 2.0;
+                rs /= 2.0;
+                f *= 2.0;
+            }
+            while cs >= rs * 2.0 {
+                cs /= 2.0;
+                rs *= 2.0;
+                f /= 2.0;
+            }
+            if (cs + rs) < 0.95 * (c + r) {
+                changed = true;
+                for j in 0..n {
+                    a[(i, j)] /= f;
+                    a[(j, i)] *= f;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    a.row_iter()
+        .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
+        .fold(0.0, f64::max)
 }

@@ -592,3 +592,37 @@ fn the_keys_a_suspension_does_not_read_and_the_law_key_that_replaces_one() {
         ]
     );
 }
+
+#[test]
+fn the_step_check_by_the_balanced_bound_decides_as_the_exact_eigen_analysis_does() {
+    // For passive, skyhook (over a range of gains, with and without lag) and LQR cars: the balanced
+    // Gershgorin bound is never below the exact largest |λ| (a Schur decomposition), is within a small
+    // factor of it (so it decides the shipped steps), and the shortcut accepts exactly the steps the
+    // exact limit accepts.
+    let mut cases = vec![SuspensionSpec::default()];
+    for c in [500.0, 2500.0, 6000.0, 40_000.0] {
+        cases.push(with_control(&format!("mode: skyhook\nc_sky_n_s_per_m: {c}")));
+        cases.push(with_control(&format!(
+            "mode: skyhook\nc_sky_n_s_per_m: {c}\nactuator: {{bandwidth_hz: 30}}"
+        )));
+    }
+    cases.push(with_control(
+        "control: {lqr: {weights: {force: 1e-10}}}\nactuator: {bandwidth_hz: 100}",
+    ));
+    for spec in &cases {
+        let m = RideModel::build(&params(), spec, 9.81).unwrap();
+        let a = m.closed_loop_matrix();
+        let exact = super::linear::dyn_eigenvalues(&a)
+            .unwrap()
+            .iter()
+            .map(|l| l.norm())
+            .fold(0.0, f64::max);
+        let bound = super::linear::balanced_radius_bound(a);
+        assert!(bound >= exact, "{spec:?}: bound {bound} < exact {exact}");
+        assert!(bound <= 4.0 * exact, "{spec:?}: bound {bound} ≫ exact {exact}");
+        let limit = m.max_step_s();
+        for dt in [limit * 0.5, limit * 0.999, limit, limit * 1.001, limit * 3.0] {
+            assert_eq!(m.step_within_limit(dt), dt <= limit, "{spec:?} at dt {dt}");
+        }
+    }
+}

@@ -161,8 +161,8 @@ pub(crate) fn ride_model(v: &Variant) -> Result<Option<RideModel>, Refused> {
     spec.suspension
         .control_steps(dt)
         .map_err(|e| at(e.within("suspension")))?;
-    let max_dt = model.max_step_s();
-    if dt > max_dt {
+    if !model.step_within_limit(dt) {
+        let max_dt = model.max_step_s();
         let two_pi = 2.0 * std::f64::consts::PI;
         let f_max = model.max_eigen_rad_per_s() / two_pi;
         // The passive car's fastest mode is its wheel hop; a faster one is the control law's.
