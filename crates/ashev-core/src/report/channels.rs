@@ -1,6 +1,7 @@
 //! A result's `channels.csv` read back in one streamed pass: the file goes through a buffered reader
-//! record by record into one column of numbers per channel, so what is held is the numbers, never the
-//! file's text (a run of hours writes hundreds of megabytes of it). The file is ashev's own output: a
+//! record by record into one column of numbers per kept channel, so what is held is those numbers, never
+//! the file's text (a run of hours writes hundreds of megabytes of it). The report keeps only the
+//! channels its figures draw ([`REPORT_CHANNELS`]); every field is still checked. The file is ashev's own output: a
 //! header of channel names, then rows of finite numbers; anything else is an [`Error::Data`] naming the
 //! file, the line and the column.
 
@@ -10,8 +11,39 @@ use crate::input::{open_regular, FileKind};
 use std::io::{BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
-/// Read `path` (a result's `channels.csv`).
-pub(super) fn read(path: &Path) -> Result<Channels> {
+/// The channels the report's figures draw (the figures of `figures.rs` and `engine_figure.rs` ask
+/// for nothing else; a test draws a report from all channels and from these and compares).
+pub(super) const REPORT_CHANNELS: [&str; 11] = [
+    "time_s",
+    "road_fl_m",
+    "speed_m_per_s",
+    "bounce_acc_m_per_s2",
+    "pitch_acc_rad_per_s2",
+    "as_supply_power_w",
+    "engine_torque_demand_n_m",
+    "soc",
+    "engine_speed_rad_per_s",
+    "engine_torque_n_m",
+    "engine_on",
+];
+
+/// Which channels a read keeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChannelSet {
+    /// Every column of the file.
+    All,
+    /// [`REPORT_CHANNELS`] only.
+    Report,
+}
+
+impl ChannelSet {
+    fn keeps(self, name: &str) -> bool {
+        self == ChannelSet::All || REPORT_CHANNELS.contains(&name)
+    }
+}
+
+/// Read `path` (a result's `channels.csv`), keeping the columns of `set`.
+pub(super) fn read(path: &Path, set: ChannelSet) -> Result<Channels> {
     let mut file = open_regular(path, FileKind::Channels)?;
     let shown = path.display().to_string();
     let err = |field: String, message: String| Error::Data {
@@ -33,6 +65,7 @@ pub(super) fn read(path: &Path) -> Result<Channels> {
                 .into(),
         ));
     }
+    let file_len = file.seek(SeekFrom::End(0)).map_err(Error::io(path))?;
     file.seek(SeekFrom::Start(0)).map_err(Error::io(path))?;
     let reader = BufReader::with_capacity(1 << 16, file).take(FileKind::Channels.cap_bytes());
     let mut rdr = csv::ReaderBuilder::new()
@@ -60,9 +93,23 @@ pub(super) fn read(path: &Path) -> Result<Channels> {
         .iter()
         .map(|h| h.trim_start_matches('\u{feff}').to_string())
         .collect();
+    let kept: Vec<bool> = names.iter().map(|n| set.keeps(n)).collect();
     let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    let mut rows_read = 0usize;
     while read(&mut rdr, &mut rec)? {
         let line = line_of(&rec);
+        rows_read += 1;
+        if rows_read == 1 {
+            // Room for the whole file at the first row's length (rows differ by a few characters), so
+            // the columns do not grow by doubling past what they hold.
+            let row_bytes = rec.as_slice().len() as u64 + rec.len() as u64;
+            let rows = (file_len / row_bytes.max(1)) as usize;
+            for (c, &k) in columns.iter_mut().zip(&kept) {
+                if k {
+                    c.reserve(rows + rows / 8 + 16);
+                }
+            }
+        }
         if rec.len() != names.len() {
             return Err(err(
                 format!("line {line}"),
@@ -73,9 +120,15 @@ pub(super) fn read(path: &Path) -> Result<Channels> {
                 ),
             ));
         }
-        for ((text, column), name) in rec.iter().zip(columns.iter_mut()).zip(&names) {
+        for (((text, column), name), &k) in
+            rec.iter().zip(columns.iter_mut()).zip(&names).zip(&kept)
+        {
             match text.parse::<f64>() {
-                Ok(v) if v.is_finite() => column.push(v),
+                Ok(v) if v.is_finite() => {
+                    if k {
+                        column.push(v)
+                    }
+                }
                 _ => {
                     return Err(err(
                         format!("line {line}, column {name}"),
@@ -85,9 +138,15 @@ pub(super) fn read(path: &Path) -> Result<Channels> {
             }
         }
     }
-    if columns.first().is_none_or(Vec::is_empty) {
+    if rows_read == 0 {
         return Err(err(String::new(), "no rows".into()));
     }
+    let (names, columns) = names
+        .into_iter()
+        .zip(columns)
+        .zip(kept)
+        .filter_map(|(nc, k)| k.then_some(nc))
+        .unzip();
     Ok(Channels::new(names, columns))
 }
 
@@ -121,7 +180,7 @@ mod tests {
         }
         drop(f);
         assert!(std::fs::metadata(&path).unwrap().len() > FileKind::Csv.cap_bytes());
-        let c = read(&path).unwrap();
+        let c = read(&path, ChannelSet::All).unwrap();
         assert_eq!(c.len(), rows);
         assert_eq!(c.get("c3_m").unwrap()[rows - 1], 2.0);
         std::fs::remove_dir_all(&d).unwrap();
@@ -133,16 +192,19 @@ mod tests {
         let d = dir("cut");
         let path = d.join("channels.csv");
         std::fs::write(&path, "time_s,x_m\n0,1.25\n0.01,1.2").unwrap();
-        let e = read(&path).unwrap_err().to_string();
+        let e = read(&path, ChannelSet::All).unwrap_err().to_string();
         assert!(e.contains("does not end with a line break"), "{e}");
         std::fs::write(&path, "time_s,x_m\n0,1.25\n0.01\n").unwrap();
-        let e = read(&path).unwrap_err().to_string();
+        let e = read(&path, ChannelSet::All).unwrap_err().to_string();
         assert!(
             e.contains("line 3") && e.contains("1 fields, but the header has 2"),
             "{e}"
         );
         std::fs::write(&path, "time_s,x_m\n0,1.25\n").unwrap();
-        assert_eq!(read(&path).unwrap().get("x_m").unwrap(), &[1.25]);
+        assert_eq!(
+            read(&path, ChannelSet::All).unwrap().get("x_m").unwrap(),
+            &[1.25]
+        );
         std::fs::remove_dir_all(&d).unwrap();
     }
 

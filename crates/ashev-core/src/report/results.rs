@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::Value;
 
+use super::channels::ChannelSet;
 use super::comparison::{self, Comparison};
 use crate::csv_table::CsvTable;
 use crate::error::{Error, Result};
@@ -169,7 +170,7 @@ pub fn read(dir: &Path) -> Result<Vec<ScenarioResults>> {
                 let name = file_name(&variant_dir);
                 match &written {
                     Some(w) if !w.contains(&name) => left_out.push(name),
-                    _ => variants.push(read_variant(&variant_dir)?),
+                    _ => variants.push(read_variant_of(&variant_dir, ChannelSet::Report)?),
                 }
             }
         }
@@ -226,8 +227,13 @@ fn file_name(p: &Path) -> String {
         .unwrap_or_default()
 }
 
-/// One variant folder: its summary and its channels.
+/// One variant folder: its summary and all its channels.
 pub fn read_variant(dir: &Path) -> Result<VariantResult> {
+    read_variant_of(dir, ChannelSet::All)
+}
+
+/// One variant folder: its summary and the channels of `set`.
+fn read_variant_of(dir: &Path, set: ChannelSet) -> Result<VariantResult> {
     let path = dir.join("summary.json");
     let text = crate::input::read_text(&path, crate::input::FileKind::Summary)?;
     let summary: Value = serde_json::from_str(&text).map_err(|e| Error::Data {
@@ -252,7 +258,7 @@ pub fn read_variant(dir: &Path) -> Result<VariantResult> {
                 .into(),
         });
     }
-    let channels = super::channels::read(&csv_path)?;
+    let channels = super::channels::read(&csv_path, set)?;
     let yaml_path = dir.join(crate::output::SCENARIO_FILE);
     let scenario_yaml = match yaml_path.exists() {
         true => Some(crate::input::read_text(

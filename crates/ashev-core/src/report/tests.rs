@@ -332,3 +332,31 @@ fn the_page_shows_each_variants_scenario_yaml() {
     assert!(html.contains("simulation:\n  dt_s: 0.001"), "{html}");
     fs::remove_dir_all(&out).unwrap();
 }
+
+/// The report reads only the channels its figures draw: every figure of the study drawn from those is
+/// the figure drawn from every channel of the file, so the list leaves nothing out.
+#[test]
+fn the_figures_from_the_report_channels_are_the_figures_from_all_channels() {
+    let dir = study_results("channel-set");
+    let kept = read(&dir).unwrap();
+    let mut all = read(&dir).unwrap();
+    for v in all.iter_mut().flat_map(|s| s.variants.iter_mut()) {
+        v.channels =
+            channels::read(&v.dir.join("channels.csv"), channels::ChannelSet::All).unwrap();
+    }
+    let (s_kept, s_all) = (&kept[0], &all[0]);
+    assert!(s_all.variants[0].channels.names().len() > channels::REPORT_CHANNELS.len());
+    assert!(s_kept.variants[0].channels.names().len() <= channels::REPORT_CHANNELS.len());
+    let style = FigureStyle::default();
+    let (f_kept, f_all) = (
+        scenario_figures(s_kept, &style).unwrap().0,
+        scenario_figures(s_all, &style).unwrap().0,
+    );
+    assert_eq!(f_kept.len(), f_all.len());
+    assert!(f_all.len() >= 7, "{} figures", f_all.len());
+    for (k, a) in f_kept.iter().zip(&f_all) {
+        assert_eq!(k.name, a.name);
+        assert!(k.svg == a.svg, "{} differs", k.name);
+    }
+    fs::remove_dir_all(dir.parent().unwrap()).unwrap();
+}

@@ -601,7 +601,9 @@ fn the_step_check_by_the_balanced_bound_decides_as_the_exact_eigen_analysis_does
     // exact limit accepts.
     let mut cases = vec![SuspensionSpec::default()];
     for c in [500.0, 2500.0, 6000.0, 40_000.0] {
-        cases.push(with_control(&format!("mode: skyhook\nc_sky_n_s_per_m: {c}")));
+        cases.push(with_control(&format!(
+            "mode: skyhook\nc_sky_n_s_per_m: {c}"
+        )));
         cases.push(with_control(&format!(
             "mode: skyhook\nc_sky_n_s_per_m: {c}\nactuator: {{bandwidth_hz: 30}}"
         )));
@@ -619,9 +621,18 @@ fn the_step_check_by_the_balanced_bound_decides_as_the_exact_eigen_analysis_does
             .fold(0.0, f64::max);
         let bound = super::linear::balanced_radius_bound(a);
         assert!(bound >= exact, "{spec:?}: bound {bound} < exact {exact}");
-        assert!(bound <= 4.0 * exact, "{spec:?}: bound {bound} ≫ exact {exact}");
+        assert!(
+            bound <= 4.0 * exact,
+            "{spec:?}: bound {bound} ≫ exact {exact}"
+        );
         let limit = m.max_step_s();
-        for dt in [limit * 0.5, limit * 0.999, limit, limit * 1.001, limit * 3.0] {
+        for dt in [
+            limit * 0.5,
+            limit * 0.999,
+            limit,
+            limit * 1.001,
+            limit * 3.0,
+        ] {
             assert_eq!(m.step_within_limit(dt), dt <= limit, "{spec:?} at dt {dt}");
         }
     }
