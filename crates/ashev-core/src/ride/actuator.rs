@@ -29,9 +29,16 @@ pub struct IdealActuatorSpec {
 pub struct ElectromagneticSpec {
     /// Force constant `k_F` (force per coil current), N/A, in (0, 1e5].
     pub force_constant_n_per_a: f64,
-    /// Coil resistance `R`, Ω, in [0, 1e3].
+    /// Coil resistance `R`, Ω, in [0, 1e3], with `R / k_F²` at most
+    /// [`MAX_COPPER_COEFFICIENT_W_PER_N2`] (0.1 W/N²).
     pub resistance_ohm: f64,
 }
+
+/// Largest copper-loss coefficient `R / k_F²` accepted, W/N²: 100 kW of coil loss per corner at 1 kN.
+/// A real linear electromagnetic actuator (k_F of tens to hundreds of N/A, R of a few ohm) is four
+/// orders of magnitude below; above it the "actuator" turns the car's energy budget into heat faster
+/// than its engine can deliver.
+pub const MAX_COPPER_COEFFICIENT_W_PER_N2: f64 = 0.1;
 
 /// `suspension.actuator`: limit, lag and electrical model of the four actuators.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, schemars::JsonSchema)]
@@ -97,6 +104,24 @@ impl ActuatorSpec {
                 1e3,
                 "ohm",
             )?;
+            let coeff = self.copper_coefficient();
+            if coeff > MAX_COPPER_COEFFICIENT_W_PER_N2 {
+                return Err(Invalid::new(
+                    "electromagnetic.resistance_ohm",
+                    format!(
+                        "R / k_F² = {} W/N² must be at most {} W/N² (a copper loss of at most {} kW \
+                         per corner at a force of 1 kN): with k_F = {} N/A, R must be at most {} ohm \
+                         (or k_F at least {} N/A with R = {} ohm)",
+                        check::sig(coeff),
+                        check::sig(MAX_COPPER_COEFFICIENT_W_PER_N2),
+                        check::sig(MAX_COPPER_COEFFICIENT_W_PER_N2 * 1e6 / 1e3),
+                        check::sig(e.force_constant_n_per_a),
+                        check::sig(MAX_COPPER_COEFFICIENT_W_PER_N2 * e.force_constant_n_per_a.powi(2)),
+                        check::sig((e.resistance_ohm / MAX_COPPER_COEFFICIENT_W_PER_N2).sqrt()),
+                        check::sig(e.resistance_ohm),
+                    ),
+                ));
+            }
         }
         Ok(())
     }
