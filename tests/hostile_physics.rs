@@ -46,3 +46,66 @@ fn an_electromagnetic_actuator_whose_copper_loss_is_unbounded_is_refused() {
     assert_eq!(refusal(&em("100", "1")), None);
     assert_eq!(refusal(&em("1e-300", "0")), None);
 }
+
+#[test]
+fn a_sweep_metric_that_summary_json_does_not_hold_is_refused_with_the_sections_values() {
+    // A metric with a known section but no such key gave an empty sweep.csv column.
+    let sweep = |metric: &str| {
+        format!(
+            "{HEAD}suspension: {{mode: skyhook}}\nsweep:\n  axes:\n    suspension.c_sky_n_s_per_m: \
+             [1000, 2000]\n  metrics: [ride.bounce_acc_rms_m_per_s2, {metric}]\n"
+        )
+    };
+    let e = refusal(&sweep("ride.bounce_rms")).expect("refused");
+    assert!(
+        e.starts_with("s.yaml:11:43: sweep.metrics[1]:")
+            && e.contains("`ride.bounce_rms` is not a summary value: summary.json has no such key")
+            && e.contains("bounce_acc_rms_m_per_s2"),
+        "{e}"
+    );
+    assert_eq!(refusal(&sweep("powertrain.audit.fuel_energy_j")), None);
+}
+
+#[test]
+fn the_summary_paths_hold_every_value_of_every_golden_summary() {
+    // The paths come from the summary types' schema; the goldens are what runs wrote.
+    let known = ashev_core::record::summary_paths();
+    let golden = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden");
+    let mut seen = 0;
+    for scenario in std::fs::read_dir(golden).unwrap().flatten() {
+        let Ok(files) = std::fs::read_dir(scenario.path()) else {
+            continue;
+        };
+        for f in files
+            .flatten()
+            .filter(|f| f.path().extension() == Some("json".as_ref()))
+        {
+            let v: serde_json::Value =
+                serde_json::from_str(&std::fs::read_to_string(f.path()).unwrap()).unwrap();
+            let mut stack = vec![(String::new(), &v)];
+            while let Some((p, node)) = stack.pop() {
+                match node.as_object() {
+                    Some(o) => stack.extend(o.iter().map(|(k, c)| {
+                        (
+                            if p.is_empty() {
+                                k.clone()
+                            } else {
+                                format!("{p}.{k}")
+                            },
+                            c,
+                        )
+                    })),
+                    None => {
+                        assert!(
+                            known.contains(&p),
+                            "{}: {p} not in the summary paths",
+                            f.path().display()
+                        );
+                        seen += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert!(seen > 1000, "{seen} values");
+}

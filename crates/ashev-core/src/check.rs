@@ -145,6 +145,19 @@ pub fn exactly_one<T>(
     }
 }
 
+/// `names` for a message: all of them up to 12, else the first 12 and how many more.
+pub fn listed(names: &[&str]) -> String {
+    const SHOWN: usize = 12;
+    if names.len() <= SHOWN {
+        return names.join(", ");
+    }
+    format!(
+        "{}, ... and {} more",
+        names[..SHOWN].join(", "),
+        names.len() - SHOWN
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::sig;

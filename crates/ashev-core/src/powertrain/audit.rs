@@ -35,7 +35,7 @@ pub const FALLBACK_ENGINE_EFFICIENCY: f64 = 0.25;
 pub const FALLBACK_CHARGE_PATH_EFFICIENCY: f64 = 0.8;
 
 /// Where the energy of a run came from and went (see the module docs). All terms J.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, schemars::JsonSchema)]
 pub struct EnergyAudit {
     /// Source: fuel mass × lower heating value.
     pub fuel_energy_j: f64,
@@ -251,7 +251,7 @@ impl EnergyAudit {
 }
 
 /// The public summary of a powertrain run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct PowertrainSummary {
     /// `conventional` or `parallel_hev`.
     pub kind: &'static str,
@@ -333,7 +333,7 @@ pub struct PowertrainSummary {
 }
 
 /// How the initial SOC of a balanced run was found (the bracketed search on SOC_end - SOC_start).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct SocBalance {
     /// Runs made, this one included.
     pub runs: u32,

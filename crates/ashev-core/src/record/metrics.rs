@@ -44,7 +44,7 @@ impl Stat {
 }
 
 /// Ride comfort and road holding over a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct RideMetrics {
     /// RMS of body bounce acceleration at the CG, m/s².
     pub bounce_acc_rms_m_per_s2: f64,
@@ -76,7 +76,7 @@ pub struct RideMetrics {
 }
 
 /// What the active suspension cost over a run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct ActiveSuspensionMetrics {
     /// Energy drawn from the supply, `∫ Σ max(P_i, 0) / η dt`, J.
     pub energy_j: f64,

@@ -95,7 +95,7 @@ impl Sink for MemorySink {
 }
 
 /// Facts about the run itself, reported beside the metrics.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct RunInfo {
     /// Scenario name.
     pub scenario: String,
@@ -123,7 +123,7 @@ pub struct RunInfo {
 
 /// Everything `summary.json` holds. Key names are public interface; a part that was not simulated is
 /// left out.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, schemars::JsonSchema)]
 pub struct Summary {
     /// What was run.
     pub run: RunInfo,
@@ -154,6 +154,59 @@ impl Summary {
         self.powertrain
             .as_ref()
             .expect("this run simulated no powertrain")
+    }
+}
+
+/// Every dotted path to a value `summary.json` can hold (`ride.bounce_acc_rms_m_per_s2`,
+/// `powertrain.audit.fuel_energy_j`, ...), sorted: the leaves of [`Summary`]'s JSON Schema, so the list
+/// has one source with the types serde writes. A sweep's `metrics` must name one of them.
+pub fn summary_paths() -> Vec<String> {
+    let schema = serde_json::to_value(schemars::schema_for!(Summary)).unwrap_or_default();
+    let mut out = Vec::new();
+    leaves(&schema, &schema, String::new(), &mut out);
+    out.sort();
+    out
+}
+
+/// The leaf paths under `node` of `root` (a JSON Schema with `$defs`), prefixed by `path`.
+fn leaves(root: &serde_json::Value, node: &serde_json::Value, path: String, out: &mut Vec<String>) {
+    if let Some(r) = node.get("$ref").and_then(|r| r.as_str()) {
+        let target = r
+            .strip_prefix("#/$defs/")
+            .and_then(|name| root.get("$defs")?.get(name));
+        if let Some(t) = target {
+            leaves(root, t, path, out);
+        }
+        return;
+    }
+    if let Some(props) = node.get("properties").and_then(|p| p.as_object()) {
+        for (k, v) in props {
+            let p = if path.is_empty() {
+                k.clone()
+            } else {
+                format!("{path}.{k}")
+            };
+            leaves(root, v, p, out);
+        }
+        return;
+    }
+    let alternatives = ["anyOf", "oneOf"]
+        .iter()
+        .find_map(|k| node.get(*k).and_then(|a| a.as_array()));
+    if let Some(alts) = alternatives {
+        let before = out.len();
+        for a in alts
+            .iter()
+            .filter(|a| a.get("type").and_then(|t| t.as_str()) != Some("null"))
+        {
+            leaves(root, a, path.clone(), out);
+        }
+        if out.len() > before {
+            return;
+        }
+    }
+    if !path.is_empty() {
+        out.push(path);
     }
 }
 

@@ -173,6 +173,7 @@ pub(super) fn expand(src: &Source<'_>, raw: &Value) -> Result<Expanded> {
                         .into(),
                 ));
             }
+            let known = crate::record::summary_paths();
             for (i, m) in list.iter().enumerate() {
                 let here = at(&["metrics"]).index(i);
                 let ok = FieldPath::parse(m).ok().filter(|p| {
@@ -180,6 +181,14 @@ pub(super) fn expand(src: &Source<'_>, raw: &Value) -> Result<Expanded> {
                 });
                 if ok.is_none() {
                     return Err(src.error(None, &here, format!("`{m}` is not a summary value: write a dotted path into summary.json starting with one of {}, e.g. ride.iso2631_wk_rms_m_per_s2", SUMMARY_SECTIONS.join(", "))));
+                }
+                if !known.iter().any(|k| k == m) {
+                    let section = m.split('.').next().unwrap_or_default();
+                    let names: Vec<&str> = known
+                        .iter()
+                        .filter_map(|k| k.strip_prefix(section)?.strip_prefix('.'))
+                        .collect();
+                    return Err(src.error(None, &here, format!("`{m}` is not a summary value: summary.json has no such key; the `{section}` section's values are {}", crate::check::listed(&names))));
                 }
             }
             list
