@@ -84,6 +84,49 @@ fn what_a_killed_run_left_is_cleared_by_the_next_run() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// A staging folder named after a live PID is an earlier run's when the process of that PID started at
+/// another time (the PID was given to a new process): it is cleared; one of the live process itself is
+/// left to it. The live process here is this test's own.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_staging_folder_of_a_reused_pid_is_cleared_and_a_live_ones_is_kept() {
+    let d = dir("reused");
+    std::fs::write(d.join("s.yaml"), SHORT).unwrap();
+    let out = d.join("out");
+    let scen = out.join("s");
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap();
+    let start: u64 = stat
+        .rsplit_once(')')
+        .unwrap()
+        .1
+        .split_whitespace()
+        .nth(19)
+        .unwrap()
+        .parse()
+        .unwrap();
+    let pid = std::process::id();
+    let reused = scen.join(format!(".v.partial-{pid}-{}", start + 1));
+    let live = scen.join(format!(".v.partial-{pid}-{start}"));
+    std::fs::create_dir_all(&reused).unwrap();
+    std::fs::create_dir_all(&live).unwrap();
+    let st = bin()
+        .args(["run", "-q", "--formats", "none", "--out"])
+        .arg(&out)
+        .arg(d.join("s.yaml"))
+        .status()
+        .unwrap();
+    assert_eq!(st.code(), Some(0));
+    assert!(
+        !reused.exists(),
+        "the reused PID's staging folder was cleared"
+    );
+    assert!(
+        live.exists(),
+        "the live process's staging folder was left to it"
+    );
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
 #[test]
 fn a_file_where_a_result_belongs_is_refused_and_kept() {
     let d = dir("file");
@@ -345,7 +388,7 @@ fn a_bad_state_feedback_gain_or_state_name_is_one_located_line_exit_2_nothing_wr
 /// current: the report leaves it out and says so, on stderr and on the page.
 #[test]
 fn the_report_leaves_out_what_only_an_earlier_run_wrote() {
-    let d = dir("stale");
+    let d = dir("stale-report");
     let head =
         "version: 1\nname: st\nvehicle: {base: small_car}\nroad: {bumps: {height_m: 0.05}}\n\
                 cycle: {constant: {speed_kmh: 40, duration_s: 1}}\nvariants:\n  - name: kept\n";

@@ -60,10 +60,10 @@ fn ignore_file_size_signal() {
 #[cfg(not(unix))]
 fn ignore_file_size_signal() {}
 
-/// Remove every `.NAME.partial-PID` of this process one and two levels below `out` (a variant's
+/// Remove every `.NAME.partial-TAG` of this process ([`ashev_core::output::process_tag`]) one and two levels below `out` (a variant's
 /// folder, and a sweep's or report's files beside it).
 fn remove_staging(out: &Path) {
-    let mine = format!(".partial-{}", std::process::id());
+    let mine = format!(".partial-{}", ashev_core::output::process_tag());
     let mut dirs: Vec<PathBuf> = vec![out.to_path_buf()];
     if let Ok(entries) = std::fs::read_dir(out) {
         dirs.extend(entries.flatten().map(|e| e.path()).filter(|p| p.is_dir()));

@@ -55,7 +55,7 @@ impl StagedDir {
             }
         }
         recover_stale(&parent, &name, &final_path)?;
-        let tmp_path = parent.join(format!(".{name}.partial-{}", std::process::id()));
+        let tmp_path = parent.join(format!(".{name}.partial-{}", process_tag()));
         if tmp_path.exists() {
             fs::remove_dir_all(&tmp_path).map_err(Error::io(&tmp_path))?;
         }
@@ -91,7 +91,7 @@ impl StagedDir {
                 .file_name()
                 .map(|n| n.to_string_lossy().into_owned())
                 .unwrap_or_default(),
-            std::process::id()
+            process_tag()
         ));
         let had_old = self.final_path.exists();
         if had_old {
@@ -146,26 +146,60 @@ fn exchange(_a: &Path, _b: &Path) -> bool {
     false
 }
 
-/// Whether the process `pid` is gone (Linux: no `/proc/PID`, or a zombie waiting to be reaped;
-/// elsewhere nothing is known to be gone).
-fn process_gone(pid: u32) -> bool {
+/// This process's tag in the names of its staging files: `PID-START`, START being the process's start
+/// time in clock ticks after boot (`/proc/self/stat`, field 22), so a staging folder left by a dead
+/// process is recognised even when its PID has been given to another one; `PID` alone where the start
+/// time is not known.
+pub fn process_tag() -> &'static str {
+    static TAG: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    TAG.get_or_init(|| {
+        let pid = std::process::id();
+        match start_ticks(pid) {
+            Some(t) => format!("{pid}-{t}"),
+            None => pid.to_string(),
+        }
+    })
+}
+
+/// The state and start time (clock ticks after boot) of process `pid` from `/proc/PID/stat`: the state
+/// follows the command name in parentheses (`PID (comm) S ...`), the start time is field 22.
+fn proc_stat(pid: u32) -> Option<(char, Option<u64>)> {
+    let stat = fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    let (_, rest) = stat.rsplit_once(')')?;
+    let mut fields = rest.split_whitespace();
+    let state = fields.next()?.chars().next()?;
+    // `rest` starts at field 3 (the state): field 22 is 19 further on.
+    let start = fields.nth(18).and_then(|f| f.parse().ok());
+    Some((state, start))
+}
+
+fn start_ticks(pid: u32) -> Option<u64> {
+    if !cfg!(target_os = "linux") {
+        return None;
+    }
+    proc_stat(pid)?.1
+}
+
+/// Whether the process that tagged a staging file `pid` (and, when the tag has it, `start` ticks) is
+/// gone (Linux: no `/proc/PID`, a zombie waiting to be reaped, or a process of that PID started at
+/// another time; elsewhere nothing is known to be gone).
+fn process_gone(pid: u32, start: Option<u64>) -> bool {
     if !cfg!(target_os = "linux") || !Path::new("/proc/self").exists() {
         return false;
     }
-    match fs::read_to_string(format!("/proc/{pid}/stat")) {
-        // The state follows the command name in parentheses: `PID (comm) S ...`.
-        Ok(stat) => stat
-            .rsplit_once(')')
-            .and_then(|(_, rest)| rest.trim_start().chars().next())
-            .is_some_and(|state| state == 'Z' || state == 'X'),
-        Err(_) => true,
+    match proc_stat(pid) {
+        Some((state, now)) => {
+            state == 'Z' || state == 'X' || matches!((start, now), (Some(a), Some(b)) if a != b)
+        }
+        None => true,
     }
 }
 
 /// Clear what a run that died (killed, or the machine stopped) left beside `final_path` (named `name`
-/// in `parent`): its staging folder `.NAME.partial-PID` is removed; its `.NAME.old-PID` (the previous
+/// in `parent`): its staging folder `.NAME.partial-TAG` is removed; its `.NAME.old-TAG` (the previous
 /// result, moved aside just before the new one was to come in) is put back if no result came in, else
-/// removed. Folders of processes still alive are left to them.
+/// removed. TAG is [`process_tag`]'s `PID-START` (or an older run's `PID`). Folders of processes still
+/// alive are left to them.
 fn recover_stale(parent: &Path, name: &str, final_path: &Path) -> Result<()> {
     let Ok(entries) = fs::read_dir(parent) else {
         return Ok(());
@@ -178,15 +212,22 @@ fn recover_stale(parent: &Path, name: &str, final_path: &Path) -> Result<()> {
         else {
             continue;
         };
-        let (is_old, pid) = match (rest.strip_prefix("partial-"), rest.strip_prefix("old-")) {
-            (Some(pid), _) => (false, pid),
-            (_, Some(pid)) => (true, pid),
+        let (is_old, tag) = match (rest.strip_prefix("partial-"), rest.strip_prefix("old-")) {
+            (Some(tag), _) => (false, tag),
+            (_, Some(tag)) => (true, tag),
             _ => continue,
+        };
+        if tag == process_tag() {
+            continue;
+        }
+        let (pid, start) = match tag.split_once('-') {
+            Some((p, s)) => (p, s.parse::<u64>().ok()),
+            None => (tag, None),
         };
         let Ok(pid) = pid.parse::<u32>() else {
             continue;
         };
-        if pid == std::process::id() || !process_gone(pid) {
+        if !process_gone(pid, start) {
             continue;
         }
         let stale = entry.path();
@@ -214,7 +255,7 @@ pub fn write_file_atomic(path: &Path, text: &str) -> Result<()> {
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
-    let tmp = path.with_file_name(format!(".{name}.partial-{}", std::process::id()));
+    let tmp = path.with_file_name(format!(".{name}.partial-{}", process_tag()));
     if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
         fs::create_dir_all(parent).map_err(Error::io(parent))?;
     }

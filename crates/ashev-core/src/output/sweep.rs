@@ -58,7 +58,7 @@ pub fn write_sweep_csv(
 ) -> Result<PathBuf> {
     std::fs::create_dir_all(dir).map_err(Error::io(dir))?;
     let path = dir.join("sweep.csv");
-    let tmp = dir.join(format!(".sweep.csv.partial-{}", std::process::id()));
+    let tmp = dir.join(format!(".sweep.csv.partial-{}", super::process_tag()));
     let write = || -> Result<()> {
         let mut w = csv::Writer::from_path(&tmp).map_err(|e| csv_error(&tmp, e))?;
         w.write_record(sweep_header(sweep))
