@@ -401,3 +401,18 @@ fn perf_cli_refuses_bad_input() {
     );
     std::fs::remove_dir_all(&out).ok();
 }
+
+/// A motor too small to generate the HEV's 700 W of electrical accessories at 55 mph gives no
+/// "engine alone" grade (the battery would pay for them); a 1 W motor reported 6.16 %, better than the
+/// conventional car. The shipped motor carries them and has its grade.
+#[test]
+fn a_motor_that_cannot_carry_the_accessories_has_no_engine_alone_grade() {
+    let grade = |pt: &str| perf_of(&scenario(pt))[0].grade_at_55mph_pct;
+    assert_eq!(grade("parallel_hev: {motor_power_kw: 0.001}"), None);
+    let hev = grade("parallel_hev: {}").expect("the shipped HEV holds a grade");
+    let conv = grade("conventional: {}").expect("the conventional car holds a grade");
+    assert!(
+        hev > 0.0 && conv > 0.0,
+        "HEV {hev} %, conventional {conv} %"
+    );
+}

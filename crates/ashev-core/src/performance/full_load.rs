@@ -116,14 +116,16 @@ impl FullLoad {
     /// Tractive force and equivalent mass in gear `gear` at speed `v` with the engine alone, which also
     /// carries the HEV's electrical accessories through the motor as a generator (the battery cannot
     /// for 20 minutes): the shaft torque less the generating torque whose electrical output is the
-    /// accessory load ([`generating_torque_n_m`]).
-    pub fn engine_alone(&self, gear: usize, speed_m_per_s: f64) -> GearForce {
+    /// accessory load ([`generating_torque_n_m`]). None where the motor cannot generate that load at
+    /// this speed (a motor too small for the accessories): the battery would pay, and the engine is not
+    /// alone.
+    pub fn engine_alone(&self, gear: usize, speed_m_per_s: f64) -> Option<GearForce> {
         let w_in = self.shaft_speed_rad_per_s(gear, speed_m_per_s);
         let (mut t, engaged) = self.engine_shaft_torque_n_m(w_in);
         if let Some(e) = self.powertrain.electric() {
-            t = (t - generating_torque_n_m(e, w_in, e.accessory_elec_power_w())).max(0.0);
+            t = (t - generating_torque_n_m(e, w_in, e.accessory_elec_power_w())?).max(0.0);
         }
-        self.gear_force(gear, t, engaged)
+        Some(self.gear_force(gear, t, engaged))
     }
 
     fn gear_force(&self, gear: usize, shaft_torque_n_m: f64, engaged: bool) -> GearForce {
@@ -155,17 +157,25 @@ impl FullLoad {
 
 /// The shaft torque (N·m, ≥ 0) the motor must absorb as a generator at shaft speed `w_in` for its
 /// electrical output to be `power_w`: bisection on the motor's electrical power map, within its
-/// continuous generating limit (at that limit if even the limit gives less; 0 at a standstill).
-pub fn generating_torque_n_m(e: &Electric, shaft_speed_rad_per_s: f64, power_w: f64) -> f64 {
+/// continuous generating limit; 0 at a standstill or for no load). None if even the limit gives less
+/// than `power_w`.
+pub fn generating_torque_n_m(
+    e: &Electric,
+    shaft_speed_rad_per_s: f64,
+    power_w: f64,
+) -> Option<f64> {
     let k = e.coupler_ratio();
     let w_m = k * shaft_speed_rad_per_s;
     if power_w <= 0.0 || w_m <= 0.0 {
-        return 0.0;
+        return Some(0.0);
     }
     let t_limit = -e.motor().torque_min_n_m(w_m);
     let output = |t: f64| -e.motor().electrical_power_w(w_m, -t);
-    if output(t_limit) <= power_w {
-        return t_limit * k;
+    if output(t_limit) < power_w {
+        return None;
+    }
+    if output(t_limit) == power_w {
+        return Some(t_limit * k);
     }
     let (mut lo, mut hi) = (0.0, t_limit);
     for _ in 0..60 {
@@ -176,5 +186,5 @@ pub fn generating_torque_n_m(e: &Electric, shaft_speed_rad_per_s: f64, power_w: 
             hi = mid;
         }
     }
-    hi * k
+    Some(hi * k)
 }

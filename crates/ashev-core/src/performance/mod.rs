@@ -87,7 +87,8 @@ pub struct Performance {
     /// Maximum speed on the level, km/h.
     pub max_speed_kmh: f64,
     /// Steepest grade held at 55 mph by the engine alone, % (None: the engine cannot hold 55 mph on the
-    /// level).
+    /// level, or the HEV's motor cannot generate the electrical accessories' load at 55 mph, so the
+    /// battery would pay and the engine is not alone).
     pub grade_at_55mph_pct: Option<f64>,
     /// The gear (1 = first) that holds that grade.
     pub grade_at_55mph_gear: Option<u32>,

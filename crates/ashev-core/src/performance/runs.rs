@@ -133,7 +133,8 @@ fn top_of_gear(car: &FullLoad, g: usize, excess: impl Fn(f64) -> f64) -> f64 {
 }
 
 /// The steepest grade the engine alone holds at speed `v`, and the gear (0 = first) that holds it
-/// (see the module docs); None if no gear holds `v` on the level. A force above `R` would hold any
+/// (see the module docs); None if no gear holds `v` on the level, or if in no gear the HEV's motor can
+/// generate the electrical accessories' load (the battery would pay for them). A force above `R` would hold any
 /// slope; the formula ends at `A = R`, which is what is then reported (no car of the allowed inputs
 /// comes near: it takes more tractive force than the car's weight).
 pub fn grade_at(car: &FullLoad, speed_m_per_s: f64) -> Option<(f64, usize)> {
@@ -143,9 +144,9 @@ pub fn grade_at(car: &FullLoad, speed_m_per_s: f64) -> Option<(f64, usize)> {
     let r = weight * (1.0 + c_rr * c_rr).sqrt();
     (0..car.gear_count())
         .filter(|&g| !car.over_speed(g, speed_m_per_s))
-        .map(|g| {
+        .filter_map(|g| {
             let aero = l.half_rho_cda_kg_per_m * speed_m_per_s * speed_m_per_s;
-            (car.engine_alone(g, speed_m_per_s).tractive_n - aero, g)
+            Some((car.engine_alone(g, speed_m_per_s)?.tractive_n - aero, g))
         })
         .filter(|(a, _)| *a >= weight * c_rr)
         .max_by(|a, b| a.0.total_cmp(&b.0))

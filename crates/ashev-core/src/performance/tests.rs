@@ -67,7 +67,7 @@ fn generating_torque_returns_the_accessory_power() {
     .unwrap();
     let e = pt.electric().unwrap();
     let w_in = 300.0;
-    let t = full_load::generating_torque_n_m(e, w_in, 700.0);
+    let t = full_load::generating_torque_n_m(e, w_in, 700.0).unwrap();
     assert!(t > 0.0);
     let p = e.motor_power_w(w_in, -t);
     assert!((p + 700.0).abs() < 1e-6 * 700.0, "motor power {p} W");
