@@ -13,6 +13,8 @@ use std::path::Path;
 #[derive(Debug)]
 pub(crate) struct CsvTable {
     file: String,
+    /// The field separator the file was split at (one ASCII byte).
+    separator: u8,
     header: csv::StringRecord,
     rows: Vec<(u64, csv::StringRecord)>,
 }
@@ -21,12 +23,22 @@ impl CsvTable {
     /// Read and split the file at `path` (named by its display form in errors); [`Error::Io`] if it
     /// cannot be read.
     pub(crate) fn read(path: &Path) -> Result<CsvTable> {
+        CsvTable::read_with(path, b',')
+    }
+
+    /// [`CsvTable::read`] with fields separated by `separator` (one ASCII byte) instead of `,`.
+    pub(crate) fn read_with(path: &Path, separator: u8) -> Result<CsvTable> {
         let text = crate::input::read_text(path, crate::input::FileKind::Csv)?;
-        CsvTable::parse(&text, &path.display().to_string())
+        CsvTable::parse_with(&text, &path.display().to_string(), separator)
     }
 
     /// Split `text`, which came from `file`. Every data row must have as many fields as the header.
     pub(crate) fn parse(text: &str, file: &str) -> Result<CsvTable> {
+        CsvTable::parse_with(text, file, b',')
+    }
+
+    /// [`CsvTable::parse`] with fields separated by `separator` (one ASCII byte) instead of `,`.
+    pub(crate) fn parse_with(text: &str, file: &str, separator: u8) -> Result<CsvTable> {
         let err = |field: String, message: String| Error::Data {
             file: file.to_string(),
             field,
@@ -35,6 +47,7 @@ impl CsvTable {
         let text = text.trim_start_matches('\u{feff}');
         let mut rdr = csv::ReaderBuilder::new()
             .comment(Some(b'#'))
+            .delimiter(separator)
             .trim(csv::Trim::All)
             .flexible(true)
             .has_headers(false)
@@ -84,6 +97,7 @@ impl CsvTable {
         })?;
         Ok(CsvTable {
             file: file.to_string(),
+            separator,
             header,
             rows,
         })
@@ -110,6 +124,39 @@ impl CsvTable {
                 self.header.len()
             )
         }
+    }
+
+    /// Why a header may not hold the columns looked for, if it reads as another separator's: one field
+    /// that splits at one of [`SEPARATORS`] (not the one in use) into several. The message names the
+    /// separator found and the fields it gives (if they read as column names), e.g. "the header is one
+    /// field that splits at ';' into 2 (time_s, speed_kmh): the file looks separated by ';', not ','";
+    /// with it, the separator as written in a scenario (`';'`), for the caller's advice.
+    pub(crate) fn separator_hint(&self) -> Option<(String, &'static str)> {
+        if self.header.len() != 1 {
+            return None;
+        }
+        let field = self.header.get(0)?;
+        SEPARATORS
+            .iter()
+            .filter(|&&(c, _)| c != self.separator)
+            .find_map(|&(c, written)| {
+                let parts: Vec<&str> = field.split(c as char).map(str::trim).collect();
+                if parts.len() < 2 {
+                    return None;
+                }
+                let shown = if parts.len() <= 16 && parts.iter().all(|p| name_like(p)) {
+                    format!(" ({})", parts.join(", "))
+                } else {
+                    String::new()
+                };
+                let used = (self.separator as char).escape_default();
+                let message = format!(
+                    "the header is one field that splits at {written} into {}{shown}: the file looks \
+                     separated by {written}, not '{used}'",
+                    parts.len()
+                );
+                Some((message, written))
+            })
     }
 
     /// The number of data rows.
@@ -146,6 +193,15 @@ impl CsvTable {
         }
     }
 }
+
+/// The separators a header is tried with when it does not split at the one in use, each as written in
+/// a scenario (YAML): `;`, a tab, `|`, `,`.
+const SEPARATORS: [(u8, &str); 4] = [
+    (b';', "';'"),
+    (b'\t', "\"\\t\""),
+    (b'|', "'|'"),
+    (b',', "','"),
+];
 
 /// Whether a header field reads as a column name (echoed in messages; anything else is not).
 fn name_like(h: &str) -> bool {

@@ -10,12 +10,17 @@ use crate::error::Result;
 pub(super) fn parse_csv(text: &str, file: &str) -> Result<(Vec<f64>, Vec<f64>)> {
     let csv = CsvTable::parse(text, file)?;
     let time_col = csv.column("time_s").ok_or_else(|| {
+        let hint = csv
+            .separator_hint()
+            .map(|(hint, _)| format!("{hint}; a cycle CSV is separated by ',' (write it so)"));
         csv.error(
             "header",
-            format!(
-                "needs a `time_s` column; found columns: {}",
-                csv.columns_listed()
-            ),
+            hint.unwrap_or_else(|| {
+                format!(
+                    "needs a `time_s` column; found columns: {}",
+                    csv.columns_listed()
+                )
+            }),
         )
     })?;
     let allowed = SPEED_COLUMNS.map(|(name, _)| name).join(", ");

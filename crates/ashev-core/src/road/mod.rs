@@ -6,10 +6,12 @@
 //! into a [`Road`] whose [`Road::height_m`] is allocation-free.
 //!
 //! `spec.rs` is what the user writes, `profile.rs` the built road, `iso8608.rs` the random road's
-//! synthesis and `csv.rs` the measured profile, `shape.rs` what every kind shares (the sides, the lead-in ramp).
+//! synthesis and `csv.rs` the measured profile, `measured.rs` what a measured profile's spec adds (column map, units,
+//! separator, what the road is past its end), `shape.rs` what every kind shares (the sides, the lead-in ramp).
 
 mod csv;
 mod iso8608;
+mod measured;
 mod profile;
 mod shape;
 mod spec;
@@ -20,6 +22,7 @@ pub use spec::{
     RoadSamples, RoadSpec, SineSpec, MAX_POINTS, ROAD_KINDS,
 };
 
+pub use measured::{PastEnd, RoadColumn, RoadColumns};
 pub use shape::Side;
 
 #[cfg(test)]

@@ -70,7 +70,7 @@ impl Road {
             ),
             RoadSpec::Sine(s) => Profile::Sine(s.clone()),
             RoadSpec::Iso8608(i) => Profile::Grid(Grid::new(i, length_m)),
-            RoadSpec::Csv(c) => Profile::Table(read_profile(&base_dir.join(&c.path))?),
+            RoadSpec::Csv(c) => Profile::Table(read_profile(&base_dir.join(&c.path), c)?),
             RoadSpec::Samples(p) => {
                 let misuse = |inv: Invalid| {
                     let inv = inv.within("samples").within("road");
@@ -79,7 +79,7 @@ impl Road {
                 // Checked by `validate` above: only the tracks are looked up again.
                 let z = p.tracks().map_err(misuse)?;
                 let z = z.into_iter().map(|(_, z)| z.to_vec()).collect();
-                Profile::Table(table(p.distance_m.clone(), z).map_err(misuse)?)
+                Profile::Table(table(p.distance_m.clone(), z, p.past_end).map_err(misuse)?)
             }
         };
         let same_tracks = match &profile {
@@ -93,6 +93,15 @@ impl Road {
             profile,
             same_tracks,
         })
+    }
+
+    /// Where a measured road (CSV or samples) ends, m: its last point's distance; None for the other
+    /// kinds, which go on (the ISO 8608 road repeats its grid, documented in docs/MODEL.md §5.4).
+    pub fn end_m(&self) -> Option<f64> {
+        match &self.profile {
+            Profile::Table(t) => Some(t.end_m()),
+            _ => None,
+        }
     }
 
     /// Heights of both tracks `[left, right]` at `x_m`, m: `[height_m(Left, x_m), height_m(Right, x_m)]`,

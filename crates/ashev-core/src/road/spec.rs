@@ -1,5 +1,6 @@
 //! What the user writes under `road:`: one kind per road, checked by [`RoadSpec::validate`].
 
+use super::measured::{PastEnd, RoadColumns};
 use crate::check;
 use crate::check::num;
 use crate::error::Invalid;
@@ -250,14 +251,38 @@ impl Iso8608Spec {
 }
 
 /// Profile from a CSV file with columns `distance_m` and either `height_m` (both tracks) or `left_m` and
-/// `right_m`; `#` starts a comment line. Distances strictly increasing. The road is 0 m before the first
-/// point (and at x <= 0), linear between points, and holds the last value beyond the last point; a
-/// non-zero first height is therefore a step, so start a profile at 0 m height.
+/// `right_m` (or the columns and units `columns` names); `#` starts a comment line. Distances strictly
+/// increasing. The road is 0 m before the first point (and at x <= 0) and linear between points; a
+/// non-zero first height is therefore a step, so start a profile at 0 m height. A profile shorter than
+/// the distance the cycle drives is refused unless `past_end` says what the road is past its last point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct CsvRoadSpec {
     /// The file, relative to the scenario file's folder (or absolute). Required.
     pub path: PathBuf,
+    /// The columns and their units, for a header other than `distance_m`, `height_m` (or `left_m`,
+    /// `right_m`) in metres. Omitted: those names, in metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub columns: Option<RoadColumns>,
+    /// The field separator, one character: `,` (default), `;`, `"\t"` (tab), `|`, ...
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub separator: Option<char>,
+    /// What the road is past its last point: `repeat`, `hold` or `flat`. Omitted: a profile shorter
+    /// than the distance the cycle drives is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub past_end: Option<PastEnd>,
+}
+
+impl CsvRoadSpec {
+    /// A CSV road at `path` with the default columns, separator and no `past_end`.
+    pub fn at(path: impl Into<PathBuf>) -> Self {
+        Self {
+            path: path.into(),
+            columns: None,
+            separator: None,
+            past_end: None,
+        }
+    }
 }
 
 /// A road profile's points written in the scenario: the columns of a road CSV ([`CsvRoadSpec`]), as
@@ -277,6 +302,10 @@ pub struct RoadSamples {
     /// Heights of the right track, m (with `left_m`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub right_m: Option<Vec<f64>>,
+    /// What the road is past its last point: `repeat`, `hold` or `flat`. Omitted: a profile shorter
+    /// than the distance the cycle drives is refused.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub past_end: Option<PastEnd>,
 }
 
 /// Most points a road written in the scenario may hold (`road: {samples: ...}`); a longer measured
@@ -338,7 +367,8 @@ impl RoadSpec {
     /// mapping, e.g. "bumps.height_m" or "iso8608.class".
     pub fn validate(&self) -> Result<(), Invalid> {
         match self {
-            RoadSpec::Flat | RoadSpec::Csv(_) => Ok(()),
+            RoadSpec::Flat => Ok(()),
+            RoadSpec::Csv(c) => validate_csv(c).map_err(|e| e.within("csv")),
             RoadSpec::Samples(p) => p.check().map_err(|e| e.within("samples")),
             RoadSpec::Bumps(b) => validate_bumps(b).map_err(|e| e.within("bumps")),
             RoadSpec::Sine(s) => validate_sine(s).map_err(|e| e.within("sine")),
@@ -383,14 +413,46 @@ impl RoadSpec {
                 }
                 s
             }
-            RoadSpec::Csv(c) => format!("CSV {}", c.path.display()),
-            RoadSpec::Samples(p) => format!(
-                "{} points over {} m",
-                p.distance_m.len(),
-                num(p.distance_m.last().copied().unwrap_or(0.0))
+            RoadSpec::Csv(c) => with_past_end(format!("CSV {}", c.path.display()), c.past_end),
+            RoadSpec::Samples(p) => with_past_end(
+                format!(
+                    "{} points over {} m",
+                    p.distance_m.len(),
+                    num(p.distance_m.last().copied().unwrap_or(0.0))
+                ),
+                p.past_end,
             ),
         }
     }
+
+    /// What a measured road (CSV or samples) is past its last point, if the spec says; None for the
+    /// other kinds and for a measured road that does not say.
+    pub fn past_end(&self) -> Option<PastEnd> {
+        match self {
+            RoadSpec::Csv(c) => c.past_end,
+            RoadSpec::Samples(p) => p.past_end,
+            _ => None,
+        }
+    }
+}
+
+/// A measured road's description with what it is past its end, if given (e.g. "CSV a.csv, past its
+/// end: repeat"): the run's summary names it.
+fn with_past_end(desc: String, past_end: Option<PastEnd>) -> String {
+    match past_end {
+        Some(p) => format!("{desc}, past its end: {}", p.name()),
+        None => desc,
+    }
+}
+
+fn validate_csv(c: &CsvRoadSpec) -> Result<(), Invalid> {
+    if let Some(cols) = &c.columns {
+        cols.check().map_err(|e| e.within("columns"))?;
+    }
+    if let Some(sep) = c.separator {
+        super::measured::separator_byte(sep)?;
+    }
+    Ok(())
 }
 
 fn validate_bumps(b: &BumpsSpec) -> Result<(), Invalid> {

@@ -30,7 +30,7 @@ fn temp_csv(name: &str, text: &str) -> PathBuf {
 }
 
 fn build_csv(path: &str, base_dir: &Path) -> Road {
-    let spec = RoadSpec::Csv(CsvRoadSpec { path: path.into() });
+    let spec = RoadSpec::Csv(CsvRoadSpec::at(path));
     Road::build(&spec, 1.0, base_dir).unwrap()
 }
 
@@ -358,7 +358,7 @@ fn csv_profiles_read_interpolate_and_report_rows() {
     ];
     for (tag, text, want_field, want_msg) in cases {
         let path = temp_csv(tag, text);
-        let spec = RoadSpec::Csv(CsvRoadSpec { path: path.clone() });
+        let spec = RoadSpec::Csv(CsvRoadSpec::at(path.clone()));
         match Road::build(&spec, 1.0, Path::new("/nonexistent")) {
             Err(Error::Data {
                 file,
@@ -378,9 +378,7 @@ fn csv_profiles_read_interpolate_and_report_rows() {
     let example = build_csv("speed_table.csv", &dir);
     assert_eq!(example.height_m(Side::Left, 33.0), 0.075);
     assert!((example.height_m(Side::Right, 30.75) - 0.0375).abs() < 1e-15);
-    let missing = RoadSpec::Csv(CsvRoadSpec {
-        path: "no-such-road.csv".into(),
-    });
+    let missing = RoadSpec::Csv(CsvRoadSpec::at("no-such-road.csv"));
     assert!(matches!(
         Road::build(&missing, 1.0, &dir),
         Err(Error::Io { .. })
@@ -430,5 +428,56 @@ fn csv_reader_counts_every_line_it_skips() {
     match crate::csv_table::CsvTable::parse("# only a comment\n\n", "e.csv") {
         Err(Error::Data { field, .. }) => assert_eq!(field, "header"),
         other => panic!("expected a data error, got {other:?}"),
+    }
+}
+
+/// Past its last point a measured road is what `past_end` says: the profile again from its first
+/// point (repeat), its last height (hold, and without the option) or 0 m (flat).
+#[test]
+fn past_end_repeats_holds_or_flattens_a_measured_road() {
+    let road = |past: &str| {
+        build(
+            &format!("samples: {{distance_m: [2, 4, 6], height_m: [0.0, 0.02, 0.01]{past}}}"),
+            20.0,
+        )
+    };
+    let (repeat, hold, flat, none) = (
+        road(", past_end: repeat"),
+        road(", past_end: hold"),
+        road(", past_end: flat"),
+        road(""),
+    );
+    // Inside the profile all four are the same; 0 m before its first point.
+    for x in [1.0, 2.0, 3.0, 4.5, 5.9] {
+        let h = none.height_m(Side::Left, x);
+        for r in [&repeat, &hold, &flat] {
+            assert_eq!(r.height_m(Side::Left, x), h, "x = {x}");
+        }
+    }
+    assert_eq!(none.height_m(Side::Left, 1.0), 0.0);
+    // Period 4 m from x0 = 2 m: 7 m is 3 m, 11.5 m is 3.5 m (half-way up to 0.02 m: 0.015 m).
+    assert_eq!(repeat.height_m(Side::Left, 6.0), 0.0);
+    assert!((repeat.height_m(Side::Left, 7.0) - 0.01).abs() < 1e-15);
+    assert!((repeat.height_m(Side::Left, 11.5) - 0.015).abs() < 1e-15);
+    assert_eq!(hold.height_m(Side::Left, 50.0), 0.01);
+    assert_eq!(none.height_m(Side::Left, 50.0), 0.01);
+    assert_eq!(flat.height_m(Side::Left, 6.0), 0.0);
+    assert_eq!(flat.height_m(Side::Left, 50.0), 0.0);
+    assert_eq!(repeat.end_m(), Some(6.0));
+    assert_eq!(build("flat: {}", 10.0).end_m(), None);
+}
+
+/// A separator that is a letter, digit, quote, '#', '.', '-', '+' or line break would split numbers or
+/// comments: refused, naming the field.
+#[test]
+fn a_separator_that_would_split_numbers_is_refused() {
+    for bad in ["'.'", "'-'", "'#'", "'e'", "'7'", "'\"'"] {
+        let spec = yaml(&format!("csv: {{path: a.csv, separator: {bad}}}")).unwrap();
+        let e = spec.validate().unwrap_err();
+        assert_eq!(e.field, "csv.separator", "{bad}");
+    }
+    for good in ["';'", "\"\\t\"", "'|'", "','", "' '"] {
+        let spec = yaml(&format!("csv: {{path: a.csv, separator: {good}}}")).unwrap();
+        assert!(spec.validate().is_ok(), "{good}");
     }
 }

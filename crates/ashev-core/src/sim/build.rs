@@ -75,6 +75,8 @@ pub(super) fn build(
                     _ => Refused::Located(e),
                 })?,
             };
+            let driven_m = cycle.distance_m(steps as f64 * spec.simulation.dt_s);
+            check_road_long_enough(road_spec, &road, driven_m)?;
             Some((model, road, reach))
         }
         _ => None,
@@ -89,6 +91,30 @@ pub(super) fn build(
         ride,
         powertrain,
     })
+}
+
+/// A measured road (CSV or samples) must reach as far as the front wheels drive (`driven_m`, m), unless
+/// its spec says what it is past its end (`past_end`): else the run would describe a road the user did
+/// not give. Refused at the road's `past_end` (the field to add), naming both lengths.
+fn check_road_long_enough(spec: &RoadSpec, road: &Road, driven_m: f64) -> Result<(), Refused> {
+    let (Some(end_m), None) = (road.end_m(), spec.past_end()) else {
+        return Ok(());
+    };
+    if end_m >= driven_m {
+        return Ok(());
+    }
+    let kind = match spec {
+        RoadSpec::Samples(_) => "samples",
+        _ => "csv",
+    };
+    Err(Refused::At(
+        FieldPath::root().key("road").key(kind),
+        format!(
+            "the road ends at {} m but the cycle drives {driven_m:.1} m; give past_end: repeat, hold \
+             or flat to say what the road is past its end, or a road as long as the drive",
+            crate::check::num(end_m),
+        ),
+    ))
 }
 
 /// The fewest steps per wavelength of a sine road at the cycle's top speed. Sampling needs two
