@@ -240,3 +240,43 @@ fn a_missing_column_or_the_wrong_separator_is_one_located_line_exit_2_nothing_wr
     assert!(e.contains("map.yaml:5:"), "{e}");
     std::fs::remove_dir_all(&d).unwrap();
 }
+
+/// `ashev road` names the class an ISO 8608 road of a scenario was made as, per track, and refuses a
+/// profile too short to classify: one line, exit 2.
+#[test]
+fn ashev_road_classifies_a_scenarios_iso_road_and_refuses_a_short_csv() {
+    let d = dir("classify");
+    let file = d.join("iso.yaml");
+    std::fs::write(
+        &file,
+        "version: 1\nvehicle: {base: small_car}\nroad: {iso8608: {class: D, seed: 7}}\ncycle: {constant: {speed_kmh: 40, duration_s: 2}}\n",
+    )
+    .unwrap();
+    let out = bin().args(["road", "--json"]).arg(&file).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = v.as_array().unwrap();
+    assert_eq!(rows.len(), 2, "{v}");
+    for r in rows {
+        assert_eq!(r["class"], "D", "{r}");
+        let g = r["g_d_n0_m3"].as_f64().unwrap();
+        assert!((g / 1024e-6 - 1.0).abs() < 0.1, "{r}");
+    }
+    // 30 m sampled every 0.05 m: 601 points.
+    std::fs::write(
+        d.join("short.csv"),
+        "distance_m,height_m\n0,0\n10,0.01\n30,0\n",
+    )
+    .unwrap();
+    let out = bin().arg("road").arg(d.join("short.csv")).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+    assert!(err.contains("profile: needs at least 1024 points"), "{err}");
+    std::fs::remove_dir_all(&d).unwrap();
+}

@@ -21,6 +21,7 @@ use stdout::say;
 mod modes;
 mod perf;
 mod report_cmd;
+mod road_cmd;
 mod schema;
 mod table;
 mod validate;
@@ -115,6 +116,21 @@ enum Command {
     List,
     /// Write the JSON Schema of scenario files to standard output (for editors: yaml-language-server).
     Schema,
+    /// The ISO 8608 class of a road: a road CSV, or each road of a scenario file. Per track the
+    /// displacement PSD (Welch), the fitted G_d(n0) and waviness, and the class.
+    Road {
+        /// A road CSV (`distance_m`, `height_m` or `left_m`, `right_m`) or a scenario file (YAML).
+        file: PathBuf,
+        /// Sampling step of the profile, m.
+        #[arg(long, default_value_t = 0.05)]
+        spacing_m: f64,
+        /// Length of a synthetic road sampled (from 25 m on), m; a measured one is sampled over its points.
+        #[arg(long, default_value_t = 3000.0)]
+        length_m: f64,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Print each variant's ride modes: natural and damped frequency, damping ratio, shape.
     Modes {
         /// Scenario files (YAML), or `builtin:NAME`.
@@ -188,6 +204,12 @@ fn main() -> ExitCode {
             say!("{}", (schema::render()).trim_end_matches('\n'));
             ExitCode::SUCCESS
         }
+        Command::Road {
+            file,
+            spacing_m,
+            length_m,
+            json,
+        } => road_cmd::road(&file, spacing_m, length_m, json),
         Command::Modes { files } => match load_all(&files, None) {
             Ok(scenarios) => {
                 for s in &scenarios {

@@ -7,8 +7,10 @@
 //!
 //! `spec.rs` is what the user writes, `profile.rs` the built road, `iso8608.rs` the random road's
 //! synthesis and `csv.rs` the measured profile, `measured.rs` what a measured profile's spec adds (column map, units,
-//! separator, what the road is past its end), `shape.rs` what every kind shares (the sides, the lead-in ramp).
+//! separator, what the road is past its end), `classify.rs` the ISO 8608 class of any
+//! profile (Welch PSD, fitted G_d(n0) and waviness), `shape.rs` what every kind shares (the sides, the lead-in ramp).
 
+mod classify;
 mod csv;
 mod iso8608;
 mod measured;
@@ -16,6 +18,9 @@ mod profile;
 mod shape;
 mod spec;
 
+pub use classify::{
+    class_of, classify, classify_road, Classification, ISO_BAND_CYCLES_PER_M, N0_CYCLES_PER_M,
+};
 pub use profile::Road;
 pub use spec::{
     BumpTracks, BumpsSpec, CsvRoadSpec, FlatSpec, Iso8608Spec, IsoClass, IsoTracks, RawRoadSpec,

@@ -95,6 +95,11 @@ impl Road {
         })
     }
 
+    /// Whether one profile serves both tracks (no roll input).
+    pub fn same_tracks(&self) -> bool {
+        self.same_tracks
+    }
+
     /// Where a measured road (CSV or samples) ends, m: its last point's distance; None for the other
     /// kinds, which go on (the ISO 8608 road repeats its grid, documented in docs/MODEL.md §5.4).
     pub fn end_m(&self) -> Option<f64> {

@@ -481,3 +481,74 @@ fn a_separator_that_would_split_numbers_is_refused() {
         assert!(spec.validate().is_ok(), "{good}");
     }
 }
+
+/// ISO 8608 roads made by ashev classify as the class they were made as, for every class A-H and 20
+/// seeds each, with the fitted G_d(n0) within 10 % of the class's value and a waviness near 2 (the
+/// synthesis's slope): the profile sampled at its grid's points over 3 km past the fade-in.
+#[test]
+fn synthetic_iso_roads_classify_as_their_own_class() {
+    let classes = [
+        IsoClass::A,
+        IsoClass::B,
+        IsoClass::C,
+        IsoClass::D,
+        IsoClass::E,
+        IsoClass::F,
+        IsoClass::G,
+        IsoClass::H,
+    ];
+    let mut worst = 0.0f64;
+    for class in classes {
+        for seed in 1..=20 {
+            let road = iso(&format!("{class:?}"), seed, "identical", 3020.0);
+            let z: Vec<f64> = (400..60_400)
+                .map(|j| road.height_m(Side::Left, j as f64 * 0.05))
+                .collect();
+            let c = classify(&z, 0.05).unwrap();
+            let err = c.g_d_n0_m3 / class.g_d_n0_m3() - 1.0;
+            worst = worst.max(err.abs());
+            assert_eq!(c.class, class, "class {class:?} seed {seed}: {c:?}");
+            assert!(
+                err.abs() < 0.10,
+                "class {class:?} seed {seed}: G_d(n0) off by {err}"
+            );
+            assert!(
+                (c.waviness - 2.0).abs() < 0.1,
+                "class {class:?} seed {seed}: w = {}",
+                c.waviness
+            );
+        }
+    }
+    eprintln!(
+        "largest |G_d(n0) error| over 160 roads: {:.2} %",
+        100.0 * worst
+    );
+}
+
+/// The class ranges: each class's geometric mean lies in it, and its bounds (factor 2 either side) are
+/// the next class's.
+#[test]
+fn class_ranges_are_a_factor_4_wide_around_the_means() {
+    assert_eq!(class_of(16e-6), IsoClass::A);
+    assert_eq!(class_of(1e-9), IsoClass::A);
+    assert_eq!(class_of(31.9e-6), IsoClass::A);
+    assert_eq!(class_of(32e-6), IsoClass::B);
+    assert_eq!(class_of(256e-6), IsoClass::C);
+    assert_eq!(class_of(511e-6), IsoClass::C);
+    assert_eq!(class_of(512e-6), IsoClass::D);
+    assert_eq!(class_of(262_144e-6), IsoClass::H);
+    assert_eq!(class_of(1.0), IsoClass::H);
+}
+
+/// A profile too short to classify is refused with its length, not classified.
+#[test]
+fn a_short_profile_is_not_classified() {
+    let e = classify(&[0.0; 500], 0.05).unwrap_err();
+    assert_eq!(e.field, "profile");
+    assert!(
+        e.message.contains("needs at least 1024 points"),
+        "{}",
+        e.message
+    );
+    assert_eq!(classify(&[0.0; 5000], 0.0).unwrap_err().field, "spacing_m");
+}
