@@ -30,7 +30,7 @@ fn temp_csv(name: &str, text: &str) -> PathBuf {
 }
 
 fn build_csv(path: &str, base_dir: &Path) -> Road {
-    let spec = RoadSpec::Csv(CsvRoadSpec { path: path.into() });
+    let spec = RoadSpec::Csv(CsvRoadSpec::at(path));
     Road::build(&spec, 1.0, base_dir).unwrap()
 }
 
@@ -358,7 +358,7 @@ fn csv_profiles_read_interpolate_and_report_rows() {
     ];
     for (tag, text, want_field, want_msg) in cases {
         let path = temp_csv(tag, text);
-        let spec = RoadSpec::Csv(CsvRoadSpec { path: path.clone() });
+        let spec = RoadSpec::Csv(CsvRoadSpec::at(path.clone()));
         match Road::build(&spec, 1.0, Path::new("/nonexistent")) {
             Err(Error::Data {
                 file,
@@ -378,9 +378,7 @@ fn csv_profiles_read_interpolate_and_report_rows() {
     let example = build_csv("speed_table.csv", &dir);
     assert_eq!(example.height_m(Side::Left, 33.0), 0.075);
     assert!((example.height_m(Side::Right, 30.75) - 0.0375).abs() < 1e-15);
-    let missing = RoadSpec::Csv(CsvRoadSpec {
-        path: "no-such-road.csv".into(),
-    });
+    let missing = RoadSpec::Csv(CsvRoadSpec::at("no-such-road.csv"));
     assert!(matches!(
         Road::build(&missing, 1.0, &dir),
         Err(Error::Io { .. })
@@ -431,4 +429,126 @@ fn csv_reader_counts_every_line_it_skips() {
         Err(Error::Data { field, .. }) => assert_eq!(field, "header"),
         other => panic!("expected a data error, got {other:?}"),
     }
+}
+
+/// Past its last point a measured road is what `past_end` says: the profile again from its first
+/// point (repeat), its last height (hold, and without the option) or 0 m (flat).
+#[test]
+fn past_end_repeats_holds_or_flattens_a_measured_road() {
+    let road = |past: &str| {
+        build(
+            &format!("samples: {{distance_m: [2, 4, 6], height_m: [0.0, 0.02, 0.01]{past}}}"),
+            20.0,
+        )
+    };
+    let (repeat, hold, flat, none) = (
+        road(", past_end: repeat"),
+        road(", past_end: hold"),
+        road(", past_end: flat"),
+        road(""),
+    );
+    // Inside the profile all four are the same; 0 m before its first point.
+    for x in [1.0, 2.0, 3.0, 4.5, 5.9] {
+        let h = none.height_m(Side::Left, x);
+        for r in [&repeat, &hold, &flat] {
+            assert_eq!(r.height_m(Side::Left, x), h, "x = {x}");
+        }
+    }
+    assert_eq!(none.height_m(Side::Left, 1.0), 0.0);
+    // Period 4 m from x0 = 2 m: 7 m is 3 m, 11.5 m is 3.5 m (half-way up to 0.02 m: 0.015 m).
+    assert_eq!(repeat.height_m(Side::Left, 6.0), 0.0);
+    assert!((repeat.height_m(Side::Left, 7.0) - 0.01).abs() < 1e-15);
+    assert!((repeat.height_m(Side::Left, 11.5) - 0.015).abs() < 1e-15);
+    assert_eq!(hold.height_m(Side::Left, 50.0), 0.01);
+    assert_eq!(none.height_m(Side::Left, 50.0), 0.01);
+    assert_eq!(flat.height_m(Side::Left, 6.0), 0.0);
+    assert_eq!(flat.height_m(Side::Left, 50.0), 0.0);
+    assert_eq!(repeat.end_m(), Some(6.0));
+    assert_eq!(build("flat: {}", 10.0).end_m(), None);
+}
+
+/// A separator that is a letter, digit, quote, '#', '.', '-', '+' or line break would split numbers or
+/// comments: refused, naming the field.
+#[test]
+fn a_separator_that_would_split_numbers_is_refused() {
+    for bad in ["'.'", "'-'", "'#'", "'e'", "'7'", "'\"'"] {
+        let spec = yaml(&format!("csv: {{path: a.csv, separator: {bad}}}")).unwrap();
+        let e = spec.validate().unwrap_err();
+        assert_eq!(e.field, "csv.separator", "{bad}");
+    }
+    for good in ["';'", "\"\\t\"", "'|'", "','", "' '"] {
+        let spec = yaml(&format!("csv: {{path: a.csv, separator: {good}}}")).unwrap();
+        assert!(spec.validate().is_ok(), "{good}");
+    }
+}
+
+/// ISO 8608 roads made by ashev classify as the class they were made as, for every class A-H and 20
+/// seeds each, with the fitted G_d(n0) within 10 % of the class's value and a waviness near 2 (the
+/// synthesis's slope): the profile sampled at its grid's points over 3 km past the fade-in.
+#[test]
+fn synthetic_iso_roads_classify_as_their_own_class() {
+    let classes = [
+        IsoClass::A,
+        IsoClass::B,
+        IsoClass::C,
+        IsoClass::D,
+        IsoClass::E,
+        IsoClass::F,
+        IsoClass::G,
+        IsoClass::H,
+    ];
+    let mut worst = 0.0f64;
+    for class in classes {
+        for seed in 1..=20 {
+            let road = iso(&format!("{class:?}"), seed, "identical", 3020.0);
+            let z: Vec<f64> = (400..60_400)
+                .map(|j| road.height_m(Side::Left, j as f64 * 0.05))
+                .collect();
+            let c = classify(&z, 0.05).unwrap();
+            let err = c.g_d_n0_m3 / class.g_d_n0_m3() - 1.0;
+            worst = worst.max(err.abs());
+            assert_eq!(c.class, class, "class {class:?} seed {seed}: {c:?}");
+            assert!(
+                err.abs() < 0.10,
+                "class {class:?} seed {seed}: G_d(n0) off by {err}"
+            );
+            assert!(
+                (c.waviness - 2.0).abs() < 0.1,
+                "class {class:?} seed {seed}: w = {}",
+                c.waviness
+            );
+        }
+    }
+    eprintln!(
+        "largest |G_d(n0) error| over 160 roads: {:.2} %",
+        100.0 * worst
+    );
+}
+
+/// The class ranges: each class's geometric mean lies in it, and its bounds (factor 2 either side) are
+/// the next class's.
+#[test]
+fn class_ranges_are_a_factor_4_wide_around_the_means() {
+    assert_eq!(class_of(16e-6), IsoClass::A);
+    assert_eq!(class_of(1e-9), IsoClass::A);
+    assert_eq!(class_of(31.9e-6), IsoClass::A);
+    assert_eq!(class_of(32e-6), IsoClass::B);
+    assert_eq!(class_of(256e-6), IsoClass::C);
+    assert_eq!(class_of(511e-6), IsoClass::C);
+    assert_eq!(class_of(512e-6), IsoClass::D);
+    assert_eq!(class_of(262_144e-6), IsoClass::H);
+    assert_eq!(class_of(1.0), IsoClass::H);
+}
+
+/// A profile too short to classify is refused with its length, not classified.
+#[test]
+fn a_short_profile_is_not_classified() {
+    let e = classify(&[0.0; 500], 0.05).unwrap_err();
+    assert_eq!(e.field, "profile");
+    assert!(
+        e.message.contains("needs at least 1024 points"),
+        "{}",
+        e.message
+    );
+    assert_eq!(classify(&[0.0; 5000], 0.0).unwrap_err().field, "spacing_m");
 }
