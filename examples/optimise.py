@@ -6,6 +6,8 @@ skyhook gain C_sky, the active car's spring scale, the SOC band of the fuzzy ene
 edge and its width) and the motor's power. Objectives, all minimised: the ISO 2631 Wk-weighted RMS of
 the body's bounce acceleration, the zero-ΔSOC fuel (`simulation.soc_balance` of the scenario: the run
 starts at the SOC that ends where it started) and the actuators' supply energy.
+The test mass is built from the parts (docs/MODEL.md §2.5): the motor's mass grows with its power,
+unlike the shipped study's unified vehicle.
 
 Constraints (docs/MODEL.md §12's PNGV targets, from `ashev.performance`): the maximum speed at least 85 mph;
 each acceleration time (0-60, 40-60, 0-85 mph) at most its PNGV target or, where the study's own HEV
@@ -187,6 +189,10 @@ def optimise(args: argparse.Namespace) -> int:
     # The zero-ΔSOC iteration gets more runs than the shipped 8: an unusual SOC band or motor can
     # need them (a design that still does not balance is infeasible, see Design._evaluate).
     base.set("simulation.soc_balance.max_runs", args.balance_runs, variant=VARIANT)
+    # A sizing study needs a mass that follows the parts: the shipped study keeps its unified vehicle
+    # (`mass: {mode: fixed}`); here the test mass is built from them (docs/MODEL.md §2.5), so a larger
+    # motor carries its mass.
+    base.set("vehicle.mass.mode", "built_up")
     lim = limits(base)
     # The study's own design, for comparison (its values as the scenario has them).
     soc_low, soc_high = base.get(SOC_LOW, VARIANT), base.get(SOC_HIGH, VARIANT)

@@ -23,6 +23,8 @@ name: as_laws
 description: "Beyond the paper: AS control laws, a physical actuator and regeneration on Bumpy-ECE, HEV and conventional"
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 road:
   bumps:
     height_m: 0.05

@@ -12,6 +12,8 @@ name: bumpy_ece
 description: "Disturbance I: bumpy road at ECE-15, cold start, {conventional, HEV} x {passive, active}"
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 road:
   bumps:
     height_m: 0.05

@@ -8,6 +8,8 @@ name: csky_sweep
 description: "C_sky x spring scale on the bumpy road at ECE-15, both cars, active suspension"
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 suspension: {mode: skyhook}
 road:
   bumps: {height_m: 0.05, length_m: 5.0, spacing_m: 25.0, first_at_m: 25.0, tracks: both}

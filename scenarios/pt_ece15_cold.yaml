@@ -6,6 +6,8 @@ name: pt_ece15_cold
 description: Conventional vs parallel HEV on ECE-15, cold start, powertrain only
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 cycle:
   builtin: ece15
 powertrain:

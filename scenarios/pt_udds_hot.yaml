@@ -6,6 +6,8 @@ name: pt_udds_hot
 description: Conventional vs parallel HEV on UDDS, hot start, powertrain only
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 cycle:
   builtin: udds
 powertrain:

@@ -9,6 +9,8 @@ name: random_80
 description: "Disturbance II: ISO 8608 class C at 80 km/h, hot start, {conventional, HEV} x {passive, active}"
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 road:
   iso8608:
     class: C

@@ -6,6 +6,8 @@ name: ride_bump
 description: Repeated 1-cos road humps at 40 km/h, passive vs skyhook
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 road:
   bumps:
     height_m: 0.05

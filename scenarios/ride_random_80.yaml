@@ -6,6 +6,8 @@ name: ride_random_80
 description: ISO 8608 class C random road at 80 km/h, passive vs skyhook
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 road:
   iso8608:
     class: C

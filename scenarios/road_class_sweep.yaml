@@ -9,6 +9,8 @@ name: road_class_sweep
 description: "ISO 8608 classes A-E x 40/60/80 km/h, {conventional, HEV} x {passive, active}"
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 road:
   iso8608: {class: C, seed: 1, tracks: independent}
 cycle:

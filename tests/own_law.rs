@@ -105,8 +105,8 @@ fn a_state_feedback_gain_equal_to_skyhooks_gives_skyhooks_results_to_1e_12() {
     }
     // The linear tools see the same law: the same modes.
     let (m_sky, m_sf) = (
-        modes::modes(&s.variants[0]).unwrap().unwrap(),
-        modes::modes(&s.variants[1]).unwrap().unwrap(),
+        modes::modes(&s.variants[0], &s.base_dir).unwrap().unwrap(),
+        modes::modes(&s.variants[1], &s.base_dir).unwrap().unwrap(),
     );
     assert_eq!(m_sky.len(), m_sf.len());
     for (p, q) in m_sky.iter().zip(&m_sf) {

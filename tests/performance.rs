@@ -2,6 +2,7 @@
 //!
 //! - Maximum speed and gradeability against hand calculations written out here from the map and
 //!   vehicle files themselves (read as plain YAML, not through the core's loaders), solved by bisection.
+//! - The hand calculations read the vehicle file's ride masses, so the scenarios here pin `mass: {mode: fixed}`.
 //! - 0-60 mph moves the right way with mass, motor power and engine power; the HEV is no slower than
 //!   the conventional car.
 //! - `ashev perf`: the shipped powertrain scenario gives finite figures or `null` and the flags; bad
@@ -130,7 +131,7 @@ fn perf_of(text: &str) -> Vec<Performance> {
 
 fn scenario(powertrain: &str) -> String {
     format!(
-        "version: 1\nname: perf_test\nvehicle: {{base: small_car}}\ncycle: {{builtin: udds}}\npowertrain:\n  {powertrain}\n"
+        "version: 1\nname: perf_test\nvehicle: {{base: small_car, mass: {{mode: fixed}}}}\ncycle: {{builtin: udds}}\npowertrain:\n  {powertrain}\n"
     )
 }
 
@@ -232,7 +233,7 @@ fn zero_to_sixty_is_monotone_in_mass_and_power() {
         .iter()
         .map(|m| {
             t060(&format!(
-                "version: 1\nname: perf_test\nvehicle: {{base: small_car, ride: {{sprung_mass_kg: {m}}}}}\n\
+                "version: 1\nname: perf_test\nvehicle: {{base: small_car, mass: {{mode: fixed}}, ride: {{sprung_mass_kg: {m}}}}}\n\
                  cycle: {{builtin: udds}}\npowertrain:\n  parallel_hev: {{}}\n"
             ))
         })
@@ -377,7 +378,7 @@ fn perf_cli_refuses_bad_input() {
     let weak = out.join("weak.yaml");
     std::fs::write(
         &weak,
-        "version: 1\nname: weak\nvehicle: {base: small_car}\ncycle: {builtin: udds}\nvariants:\n  - name: ok\n    \
+        "version: 1\nname: weak\nvehicle: {base: small_car, mass: {mode: fixed}}\ncycle: {builtin: udds}\nvariants:\n  - name: ok\n    \
          powertrain: {conventional: {}}\n  - name: weak\n    powertrain: {conventional: {engine_power_kw: 1}}\n",
     )
     .unwrap();

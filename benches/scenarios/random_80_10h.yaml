@@ -7,6 +7,8 @@ name: random_80_10h
 description: "ISO 8608 class C at 80 km/h for 10 h, HEV, skyhook, hot start"
 vehicle:
   base: small_car
+  # The study's unified vehicle: Table 1's masses for both cars, whatever their parts (docs/MODEL.md §2.3).
+  mass: {mode: fixed}
 road:
   iso8608:
     class: C

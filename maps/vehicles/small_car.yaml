@@ -11,6 +11,11 @@ source:
     NREL ADVISOR 2003-00-r0116, data/vehicle/VEH_SMCAR.m (veh_CD, veh_FA, veh_air_density, veh_gravity) and
     data/wheel/WH_SMCAR.m (wh_radius, wh_1st_rrc, wh_inertia), from sateesh12/impact-of-uc-on-li-ion,
     advisor/data, commit e2748479579838b92d7c4543dbd9669ee65e78d0.
+  mass: >-
+    NREL ADVISOR 2003-00-r0116, data/vehicle/VEH_SMCAR.m: veh_glider_mass = (2325/2.205)-462 kg (a 1994 Saturn
+    SL1's 2325 lb curb mass less the 462 kg of its scaled 95 kW engine and 5-speed gearbox) and veh_cargo_mass =
+    136 kg, from the same copy and commit. The ride section's masses stay the study's (Table 1); with mass.mode
+    built_up they give the radii of gyration and the unsprung masses (docs/MODEL.md §2.5).
 licence: >-
   ADVISOR data: ADVISOR license (advisor/license.txt), permissive MIT-style, Copyright (C) 2002-2011 Alliance for
   Sustainable Energy, LLC; this notice is kept as it requires. ADVISOR is a registered trademark of the Alliance
@@ -30,6 +35,12 @@ ride:
   cg_to_front_axle_m: 1.12
   cg_to_rear_axle_m: 1.51
   track_width_m: 1.44
+# The test mass built from the parts (glider + engine + exhaust + gearbox + motor + pack + cargo); a
+# scenario's `vehicle: {mass: {mode: fixed}}` keeps the ride section's masses instead (the study does).
+mass:
+  mode: built_up
+  glider_kg: 592.4217687074829
+  cargo_kg: 136.0
 road_load:
   drag_coefficient: 0.335
   frontal_area_m2: 2.0

@@ -27,8 +27,15 @@ PNGV_AT_MOST = {"accel_0_60mph_s": 12.0, "accel_40_60mph_s": 5.3, "accel_0_85mph
 PNGV_MAX_SPEED_KMH = 85 * 1.609344
 
 
-def design(row: dict[str, float]) -> ashev.Scenario:
+def base() -> ashev.Scenario:
+    """The study's scenario with the test mass built from the parts, as examples/optimise.py runs it."""
     sc = ashev.load_scenario(BUMPY)
+    sc.set("vehicle.mass.mode", "built_up")
+    return sc
+
+
+def design(row: dict[str, float]) -> ashev.Scenario:
+    sc = base()
     sc.set("suspension.c_sky_n_s_per_m", row["c_sky_n_s_per_m"], variant="hev_active")
     sc.set("suspension.active_spring_scale", row["spring_scale"], variant="hev_active")
     sc.set("powertrain.parallel_hev.strategy.fuzzy.soc_low", row["soc_low"], variant="hev_active")
@@ -57,7 +64,7 @@ def test_small_budget_front_meets_its_constraints(tmp_path: Path) -> None:
     assert len(front) > 0
     assert (tmp_path / "pareto_front.png").stat().st_size > 1000
     # The limits it claims: PNGV, or the study HEV's own figure where the study HEV misses PNGV.
-    study = ashev.performance(BUMPY, "hev_active")
+    study = ashev.performance(base(), "hev_active")
     for key, target in PNGV_AT_MOST.items():
         assert f"{key} <= {max(target, study[key]):.6g}" in header
     for row in front:

@@ -15,7 +15,7 @@ pub fn render(s: &Scenario) -> Result<String, ashev_core::Error> {
             v.name,
             v.spec.suspension.describe()
         ));
-        match modes::modes(v)? {
+        match modes::modes(v, &s.base_dir)? {
             None => out.push_str("  no ride model (the scenario has no road)\n"),
             Some(m) if m.is_empty() => {
                 out.push_str("  the eigenvalue iteration did not converge: no modes\n")

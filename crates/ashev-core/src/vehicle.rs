@@ -8,6 +8,11 @@ use serde::{Deserialize, Serialize};
 /// Standard gravity used for static loads unless the vehicle says otherwise, m/s².
 pub const DEFAULT_GRAVITY_M_PER_S2: f64 = 9.81;
 
+/// The lightest sprung mass a vehicle may have, kg (see [`Vehicle::validate`]).
+const SPRUNG_MASS_MIN_KG: f64 = 50.0;
+/// The heaviest sprung mass a vehicle may have, kg.
+const SPRUNG_MASS_MAX_KG: f64 = 1e5;
+
 /// Parameters of the 7-DOF ride model (per-corner values are per wheel).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -62,6 +67,57 @@ pub struct RoadLoadParams {
     pub gravity_m_per_s2: f64,
 }
 
+/// How the test mass is found (docs/MODEL.md §2.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum MassMode {
+    /// The test mass is built from the parts, as ADVISOR's `veh_mass`: glider, engine (with its
+    /// accessories and fuel system), exhaust, gearbox, motor and controller, pack, cargo; the ride's sprung
+    /// mass and inertias follow it ([`Vehicle::with_test_mass`]).
+    BuiltUp,
+    /// The ride section's masses as written, whatever the powertrain (the study's "unified" vehicle:
+    /// Table 1's masses for both cars).
+    Fixed,
+}
+
+/// The `mass:` section of a vehicle: what its test mass is made of besides the powertrain's parts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleMass {
+    /// `built_up` (default) or `fixed`.
+    #[serde(default = "default_mass_mode")]
+    pub mode: MassMode,
+    /// The glider: body, chassis, wheels, interior; everything but the powertrain's parts and the
+    /// cargo (ADVISOR `veh_glider_mass`), kg, in [50, 1e5]; needed by `built_up`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub glider_kg: Option<f64>,
+    /// Cargo and driver (ADVISOR `veh_cargo_mass`), kg, in [0, 1e5].
+    #[serde(default)]
+    pub cargo_kg: f64,
+}
+
+fn default_mass_mode() -> MassMode {
+    MassMode::BuiltUp
+}
+
+impl VehicleMass {
+    /// Range checks; `field` relative to the `mass` mapping.
+    pub fn validate(&self) -> Result<(), Invalid> {
+        match (self.glider_kg, self.mode) {
+            (Some(g), _) => check::in_range("glider_kg", g, 50.0, 1e5, "kg")?,
+            (None, MassMode::BuiltUp) => {
+                return Err(Invalid::new(
+                    "glider_kg",
+                    "is needed to build the test mass from the parts (mode built_up); give the \
+                     glider's mass in kg, in [50, 1e5], or write mode: fixed",
+                ))
+            }
+            (None, MassMode::Fixed) => {}
+        }
+        check::in_range("cargo_kg", self.cargo_kg, 0.0, 1e5, "kg")
+    }
+}
+
 /// A vehicle file (`maps/vehicles/*.yaml` or a user file), as written.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -83,6 +139,9 @@ pub struct Vehicle {
     pub ride: RideParams,
     /// Road-load parameters.
     pub road_load: RoadLoadParams,
+    /// What the test mass is made of (without it, the mass is fixed: the ride section's masses).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<VehicleMass>,
 }
 
 impl Vehicle {
@@ -90,6 +149,39 @@ impl Vehicle {
     pub fn total_mass_kg(&self) -> f64 {
         let r = &self.ride;
         r.sprung_mass_kg + 2.0 * (r.unsprung_mass_front_kg + r.unsprung_mass_rear_kg)
+    }
+
+    /// How the test mass is found: the `mass:` section's mode, [`MassMode::Fixed`] without one.
+    pub fn mass_mode(&self) -> MassMode {
+        self.mass.as_ref().map_or(MassMode::Fixed, |m| m.mode)
+    }
+
+    /// The same vehicle at the test mass `test_mass_kg` (> 0): the unsprung masses kept, the rest sprung,
+    /// added (or taken) at the CG, so the CG's position stays and the body's radii of gyration are kept
+    /// (roll and pitch inertias × the sprung-mass ratio). `Invalid` at `mass` if less than 50 kg would be
+    /// left sprung (the floor of [`Vehicle::validate`]).
+    pub fn with_test_mass(&self, test_mass_kg: f64) -> Result<Vehicle, Invalid> {
+        let r = &self.ride;
+        let unsprung_kg = 2.0 * (r.unsprung_mass_front_kg + r.unsprung_mass_rear_kg);
+        let sprung_kg = test_mass_kg - unsprung_kg;
+        if !(SPRUNG_MASS_MIN_KG..=SPRUNG_MASS_MAX_KG).contains(&sprung_kg) {
+            return Err(Invalid::new(
+                "mass",
+                format!(
+                    "the test mass built from the parts, {} kg, less the four wheels' unsprung {} kg \
+                     leaves {} kg sprung; it must be in [{SPRUNG_MASS_MIN_KG}, {SPRUNG_MASS_MAX_KG}] kg",
+                    check::sig(test_mass_kg),
+                    check::sig(unsprung_kg),
+                    check::sig(sprung_kg)
+                ),
+            ));
+        }
+        let ratio = sprung_kg / r.sprung_mass_kg;
+        let mut v = self.clone();
+        v.ride.sprung_mass_kg = sprung_kg;
+        v.ride.roll_inertia_kg_m2 *= ratio;
+        v.ride.pitch_inertia_kg_m2 *= ratio;
+        Ok(v)
     }
 
     /// Wheelbase, m.
@@ -105,13 +197,22 @@ impl Vehicle {
                 format!("must be 1, got {}", self.version),
             ));
         }
+        if let Some(m) = &self.mass {
+            m.validate().map_err(|e| e.within("mass"))?;
+        }
         let r = &self.ride;
         // Floors keep the model a road vehicle's (a 5-nanogram car passed every PNGV target with an
         // 11 111 % grade): the lightest four-wheeled road vehicles (quadricycles) carry some 200 kg of
         // body and driver, so 50 kg of sprung mass and 1 kg per wheel are far below any real car and
         // far above the nonsense. Upper limits keep the eigen-analysis and the step check meaningful.
         let floored = [
-            ("sprung_mass_kg", r.sprung_mass_kg, 50.0, 1e5, "kg"),
+            (
+                "sprung_mass_kg",
+                r.sprung_mass_kg,
+                SPRUNG_MASS_MIN_KG,
+                SPRUNG_MASS_MAX_KG,
+                "kg",
+            ),
             (
                 "roll_inertia_kg_m2",
                 r.roll_inertia_kg_m2,

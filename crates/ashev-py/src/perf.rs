@@ -24,7 +24,7 @@ enum Source {
 ///     variant: The variant's name.
 ///
 /// Returns:
-///     dict[str, Any]: the keys of `performance.json` (`accel_0_60mph_s`, `accel_40_60mph_s`,
+///     dict[str, Any]: the keys of `performance.json` (`test_mass_kg`, `accel_0_60mph_s`, `accel_40_60mph_s`,
 ///     `accel_0_85mph_s`, `max_speed_kmh`, `grade_at_55mph_pct`, ..., and `pngv`: one bool per target
 ///     and `all`); a speed the car never reaches is None.
 ///

@@ -344,7 +344,7 @@ impl PyScenario {
     fn modes<'py>(&self, py: Python<'py>, variant: &str) -> PyResult<Bound<'py, PyList>> {
         let d = &self.data;
         let i = d.variant_index(variant).map_err(|f| f.into_py(py))?;
-        let found = modes::modes(&d.core.variants[i]).map_err(|e| {
+        let found = modes::modes(&d.core.variants[i], &d.core.base_dir).map_err(|e| {
             let f = Failure::core(e);
             // An edited scenario's lines are not the file's.
             match d.original {

@@ -78,6 +78,9 @@ pub struct Performance {
     /// The SOC the HEV's battery holds through the runs (its band's middle), fraction; None for the
     /// conventional car.
     pub battery_soc: Option<f64>,
+    /// The test mass the runs move (docs/MODEL.md §2.5: built from the parts, or the vehicle's fixed
+    /// mass), kg.
+    pub test_mass_kg: f64,
     /// 0-60 mph from rest, s (None: not reached).
     pub accel_0_60mph_s: Option<f64>,
     /// 40-60 mph in the same run, s (None: 60 mph not reached).
@@ -191,6 +194,7 @@ pub fn evaluate(scenario: &Scenario, index: usize) -> Result<Performance> {
         variant: v.name.clone(),
         powertrain: kind.to_string(),
         battery_soc,
+        test_mass_kg: car.powertrain().mass().test_mass_kg,
         accel_0_60mph_s: times[1],
         accel_40_60mph_s: times[0].zip(times[1]).map(|(a, b)| b - a),
         accel_0_85mph_s: times[2],

@@ -259,6 +259,8 @@ pub struct PowertrainSummary {
     pub engine_map: String,
     /// The engine's maximum power as it ran (after any `engine_power_kw` scaling), kW.
     pub engine_max_power_kw: f64,
+    /// The test mass the run used and its parts (docs/MODEL.md §2.5).
+    pub mass: crate::powertrain::mass::TestMass,
     /// Simulated time, s.
     pub duration_s: f64,
     /// Distance, km.

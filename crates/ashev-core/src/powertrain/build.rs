@@ -17,6 +17,7 @@ use crate::powertrain::engine::map::EngineMap;
 use crate::powertrain::engine::EngineUnit;
 use crate::powertrain::gearbox::Gearbox;
 use crate::powertrain::hev::HevParts;
+use crate::powertrain::mass::{MassSources, TestMass};
 use crate::powertrain::roadload::RoadLoad;
 use crate::powertrain::spec::{HevSpec, PowertrainSpec};
 use crate::powertrain::strategy::manager::EnergyManager;
@@ -50,8 +51,9 @@ impl Powertrain {
         Self::build(spec, vehicle, base_dir, manager)
     }
 
-    /// Build from a checked spec (nothing is checked again) for a valid `vehicle`, which gives the mass
-    /// ([`Vehicle::total_mass_kg`]), road load, wheel radius and inertia. Maps resolve as
+    /// Build from a checked spec (nothing is checked again) for a valid `vehicle`, which gives the road
+    /// load, wheel radius and inertia, and the mass: its test mass ([`TestMass`]: built from the parts
+    /// for a vehicle whose `mass.mode` is `built_up`, else [`Vehicle::total_mass_kg`]). Maps resolve as
     /// [`crate::map_file`] says (a built-in name, or a path relative to `base_dir`). Errors: a map that
     /// cannot be read or scaled (naming its file), a shift schedule that does not fit the gearbox, a
     /// fuzzy rule base that cannot be read.
@@ -95,6 +97,20 @@ impl Powertrain {
             .map_err(|e| e.within("shift").within(parent).in_file("powertrain"))?;
         let shift = ShiftSchedule::new(&upshift, side.shift.hysteresis_kmh, side.shift.kickdown);
         let engine_inertia_kg_m2 = engine_map.inertia_kg_m2();
+        let electric = match spec.get() {
+            PowertrainSpec::Conventional(_) => None,
+            PowertrainSpec::ParallelHev(h) => Some(electric_side(h, base_dir)?),
+        };
+        let (mass, at_mass) = TestMass::build(
+            vehicle,
+            &MassSources {
+                engine: &engine_map,
+                catalyst: &catalyst,
+                gearbox: &gearbox,
+                electric: electric.as_ref().map(|e| (e.motor(), e.pack())),
+            },
+        )
+        .map_err(|e| e.within("vehicle").in_file("powertrain"))?;
         let engine = EngineUnit::new(
             engine_map,
             &catalyst,
@@ -102,12 +118,10 @@ impl Powertrain {
             side.idle_speed_rad_per_s,
             side.engine_time_constant_s,
         );
-        let road = RoadLoad::of(vehicle);
+        let road = RoadLoad::of(&at_mass);
         let mut shaft_inertia_kg_m2 = gearbox.inertia_kg_m2();
-        let kind = match spec.get() {
-            PowertrainSpec::Conventional(_) => Kind::Conventional,
-            PowertrainSpec::ParallelHev(h) => {
-                let electric = electric_side(h, base_dir)?;
+        let kind = match (spec.get(), electric) {
+            (PowertrainSpec::ParallelHev(h), Some(electric)) => {
                 let k = electric.coupler_ratio();
                 shaft_inertia_kg_m2 += electric.motor().inertia_kg_m2() * k * k;
                 let manager = match manager {
@@ -121,6 +135,7 @@ impl Powertrain {
                 };
                 Kind::Hev(Box::new(HevParts::new(electric, manager)))
             }
+            _ => Kind::Conventional,
         };
         // The conventional engine idles from t = 0; the HEV's stands still.
         let engine_speed = match kind {
@@ -134,6 +149,7 @@ impl Powertrain {
         let mut pt = Powertrain {
             kind,
             road,
+            mass,
             gearbox,
             shift,
             engine,

@@ -54,6 +54,7 @@ pub mod electric;
 pub mod engine;
 pub mod gearbox;
 pub mod hev;
+pub mod mass;
 mod parts;
 pub mod report;
 pub mod roadload;
@@ -106,6 +107,7 @@ impl std::fmt::Debug for Kind {
 pub struct Powertrain {
     kind: Kind,
     road: RoadLoad,
+    mass: mass::TestMass,
     gearbox: Gearbox,
     shift: ShiftSchedule,
     engine: EngineUnit,

@@ -21,6 +21,11 @@ impl Powertrain {
         &self.road
     }
 
+    /// The test mass the road load uses and its parts.
+    pub fn mass(&self) -> &super::mass::TestMass {
+        &self.mass
+    }
+
     /// The engine (map, idle speed, thermal state).
     pub fn engine(&self) -> &EngineUnit {
         &self.engine

@@ -79,6 +79,7 @@ impl Powertrain {
             },
             engine_map: map.info().name.clone(),
             engine_max_power_kw: map.max_power_w() / 1000.0,
+            mass: self.mass.clone(),
             duration_s: t.time_s,
             distance_km: km,
             fuel_l_per_100km: l_per_100km(t.fuel_g),

@@ -30,13 +30,17 @@ fn run_cycle(pt: &mut Powertrain, cycle: &DriveCycle, dt_s: f64) -> Result<Power
     Ok(pt.summary())
 }
 
+/// The study's unified small car: its ride section's masses (`mass.mode: fixed`), which the closed
+/// forms below are written with.
 fn vehicle() -> Vehicle {
-    serde_yaml::from_str(
+    let mut v: Vehicle = serde_yaml::from_str(
         crate::resources::find(crate::resources::ResourceKind::Vehicle, "small_car")
             .unwrap()
             .text,
     )
-    .unwrap()
+    .unwrap();
+    v.mass.as_mut().expect("small_car has a mass section").mode = crate::vehicle::MassMode::Fixed;
+    v
 }
 
 fn cycle(name: &str) -> DriveCycle {

@@ -300,6 +300,9 @@ fn resolve_vehicle(
     if let Some(r) = &sel.road_load {
         over.insert("road_load".into(), r.clone());
     }
+    if let Some(m) = &sel.mass {
+        over.insert("mass".into(), m.clone());
+    }
     deep_merge(&mut doc, &Value::Mapping(over.clone()), "");
     let over = Value::Mapping(over);
     // A value the scenario overrides is reported in the scenario; any other in the vehicle file.

@@ -221,6 +221,24 @@ pub struct VehicleSelection {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     #[schemars(with = "Option<std::collections::BTreeMap<String, f64>>")]
     pub road_load: Option<Value>,
+    /// Overrides of the base's `mass` section (`mass: {mode: fixed}` keeps the ride section's masses
+    /// whatever the powertrain; docs/MODEL.md §2.5).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[schemars(with = "Option<MassOverride>")]
+    pub mass: Option<Value>,
+}
+
+/// The schema of a vehicle's `mass` override (the scenario keeps it as YAML, merged over the base's).
+#[derive(schemars::JsonSchema)]
+#[allow(dead_code)]
+#[schemars(deny_unknown_fields)]
+struct MassOverride {
+    /// `built_up` (the test mass built from the parts) or `fixed` (the ride section's masses).
+    mode: Option<crate::vehicle::MassMode>,
+    /// Glider mass, kg.
+    glider_kg: Option<f64>,
+    /// Cargo mass, kg.
+    cargo_kg: Option<f64>,
 }
 
 /// One variant's scenario after layering, as deserialised.
@@ -293,6 +311,7 @@ impl VehicleSelection {
             base: base.into(),
             ride: None,
             road_load: None,
+            mass: None,
         }
     }
 }

@@ -16,7 +16,7 @@ use crate::ride::{RideModel, SuspensionSpec};
 use crate::road::{Road, RoadSpec};
 use crate::scenario::path::FieldPath;
 use crate::scenario::{Refused, ScenarioSpec, StepLimit, Variant};
-use crate::vehicle::Vehicle;
+use crate::vehicle::{MassMode, Vehicle};
 use std::path::Path;
 
 /// A road a variant was built with, which a build of the same variant after an edit takes (a clone)
@@ -50,7 +50,7 @@ pub(super) fn build(
     reuse: Option<BuiltRoad<'_>>,
 ) -> Result<Built, Refused> {
     let spec = &v.spec;
-    let model = ride_model(v)?;
+    let model = ride_model(v, &v.vehicle)?;
     let cycle =
         DriveCycle::build(&spec.cycle, base_dir).map_err(|e| data_file(cycle_field(spec), e))?;
     let steps = run_length::steps(spec, &cycle)?;
@@ -82,6 +82,18 @@ pub(super) fn build(
     let powertrain = match (&spec.powertrain, gearbox) {
         (Some(p), Some(gearbox)) => Some(powertrain(p, &v.vehicle, gearbox, base_dir)?),
         _ => None,
+    };
+    // A test mass built from the parts moves the ride's sprung mass and inertias: the ride model is
+    // built again for the vehicle at that mass (and its step checked again).
+    let ride = match (ride, &powertrain) {
+        (Some((_, road, reach)), Some(pt)) if pt.mass().mode == MassMode::BuiltUp => {
+            let at_mass = v
+                .vehicle
+                .with_test_mass(pt.mass().test_mass_kg)
+                .map_err(|e| at(e.within("vehicle")))?;
+            ride_model(v, &at_mass)?.map(|model| (model, road, reach))
+        }
+        (ride, _) => ride,
     };
     Ok(Built {
         cycle,
@@ -137,9 +149,15 @@ pub(super) fn check_section(v: &Variant, base_dir: &Path, section: &str) -> Resu
         }
     };
     match section {
-        "suspension" => ride_model(v).map(|_| ()),
+        // A built-up mass needs the powertrain's parts: the whole build.
+        "suspension" | "simulation"
+            if v.vehicle.mass_mode() == MassMode::BuiltUp && spec.powertrain.is_some() =>
+        {
+            build(v, base_dir, None).map(|_| ())
+        }
+        "suspension" => ride_model(v, &v.vehicle).map(|_| ()),
         "simulation" => {
-            ride_model(v)?;
+            ride_model(v, &v.vehicle)?;
             run_length()
         }
         "cycle" => run_length(),
@@ -147,15 +165,16 @@ pub(super) fn check_section(v: &Variant, base_dir: &Path, section: &str) -> Resu
     }
 }
 
-/// The ride model of `v` (None without a road), checked against the step: `simulation.dt_s` must
-/// resolve the model's fastest mode and suit the ISO 2631 filter.
-pub(crate) fn ride_model(v: &Variant) -> Result<Option<RideModel>, Refused> {
+/// The ride model of `v` for `vehicle` (its own, or at the test mass built from its parts; None without
+/// a road), checked against the step: `simulation.dt_s` must resolve the model's fastest mode and suit
+/// the ISO 2631 filter.
+pub(crate) fn ride_model(v: &Variant, vehicle: &Vehicle) -> Result<Option<RideModel>, Refused> {
     let spec = &v.spec;
     if spec.road.is_none() {
         return Ok(None);
     }
-    let g = v.vehicle.road_load.gravity_m_per_s2;
-    let model = RideModel::build(&v.vehicle.ride, &spec.suspension, g)
+    let g = vehicle.road_load.gravity_m_per_s2;
+    let model = RideModel::build(&vehicle.ride, &spec.suspension, g)
         .map_err(|e| at(e.within("suspension")))?;
     let dt = spec.simulation.dt_s;
     spec.suspension
@@ -166,7 +185,7 @@ pub(crate) fn ride_model(v: &Variant) -> Result<Option<RideModel>, Refused> {
         let two_pi = 2.0 * std::f64::consts::PI;
         let f_max = model.max_eigen_rad_per_s() / two_pi;
         // The passive car's fastest mode is its wheel hop; a faster one is the control law's.
-        let passive = RideModel::build(&v.vehicle.ride, &SuspensionSpec::default(), g)
+        let passive = RideModel::build(&vehicle.ride, &SuspensionSpec::default(), g)
             .map(|m| m.max_eigen_rad_per_s() / two_pi)
             .unwrap_or(f_max);
         let (limit, mode) = if f_max > 1.5 * passive {

@@ -5,15 +5,29 @@
 //! (passive, semi-active) give the passive car's modes; the actuator's lag is left out (the modes are
 //! those of the mechanical state).
 
+use std::path::Path;
+
 use crate::error::Result;
 use crate::ride::{Mode, CORNERS, I_WHEEL};
 use crate::scenario::Variant;
+use crate::vehicle::MassMode;
 
 /// The modes of `variant`'s ride model (built here, and checked against the step as a run's is),
 /// lowest natural frequency first; `None` without a road (no ride model), empty if the eigenvalue
-/// iteration did not converge. A model that cannot be built is the variant's located error.
-pub fn modes(variant: &Variant) -> Result<Option<Vec<Mode>>> {
-    let model = super::build::ride_model(variant).map_err(|r| variant.origin.locate(r))?;
+/// iteration did not converge. A model that cannot be built is the variant's located error. With a
+/// test mass built from the parts (docs/MODEL.md §2.5) the whole variant is built (its maps resolved
+/// against `base_dir`), so the modes are those of the car at that mass.
+pub fn modes(variant: &Variant, base_dir: &Path) -> Result<Option<Vec<Mode>>> {
+    let locate = |r| variant.origin.locate(r);
+    let model =
+        if variant.vehicle.mass_mode() == MassMode::BuiltUp && variant.spec.powertrain.is_some() {
+            super::build::build(variant, base_dir, None)
+                .map_err(locate)?
+                .ride
+                .map(|(m, _, _)| m)
+        } else {
+            super::build::ride_model(variant, &variant.vehicle).map_err(locate)?
+        };
     Ok(model.map(|m| m.modes()))
 }
 
@@ -60,7 +74,7 @@ mod tests {
     fn the_passive_car_has_three_body_modes_and_two_wheel_hops_per_axle() {
         let s = load_any("builtin:ride_bump").unwrap();
         let passive = &s.variants[0];
-        let m = modes(passive).unwrap().unwrap();
+        let m = modes(passive, Path::new(".")).unwrap().unwrap();
         let mut labels: Vec<String> = m.iter().map(label).collect();
         labels.sort();
         assert_eq!(
@@ -112,7 +126,7 @@ mod tests {
     #[test]
     fn the_skyhook_car_over_damps_some_body_modes() {
         let s = load_any("builtin:ride_bump").unwrap();
-        let m = modes(&s.variants[1]).unwrap().unwrap();
+        let m = modes(&s.variants[1], Path::new(".")).unwrap().unwrap();
         let missing = not_oscillating(&m);
         let shown = m.iter().filter(|x| x.kind != "wheel hop").count();
         assert_eq!(missing.len() + shown, 3, "{m:?}");
@@ -121,6 +135,9 @@ mod tests {
     #[test]
     fn a_powertrain_only_scenario_has_no_modes() {
         let s = load_any("builtin:pt_udds_hot").unwrap();
-        assert!(s.variants.iter().all(|v| modes(v).unwrap().is_none()));
+        assert!(s
+            .variants
+            .iter()
+            .all(|v| modes(v, Path::new(".")).unwrap().is_none()));
     }
 }
