@@ -22,6 +22,7 @@ mod modes;
 mod perf;
 mod report_cmd;
 mod schema;
+mod sweep_table;
 mod table;
 mod validate;
 
@@ -439,6 +440,7 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
             }
         }
     }
+    let mut sweep_blocks: Vec<String> = Vec::new();
     for (i, s) in scenarios.iter().enumerate() {
         let Some(sweep) = &s.sweep else { continue };
         let rows: Vec<Result<&Summary, String>> = jobs
@@ -448,12 +450,19 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
             .map(|(_, o)| o.as_ref().map_err(String::clone))
             .collect();
         match output::write_sweep_csv(&out.join(&s.name), sweep, &rows) {
-            Ok(p) if !quiet => say!(
-                "sweep of {} points x {} variant(s) written to {}",
-                sweep.points.len(),
-                sweep.runs.len() / sweep.points.len().max(1),
-                p.display()
-            ),
+            Ok(p) if !quiet => {
+                say!(
+                    "sweep of {} points x {} variant(s) written to {}",
+                    sweep.points.len(),
+                    sweep.runs.len() / sweep.points.len().max(1),
+                    p.display()
+                );
+                // A sweep's runs in the text and Markdown tables would be one column each: their
+                // summary per metric instead (the csv and json forms, data, keep every run).
+                if matches!(table, table::TableForm::Text | table::TableForm::Markdown) {
+                    sweep_blocks.push(sweep_table::render(&s.name, sweep, &rows, &p, table));
+                }
+            }
             Ok(_) => {}
             Err(e) => {
                 eprintln!("error: {e}");
@@ -467,8 +476,13 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
         .collect();
     failed += report_cmd::write_comparisons(&scenarios, &ran, out);
     if !quiet && !done.is_empty() {
+        let summarised = |j: &Job| {
+            scenarios[j.file].sweep.is_some()
+                && matches!(table, table::TableForm::Text | table::TableForm::Markdown)
+        };
         let rows: Vec<(&str, &str, Summary)> = done
             .iter()
+            .filter(|(j, _)| !summarised(j))
             .map(|(j, s)| (j.scenario.as_str(), j.variant.as_str(), s.clone()))
             .collect();
         let compares: Vec<(&str, &scenario::Compare)> = scenarios
@@ -476,10 +490,14 @@ fn run(files: &[PathBuf], out: &std::path::Path, options: &RunOptions<'_>) -> Ex
             .filter(|s| s.sweep.is_none())
             .map(|s| (s.name.as_str(), &s.compare))
             .collect();
-        say!(
-            "{}",
-            (table::render(&rows, table, &compares)).trim_end_matches('\n')
-        );
+        let mut printed = table::render(&rows, table, &compares);
+        for block in &sweep_blocks {
+            if !printed.is_empty() {
+                printed.push('\n');
+            }
+            printed.push_str(block);
+        }
+        say!("{}", printed.trim_end_matches('\n'));
         // Only the text table is followed by this line on standard output: the other forms are data
         // (a Markdown table pasted into a document, csv and json read by programs).
         if matches!(table, table::TableForm::Text) {

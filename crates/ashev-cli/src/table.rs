@@ -4,8 +4,11 @@
 //! it: the reference its scenario's `compare: {pairs: ...}` gives it, else the baseline (`compare:
 //! {baseline: ...}`, default the first variant; a sweep's runs: the first run).
 //!
+//! A sweep's runs are summarised per metric in the text and Markdown forms ([`crate::sweep_table`]).
+//!
 //! Forms (`--table`): `text` (aligned, values to [`SIGNIFICANT`] significant digits, under 100 columns
-//! for four variants, a line under the block naming the references), `markdown` (the same cells as a
+//! for four variants, a line under the block naming the references, and a note for a semi-active damper, whose valve power
+//! is not modelled), `markdown` (the same cells as a
 //! GitHub table), `csv` (one row per scenario, metric and variant, full precision, for Python's `csv`
 //! module or pandas) and `json` (the blocks as data, full precision). The csv and json forms name a
 //! metric by its summary path (`metric`, its value as the summary holds it, in the unit the path
@@ -14,6 +17,8 @@
 use ashev_core::output::metric_values;
 use ashev_core::record::headline::{Headline, HEADLINE_METRICS};
 use ashev_core::record::Summary;
+use ashev_core::report::semi_active_note;
+use ashev_core::ride::SEMI_ACTIVE_DESCRIPTION;
 use ashev_core::scenario::Compare;
 use serde_json::json;
 
@@ -192,6 +197,21 @@ fn references(b: &Block<'_>) -> String {
     format!("{DELTA}: {}\n", parts.join("; "))
 }
 
+/// The note under a block with a semi-active variant: its valve power is not modelled (why its AS
+/// energy is 0 beside a nonzero AS mean power); empty otherwise.
+fn notes(b: &Block<'_>) -> String {
+    let semi: Vec<&str> = b
+        .variants
+        .iter()
+        .filter(|(_, s)| s.run.suspension.starts_with(SEMI_ACTIVE_DESCRIPTION))
+        .map(|(n, _)| *n)
+        .collect();
+    if semi.is_empty() {
+        return String::new();
+    }
+    crate::sweep_table::wrap(&format!("note: {}", semi_active_note(&semi)), 6)
+}
+
 /// Width a header name may take on one line before it wraps at its underscores.
 const NAME_WRAP: usize = 10;
 
@@ -295,6 +315,7 @@ fn text(blocks: &[Block<'_>]) -> String {
             out.push('\n');
         }
         out.push_str(&references(b));
+        out.push_str(&notes(b));
     }
     out
 }
@@ -315,7 +336,7 @@ fn markdown(blocks: &[Block<'_>]) -> String {
                 out.push_str(&format!("|{}|\n", rule.join("|")));
             }
         }
-        let refs = references(b);
+        let refs = references(b) + &notes(b);
         if !refs.is_empty() {
             out.push('\n');
             out.push_str(&refs);

@@ -17,7 +17,7 @@ pub mod comparison;
 mod engine_figure;
 mod export;
 mod figures;
-mod labels;
+pub mod labels;
 mod legend;
 mod page;
 mod results;
@@ -35,6 +35,7 @@ use crate::error::{Error, Result};
 use crate::output::{write_file_atomic, StagedDir};
 
 pub use figures::Figure;
+pub use page::semi_active_note;
 pub use results::{
     read, read_variant, Channels, ScenarioResults, SweepRow, SweepTable, VariantResult,
 };

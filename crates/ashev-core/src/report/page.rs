@@ -9,6 +9,17 @@ use super::figures::Figure;
 use super::results::ScenarioResults;
 use crate::error::{Error, Result};
 use crate::record::headline::HEADLINE_METRICS;
+use crate::ride::SEMI_ACTIVE_DESCRIPTION;
+
+/// The note beside Table 3 for the variants `names` with a semi-active damper.
+pub fn semi_active_note(names: &[&str]) -> String {
+    format!(
+        "{}: the semi-active damper's valve power is not modelled (it draws no supply energy), so its AS \
+         energy, mean positive and peak power are 0; its AS mean power is the (negative) power the \
+         damper dissipates.",
+        names.join(", ")
+    )
+}
 
 #[derive(Serialize)]
 struct Cell {
@@ -19,6 +30,8 @@ struct Cell {
 #[derive(Serialize)]
 struct Row {
     label: String,
+    /// The metric's one-line explanation (the label's tooltip and the glossary under the table).
+    meaning: &'static str,
     cells: Vec<Cell>,
 }
 
@@ -44,7 +57,7 @@ struct ScenarioView<'a> {
     rows: Vec<Row>,
     figures: Vec<FigureView<'a>>,
     settings: Vec<Setting>,
-    notes: &'a [String],
+    notes: Vec<String>,
 }
 
 /// A number with 4 significant digits (no exponent in the table's usual range).
@@ -76,7 +89,7 @@ fn scenario_view<'a>(
             .iter()
             .map(|&(a, r)| format!("Δ % {} vs {}", s.variants[a].name, s.variants[r].name)),
     );
-    let rows = HEADLINE_METRICS
+    let rows: Vec<Row> = HEADLINE_METRICS
         .iter()
         .filter(|m| s.variants.iter().any(|v| v.number(m.path).is_some()))
         .map(|m| {
@@ -106,7 +119,11 @@ fn scenario_view<'a>(
                     },
                 });
             }
-            Row { label, cells }
+            Row {
+                label,
+                meaning: m.meaning,
+                cells,
+            }
         })
         .collect();
     let settings = s
@@ -128,6 +145,19 @@ fn scenario_view<'a>(
             }
         })
         .collect();
+    let semi: Vec<&str> = s
+        .variants
+        .iter()
+        .filter(|v| {
+            v.text("run.suspension")
+                .is_some_and(|d| d.starts_with(SEMI_ACTIVE_DESCRIPTION))
+        })
+        .map(|v| v.name.as_str())
+        .collect();
+    let mut notes = notes.to_vec();
+    if !semi.is_empty() && !rows.is_empty() {
+        notes.insert(0, semi_active_note(&semi));
+    }
     ScenarioView {
         name: &s.name,
         notes,

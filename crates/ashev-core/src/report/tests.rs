@@ -330,5 +330,31 @@ fn the_page_shows_each_variants_scenario_yaml() {
     // The resolved document, defaults filled in (the file did not write `suspension` or `simulation`).
     assert!(html.contains("version: 1\nname: ride\n"), "{html}");
     assert!(html.contains("simulation:\n  dt_s: 0.001"), "{html}");
+    // Every row of Table 3 has its one-line explanation: the label's tooltip and the glossary under it.
+    let escape = |t: &str| {
+        t.replace('&', "&amp;")
+            .replace('\'', "&#x27;")
+            .replace('"', "&quot;")
+            .replace('/', "&#x2f;")
+    };
+    let mut shown = 0;
+    for m in crate::record::headline::HEADLINE_METRICS {
+        let label = format!("{} ({})", m.label, m.unit);
+        let row = format!(
+            "<td title=\"{}\">{}</td>",
+            escape(m.meaning),
+            escape(&label)
+        );
+        let entry = format!("<dt>{}</dt><dd>{}</dd>", escape(&label), escape(m.meaning));
+        if html.contains(&format!(">{}</td>", escape(&label))) {
+            assert!(
+                html.contains(&row) && html.contains(&entry),
+                "{label}: {html}"
+            );
+            shown += 1;
+        }
+    }
+    // A ride-only run: the ride's six rows and the active suspension's four.
+    assert_eq!(shown, 10, "{html}");
     fs::remove_dir_all(&out).unwrap();
 }

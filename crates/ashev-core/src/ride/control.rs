@@ -27,6 +27,11 @@ pub const CONTROL_KINDS: [&str; 6] = [
     "state_feedback",
 ];
 
+/// How a semi-active damper's description begins ([`ControlSpec::describe`], `summary.json`'s
+/// `run.suspension`): the report and the command line's table read it to note that the damper's valve
+/// power is not modelled.
+pub const SEMI_ACTIVE_DESCRIPTION: &str = "semi-active ";
+
 /// Largest gain accepted for any law, N s/m (the shorthand's `c_sky_n_s_per_m` too).
 const GAIN_MAX: f64 = 1e6;
 
@@ -394,7 +399,8 @@ impl ControlSpec {
         }
     }
 
-    /// Short description for tables.
+    /// Short description for tables (`summary.json`'s `run.suspension`; a semi-active damper's starts
+    /// with [`SEMI_ACTIVE_DESCRIPTION`]).
     pub fn describe(&self) -> String {
         match self {
             ControlSpec::Skyhook(s) => format!("skyhook C_sky {} N s/m", s.c_sky_n_s_per_m),
@@ -404,7 +410,7 @@ impl ControlSpec {
                 s.c_sky_n_s_per_m, s.c_gnd_n_s_per_m, s.alpha
             ),
             ControlSpec::SemiActive(s) => format!(
-                "semi-active {} damper [{}, {}] N s/m",
+                "{SEMI_ACTIVE_DESCRIPTION}{} damper [{}, {}] N s/m",
                 format!("{:?}", s.law).to_lowercase(),
                 s.c_min_n_s_per_m,
                 s.c_max_n_s_per_m

@@ -71,7 +71,7 @@ pub use actuator::{
 };
 pub use control::{
     ControlSpec, DesiredLaw, GroundhookSpec, HybridSpec, LqrSpec, LqrWeights, RawControlSpec,
-    SemiActiveSpec, SkyhookSpec, StateFeedbackSpec, CONTROL_KINDS,
+    SemiActiveSpec, SkyhookSpec, StateFeedbackSpec, CONTROL_KINDS, SEMI_ACTIVE_DESCRIPTION,
 };
 pub use energy::{ActuatorAccounting, ActuatorEnergy, ActuatorStep};
 pub use exact::{Carry, ExactStep, StepKind};
