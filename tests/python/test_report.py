@@ -21,10 +21,23 @@ def ride_results() -> list[ashev.Result]:
     return results
 
 
-def test_report_of_results_writes_them_beside_the_page_with_every_ride_figure(
+def test_report_of_results_without_a_folder_leaves_only_the_page(
     ride_results: list[ashev.Result], tmp_path: Path
 ) -> None:
+    # Issue 35: the page is all that is written (the Results go to a temporary folder, removed).
     page = ashev.report(ride_results, tmp_path / "bump.html")
+    assert page == tmp_path / "bump.html"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bump.html"]
+    html = page.read_text()
+    assert 'id="table3-ride_bump"' in html and html.count("<svg") == 5
+    with pytest.raises(ValueError, match="folder"):
+        ashev.report(tmp_path, folder=tmp_path / "x")
+
+
+def test_report_of_results_writes_them_into_the_folder_with_every_ride_figure(
+    ride_results: list[ashev.Result], tmp_path: Path
+) -> None:
+    page = ashev.report(ride_results, tmp_path / "bump.html", folder=tmp_path / "bump_results")
     assert page == tmp_path / "bump.html"
     html = page.read_text()
     folder = tmp_path / "bump_results" / "ride_bump"

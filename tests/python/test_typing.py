@@ -101,25 +101,66 @@ def _stub_declared(name: str) -> dict[str, Any]:
     return expand(name)
 
 
-def _check(real: dict[str, Any], declared: dict[str, Any], required: frozenset[str], at: str) -> None:
-    extra = sorted(set(real) - set(declared))
+def _check(real: dict[str, Any], td: Any, at: str) -> None:
+    """`real` (a summary or one of its sections) holds only keys the TypedDict `td` declares and every
+    key it requires (a nested TypedDict checked the same way, its own optional keys optional)."""
+    hints = td.__annotations__
+    extra = sorted(set(real) - set(hints))
     assert not extra, f"{at}: keys {extra} are not declared"
-    missing = sorted(required - set(real))
+    missing = sorted(td.__required_keys__ - set(real))
     assert not missing, f"{at}: required keys {missing} are missing"
     for k, v in real.items():
-        if isinstance(declared[k], dict):
+        if hasattr(hints[k], "__required_keys__"):
             assert isinstance(v, dict), f"{at}.{k}"
-            _check(v, declared[k], frozenset(declared[k]), f"{at}.{k}")
+            _check(v, hints[k], f"{at}.{k}")
 
 
 @pytest.mark.parametrize("path", SHIPPED, ids=[p.stem for p in SHIPPED])
 def test_summary_typeddicts_match_the_runtime_keys(path: Path) -> None:
     # If this fails after the core's summary gained (or lost) keys: update the TypedDicts RunInfo,
-    # RideMetrics, ActiveSuspensionMetrics and Summary in crates/ashev-py/python/ashev/__init__.py and
-    # __init__.pyi to the keys named (sections typed dict[str, Any], like `powertrain`, are not checked
-    # key by key).
+    # RideMetrics, ActiveSuspensionMetrics, PowertrainSummary, EnergyAudit, SocBalance and Summary in
+    # crates/ashev-py/python/ashev/__init__.py and __init__.pyi to the keys named.
     runtime, stub = _declared(ashev.Summary), _stub_declared("Summary")
     assert runtime == stub
     results = ashev.run(path, decimate=1000)
     for r in results:
-        _check(dict(r.summary), runtime, frozenset(ashev.Summary.__required_keys__), r.variant)
+        _check(dict(r.summary), ashev.Summary, r.variant)
+
+
+def test_no_key_of_the_summary_is_typed_any() -> None:
+    # Issue 35: every value under Summary has a type mypy checks; none is Any (in the stubs' text, and
+    # as mypy reveals the whole TypedDict).
+    tree = ast.parse((PACKAGE / "__init__.pyi").read_text())
+    declared = _stub_declared("Summary")
+
+    def names(d: dict[str, Any]) -> set[str]:
+        return set(d) | {k for v in d.values() if isinstance(v, dict) for k in names(v)}
+
+    assert len(names(declared)) > 100, "the powertrain's keys and its audit are declared"
+    for c in tree.body:
+        if isinstance(c, ast.ClassDef) and c.name in {"Summary", "_SummaryRequired", "RunInfo", "RideMetrics",
+                                                      "ActiveSuspensionMetrics", "PowertrainSummary",
+                                                      "_PowertrainRequired", "EnergyAudit", "SocBalance",
+                                                      "_SocBalanceRequired"}:
+            assert "Any" not in ast.unparse(c), c.name
+
+
+@pytest.mark.skipif(not HAVE_MYPY, reason="mypy is not installed (pip install mypy)")
+def test_mypy_reveals_no_any_in_the_summary(tmp_path: Path) -> None:
+    probe = tmp_path / "probe.py"
+    probe.write_text("import ashev\n\ndef f(s: ashev.Summary) -> None:\n    reveal_type(s)\n")
+    p = subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", str(probe)], capture_output=True, text=True, cwd=tmp_path,
+        env=MYPY_ENV,
+    )
+    revealed = p.stdout
+    assert "Revealed type is" in revealed and "PowertrainSummary" in revealed, revealed
+    assert "fuel_l_per_100km" in revealed and "residual_j" in revealed, revealed
+    assert "Any" not in revealed, revealed
+
+
+def test_the_namespace_holds_only_the_api() -> None:
+    # Issue 35: dir(ashev) shows what __all__ documents (and `ashev.map`, documented but kept out of
+    # __all__ so that `import *` does not hide the builtin); no typing helpers, no stray imports.
+    public = {n for n in dir(ashev) if not n.startswith("_")}
+    assert public == (set(ashev.__all__) - {"__version__"}) | {"map"}, sorted(public)

@@ -104,6 +104,99 @@ class Mode(TypedDict):
     shape: List[float]
 
 
+class EnergyAudit(TypedDict):
+    """The `powertrain.audit` section of a summary: the energy audit, J (sources, sinks, residual)."""
+
+    fuel_energy_j: float
+    battery_chemical_out_j: float
+    shortage_j: float
+    speed_jump_energy_j: float
+    engine_losses_j: float
+    motor_losses_j: float
+    battery_losses_j: float
+    gearbox_losses_j: float
+    clutch_slip_losses_j: float
+    aero_j: float
+    rolling_j: float
+    friction_braking_j: float
+    accessories_mech_j: float
+    accessories_elec_j: float
+    as_supply_j: float
+    as_regenerated_j: float
+    as_regen_lost_j: float
+    as_copper_loss_j: float
+    kinetic_energy_change_j: float
+    surplus_j: float
+    engine_brake_work_j: float
+    motor_mechanical_j: float
+    battery_terminal_j: float
+    sources_j: float
+    sinks_j: float
+    residual_j: float
+
+
+class _SocBalanceRequired(TypedDict):
+    runs: int
+    delta_soc: float
+    soc_initial: float
+    tolerance: float
+
+
+class SocBalance(_SocBalanceRequired, total=False):
+    """The `powertrain.soc_balance` section (with `simulation.soc_balance`): how the balanced start SOC
+    was found; `jump` only where no start balanced exactly (`on_jump: nearest`)."""
+
+    jump: List[List[float]]
+
+
+class _PowertrainRequired(TypedDict):
+    kind: str
+    engine_map: str
+    engine_max_power_kw: float
+    duration_s: float
+    distance_km: float
+    fuel_l_per_100km: float
+    fuel_g: float
+    hc_g_per_km: float
+    co_g_per_km: float
+    nox_g_per_km: float
+    engine_out_hc_g_per_km: float
+    engine_out_co_g_per_km: float
+    engine_out_nox_g_per_km: float
+    soc_start: Optional[float]
+    soc_end: Optional[float]
+    fuel_l_per_100km_soc_corrected: float
+    soc_correction_fuel_g: float
+    shortage_energy_j: float
+    shortage_time_s: float
+    engine_deficit_energy_j: float
+    trace_miss_s: float
+    trace_speed_error_max_m_per_s: float
+    catalyst_light_off_s: Optional[float]
+    hc_g: float
+    co_g: float
+    nox_g: float
+    engine_on_time_s: float
+    engine_mean_efficiency: float
+    engine_temp_end_c: float
+    catalyst_temp_end_c: float
+    battery_voltage_min_v: Optional[float]
+    battery_voltage_max_v: Optional[float]
+    battery_limited_time_s: float
+    as_supply_energy_j: float
+    audit: EnergyAudit
+
+
+class PowertrainSummary(_PowertrainRequired, total=False):
+    """The `powertrain` section of a summary: fuel, emissions, the battery, shortage and the energy audit.
+
+    `soc_balance` is there only for a balanced HEV run; a None value is not applicable to this car (an
+    HEV value of the conventional car) or never reached (the catalyst's light-off).
+    """
+
+    soc_balance: SocBalance
+
+
 class _SummaryRequired(TypedDict):
     run: RunInfo
 
@@ -112,27 +205,29 @@ class Summary(_SummaryRequired, total=False):
     """A run's summary, as `Result.summary` and `summary.json` hold it (key names are public interface).
 
     `run` is always there; a part that was not simulated is left out: `ride` and `active_suspension`
-    without a road, `powertrain` without a powertrain (its keys, e.g. `fuel_l_per_100km`, are listed in
-    the README's Outputs section).
+    without a road, `powertrain` without a powertrain.
     """
 
     ride: RideMetrics
     active_suspension: ActiveSuspensionMetrics
-    powertrain: dict[str, Any]
+    powertrain: PowertrainSummary
 
 
 __all__ = [
     "ActiveSuspensionMetrics",
+    "EnergyAudit",
     "AshevError",
     "Result",
     "RideMetrics",
     "RunInfo",
     "Mode",
+    "PowertrainSummary",
     "Scenario",
     "ScenarioError",
     "STATE_NAMES",
     "ShadowedSettingWarning",
     "SimulationError",
+    "SocBalance",
     "Summary",
     "__version__",
     "cycle",
@@ -259,3 +354,7 @@ def sweep(
         ]
     data["error"] = [error for _, error in rows]
     return pd.DataFrame(data)
+
+
+# The namespace holds the API only: the typing names the definitions above needed go.
+del Any, List, Optional, Tuple, TypedDict

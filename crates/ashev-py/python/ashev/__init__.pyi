@@ -14,16 +14,19 @@ STATE_NAMES: list[str]
 _Law = Callable[[float, dict[str, float], tuple[float, float, float, float]], Sequence[float]]
 __all__ = [
     "ActiveSuspensionMetrics",
+    "EnergyAudit",
     "AshevError",
     "Result",
     "RideMetrics",
     "RunInfo",
     "Mode",
+    "PowertrainSummary",
     "Scenario",
     "ScenarioError",
     "STATE_NAMES",
     "ShadowedSettingWarning",
     "SimulationError",
+    "SocBalance",
     "Summary",
     "__version__",
     "cycle",
@@ -92,6 +95,91 @@ class ActiveSuspensionMetrics(TypedDict):
     copper_loss_j: float
     force_limited_s: float
 
+class EnergyAudit(TypedDict):
+    """The `powertrain.audit` section of a summary: the energy audit, J (sources, sinks, residual)."""
+
+    fuel_energy_j: float
+    battery_chemical_out_j: float
+    shortage_j: float
+    speed_jump_energy_j: float
+    engine_losses_j: float
+    motor_losses_j: float
+    battery_losses_j: float
+    gearbox_losses_j: float
+    clutch_slip_losses_j: float
+    aero_j: float
+    rolling_j: float
+    friction_braking_j: float
+    accessories_mech_j: float
+    accessories_elec_j: float
+    as_supply_j: float
+    as_regenerated_j: float
+    as_regen_lost_j: float
+    as_copper_loss_j: float
+    kinetic_energy_change_j: float
+    surplus_j: float
+    engine_brake_work_j: float
+    motor_mechanical_j: float
+    battery_terminal_j: float
+    sources_j: float
+    sinks_j: float
+    residual_j: float
+
+class _SocBalanceRequired(TypedDict):
+    runs: int
+    delta_soc: float
+    soc_initial: float
+    tolerance: float
+
+class SocBalance(_SocBalanceRequired, total=False):
+    """The `powertrain.soc_balance` section (with `simulation.soc_balance`): how the balanced start SOC
+    was found; `jump` only where no start balanced exactly (`on_jump: nearest`)."""
+
+    jump: list[list[float]]
+
+class _PowertrainRequired(TypedDict):
+    kind: str
+    engine_map: str
+    engine_max_power_kw: float
+    duration_s: float
+    distance_km: float
+    fuel_l_per_100km: float
+    fuel_g: float
+    hc_g_per_km: float
+    co_g_per_km: float
+    nox_g_per_km: float
+    engine_out_hc_g_per_km: float
+    engine_out_co_g_per_km: float
+    engine_out_nox_g_per_km: float
+    soc_start: float | None
+    soc_end: float | None
+    fuel_l_per_100km_soc_corrected: float
+    soc_correction_fuel_g: float
+    shortage_energy_j: float
+    shortage_time_s: float
+    engine_deficit_energy_j: float
+    trace_miss_s: float
+    trace_speed_error_max_m_per_s: float
+    catalyst_light_off_s: float | None
+    hc_g: float
+    co_g: float
+    nox_g: float
+    engine_on_time_s: float
+    engine_mean_efficiency: float
+    engine_temp_end_c: float
+    catalyst_temp_end_c: float
+    battery_voltage_min_v: float | None
+    battery_voltage_max_v: float | None
+    battery_limited_time_s: float
+    as_supply_energy_j: float
+    audit: EnergyAudit
+
+class PowertrainSummary(_PowertrainRequired, total=False):
+    """The `powertrain` section of a summary: fuel, emissions, the battery, shortage and the energy audit
+    (`soc_balance` only for a balanced HEV run; None: not applicable to this car, or never reached)."""
+
+    soc_balance: SocBalance
+
 class _SummaryRequired(TypedDict):
     run: RunInfo
 
@@ -99,13 +187,12 @@ class Summary(_SummaryRequired, total=False):
     """A run's summary, as `Result.summary` and `summary.json` hold it (key names are public interface).
 
     `run` is always there; a part that was not simulated is left out: `ride` and `active_suspension`
-    without a road, `powertrain` without a powertrain (its keys, e.g. `fuel_l_per_100km`, are listed in
-    the README's Outputs section).
+    without a road, `powertrain` without a powertrain.
     """
 
     ride: RideMetrics
     active_suspension: ActiveSuspensionMetrics
-    powertrain: dict[str, Any]
+    powertrain: PowertrainSummary
 
 class ShadowedSettingWarning(UserWarning):
     """A setting was written that no run reads (every variant overrides it, or its suspension ignores it)."""
@@ -304,9 +391,10 @@ def sweep(
     too: metrics NaN, its message in `error`; `raise_on_error=True` raises the first failure instead)."""
 
 def report(
-    results: _StrPath | Iterable[Result], path: _StrPath | None = None
+    results: _StrPath | Iterable[Result], path: _StrPath | None = None, *, folder: _StrPath | None = None
 ) -> pathlib.Path:
-    """Write the paper's figures as SVG and one HTML page from an output folder or from Results."""
+    """Write the page and each scenario's figures (in the results folder) from an output folder or from
+    Results (written into `folder`, or into a temporary folder removed afterwards)."""
 
 def performance(scenario: _ScenarioLike, variant: str) -> dict[str, Any]:
     """The PNGV performance of one variant: the keys of `performance.json` (None: not reached)."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import importlib
 import os
+import tempfile
 from pathlib import Path
 from typing import Any, Iterable, Union
 
@@ -45,37 +46,52 @@ def plot(result: Any, *channels: str, ax: Any = None) -> Any:
 
 
 def report(
-    results: Union[str, "os.PathLike[str]", Iterable[Any]], path: Union[str, "os.PathLike[str]", None] = None
+    results: Union[str, "os.PathLike[str]", Iterable[Any]],
+    path: Union[str, "os.PathLike[str]", None] = None,
+    *,
+    folder: Union[str, "os.PathLike[str]", None] = None,
 ) -> Path:
-    """Write the report: the paper's figures as SVG and one self-contained HTML page.
+    """Write the report: the paper's figures and one self-contained HTML page (the figures inline).
+
+    It writes the page and, in the results folder, each scenario's ``<scenario>/figures/`` (every
+    figure as SVG, PDF and PNG at 300 dpi); nothing else.
 
     Args:
         results: An output folder as ``ashev run`` or ``Result.write`` makes it
-            (``<scenario>/<variant>/summary.json`` and ``channels.csv``), or Results, which are written
-            first into the folder ``<path without suffix>_results`` beside the page.
-        path: The page to write; default ``<results folder>/report.html`` (required for Results).
+            (``<scenario>/<variant>/summary.json`` and ``channels.csv``), or Results. Results are
+            written first into ``folder`` if given (kept, with the figures beside them), else into a
+            temporary folder that is removed once the page is written (then only the page is left).
+        path: The page to write; default ``<results folder>/report.html`` (required for Results
+            without ``folder``).
+        folder: Where Results are written (``<scenario>/<variant>/``, as ``Result.write``); not for an
+            output folder.
 
     Returns:
         pathlib.Path: the page.
 
     Raises:
-        ValueError: Results given without ``path``, or an empty list.
+        ValueError: Results given without ``path`` or ``folder``, an empty list, or ``folder`` given
+            with an output folder.
         ScenarioError: a folder with no results, a result without channels.csv, a corrupt summary.json
             (the message names the file).
     """
-    if isinstance(results, (str, os.PathLike)):
-        folder = Path(results)
-    else:
-        # Explicitly Any: str is itself an Iterable, and newer mypy keeps it in the narrowed element type.
-        items: list[Any] = list(results)
-        if not items:
-            raise ValueError("no results to report")
-        if path is None:
-            raise ValueError("give the page's path when reporting Results (they are written beside it)")
-        page = Path(path)
-        folder = page.with_name(page.stem + "_results")
-        for r in items:
-            r.write(folder, formats=["summary", "csv"])
     # The compiled module (typed by the package's stubs, which this file does not see).
     compiled: Any = importlib.import_module("ashev._ashev")
-    return Path(compiled._report(str(folder), None if path is None else str(path)))
+    if isinstance(results, (str, os.PathLike)):
+        if folder is not None:
+            raise ValueError("folder is where Results are written; an output folder is reported where it is")
+        return Path(compiled._report(str(results), None if path is None else str(path)))
+    # Explicitly Any: str is itself an Iterable, and newer mypy keeps it in the narrowed element type.
+    items: list[Any] = list(results)
+    if not items:
+        raise ValueError("no results to report")
+    if folder is not None:
+        for r in items:
+            r.write(folder, formats=["summary", "csv"])
+        return Path(compiled._report(str(folder), None if path is None else str(path)))
+    if path is None:
+        raise ValueError("give the page's path (or a folder to write them into) when reporting Results")
+    with tempfile.TemporaryDirectory(prefix="ashev-report-") as scratch:
+        for r in items:
+            r.write(scratch, formats=["summary", "csv"])
+        return Path(compiled._report(scratch, str(path)))
