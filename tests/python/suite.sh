@@ -47,6 +47,24 @@ env -u CARGO -u RUSTUP_HOME PATH="$wheel_env/bin:$no_cargo_path" \
 "$wheel_env/bin/python" "$check_pins" "$pins"
 (cd "$(mktemp -d)" && env PATH="$wheel_env/bin:$no_cargo_path" "$wheel_env/bin/python" -c \
     'import ashev; r = ashev.run("builtin:ride_bump", "active", record=False); print("wheel ok:", ashev.__version__, r.summary["ride"]["bounce_acc_rms_m_per_s2"])')
+echo "== the wheel's ashev command (no cargo on PATH) is the cargo binary: same summaries, same exit codes"
+# The console script runs the CLI's own library (crates/ashev-py/src/cli.rs), so its results are the
+# cargo binary's byte for byte; bad input exits 2 in both.
+cargo build --locked -p ashev-cli
+cli_dir="$(mktemp -d)"
+(cd "$cli_dir" && env PATH="$wheel_env/bin:$no_cargo_path" ashev run builtin:bumpy_ece --out wheel --formats none -q)
+"$PWD/target/debug/ashev" run builtin:bumpy_ece --out "$cli_dir/cargo" --formats none -q
+for f in "$cli_dir"/cargo/bumpy_ece/*/summary.json; do
+    cmp "$f" "$cli_dir/wheel/bumpy_ece/$(basename "$(dirname "$f")")/summary.json"
+done
+rc_wheel=0; env PATH="$wheel_env/bin:$no_cargo_path" ashev run "$cli_dir/missing.yaml" --out "$cli_dir/x" 2>/dev/null || rc_wheel=$?
+rc_cargo=0; "$PWD/target/debug/ashev" run "$cli_dir/missing.yaml" --out "$cli_dir/x" 2>/dev/null || rc_cargo=$?
+if [ "$rc_wheel" -ne 2 ] || [ "$rc_cargo" -ne 2 ]; then
+    echo "error: bad input exits $rc_wheel from the wheel's ashev and $rc_cargo from cargo's (both should be 2)" >&2
+    exit 1
+fi
+diff <(env PATH="$wheel_env/bin:$no_cargo_path" ashev --help) <("$PWD/target/debug/ashev" --help)
+rm -rf "$cli_dir"
 py_rc=0
 "$py_env/bin/python" -m pytest tests/python -q || py_rc=$?
 if [ "$py_rc" -eq 5 ]; then
