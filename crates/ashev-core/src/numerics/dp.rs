@@ -9,11 +9,13 @@
 //! `x_start` and must end in `[end_low, end_high]`. Minimise Σ g_k.
 //!
 //! **Boundary lines.** Backward from the end band: the lower line lo_k is the lowest state from which the
-//! control raising the state most still reaches lo_{k+1} (found by bisection in x, the model's largest
-//! next state being non-decreasing in x), the upper line hi_k the highest state from which the control
-//! lowering it most reaches hi_{k+1}. Between the lines the end band is reachable, outside it is not. Each
-//! line carries its own cost-to-go (the cost of riding the line to the end). Where a line reaches the
-//! grid's edge it stays there and its cost-to-go is the grid's.
+//! control raising the state most still reaches lo_{k+1}, the upper line hi_k the highest state from which
+//! the control lowering it most reaches hi_{k+1} (the controls taken as spanning the range between their
+//! extremes; the states that reach are taken to form an interval, whose ends are found by bisection from
+//! the outermost grid point inside it). Between the lines the end band is reachable, outside it is not.
+//! Each line carries its own cost-to-go (the cost of riding the line to the end). Where a line reaches
+//! the grid's edge it stays there and its cost-to-go is the grid's. No state reaching the band at some
+//! step is [`DpFailure::Unreachable`] with NaN lines.
 //!
 //! **Recursion.** J_N = 0 in the end band. J_k at a grid point between the lines is the least over the
 //! controls of g_k + J_{k+1}(x'), with J_{k+1}(x') interpolated linearly between the nodes of step k+1:
@@ -193,43 +195,58 @@ pub enum DpFailure {
     },
 }
 
-/// The lowest (`raise`) or highest state at step k from which f_k reaches `target`, by bisection;
-/// `None` where no grid state reaches it.
-fn line_at(model: &dyn DpModel, p: &DpProblem, k: usize, target: f64, raise: bool) -> Option<f64> {
-    // reach(x): the most (raise) or least next state from x.
-    let reach = |x: f64| -> Option<f64> {
-        let next = model
-            .controls(k)
-            .iter()
-            .filter_map(|&u| model.step(k, x, u).map(|(y, _)| y));
-        if raise {
-            next.reduce(f64::max)
-        } else {
-            next.reduce(f64::min)
+/// The boundary lines at step k, (lo_k, hi_k): the ends of the set of states whose reachable next
+/// states, [least, most] over the feasible controls, overlap the band `[lo1, hi1]` of step k+1. The set
+/// is taken to be an interval: its members are looked for at the grid points and at `lo1`, `hi1`, and
+/// each end is found by bisection between the outermost member and the grid point beyond it. `None`
+/// where no state reaches the band.
+fn lines_at(
+    model: &dyn DpModel,
+    p: &DpProblem,
+    k: usize,
+    lo1: f64,
+    hi1: f64,
+) -> Option<(f64, f64)> {
+    let member = |x: f64| -> bool {
+        let mut least = f64::INFINITY;
+        let mut most = f64::NEG_INFINITY;
+        for &u in model.controls(k) {
+            if let Some((y, _)) = model.step(k, x, u) {
+                least = least.min(y);
+                most = most.max(y);
+            }
         }
+        most >= lo1 - STATE_EPS && least <= hi1 + STATE_EPS
     };
-    let ok = |x: f64| reach(x).is_some_and(|y| if raise { y >= target } else { y <= target });
-    // raise: the set {x: ok} is [line, x_max]; lower: [x_min, line].
-    let (mut bad, mut good) = if raise {
-        (p.x_min, p.x_max)
+    let mut candidates: Vec<f64> = (0..p.points).map(|j| p.node(j)).collect();
+    candidates.extend([lo1, hi1]);
+    candidates.sort_by(f64::total_cmp);
+    let members: Vec<usize> = (0..candidates.len())
+        .filter(|&i| member(candidates[i]))
+        .collect();
+    let (&first, &last) = (members.first()?, members.last()?);
+    let bisect = |mut good: f64, mut bad: f64| {
+        while (good - bad).abs() > STATE_EPS * 0.5 {
+            let mid = 0.5 * (good + bad);
+            if member(mid) {
+                good = mid;
+            } else {
+                bad = mid;
+            }
+        }
+        good
+    };
+    let lo = if first == 0 {
+        candidates[0]
     } else {
-        (p.x_max, p.x_min)
+        bisect(candidates[first], candidates[first - 1])
     };
-    if !ok(good) {
-        return None;
-    }
-    if ok(bad) {
-        return Some(bad);
-    }
-    while (good - bad).abs() > STATE_EPS * 0.5 {
-        let mid = 0.5 * (good + bad);
-        if ok(mid) {
-            good = mid;
-        } else {
-            bad = mid;
-        }
-    }
-    Some(good)
+    let hi = if last + 1 == candidates.len() {
+        candidates[last]
+    } else {
+        bisect(candidates[last], candidates[last + 1])
+    };
+    Some((lo, hi))
 }
 
 /// The least cost g_k + J_{k+1}(x') over the controls and the control taking it.
@@ -270,14 +287,12 @@ pub fn solve(model: &dyn DpModel, problem: &DpProblem) -> Result<DpSolution, DpF
     lines[n] = (p.end[0], p.end[1]);
     for k in (0..n).rev() {
         let (lo1, hi1) = lines[k + 1];
-        let lo = line_at(model, p, k, lo1, true);
-        let hi = line_at(model, p, k, hi1, false);
-        match (lo, hi) {
-            (Some(lo), Some(hi)) if lo <= hi => lines[k] = (lo, hi),
-            (lo, hi) => {
+        match lines_at(model, p, k, lo1, hi1) {
+            Some(l) => lines[k] = l,
+            None => {
                 return Err(DpFailure::Unreachable {
-                    lo: lo.unwrap_or(f64::NAN),
-                    hi: hi.unwrap_or(f64::NAN),
+                    lo: f64::NAN,
+                    hi: f64::NAN,
                 })
             }
         }
@@ -442,6 +457,37 @@ mod tests {
             assert_eq!(dp.states.len(), 7);
             assert_eq!(dp.controls.len(), 6);
         }
+    }
+
+    #[test]
+    fn an_end_on_the_grids_edge_with_no_standing_control_meets_the_brute_force_optimum() {
+        // No control keeps the state: at the grid's top every raising control leaves the grid, so the
+        // most a state there can reach is below it, and the states that reach the band (here the top
+        // itself) lie below the top. The lines must still be found (they once were looked for from the
+        // grid's edge only).
+        const D: [f64; 6] = [3.0, -1.0, 4.0, 0.0, 2.0, -2.0];
+        let m = Lattice {
+            n: 6,
+            us: vec![-2.0, -1.0, 1.0, 2.0],
+            h: 0.01,
+            band: [0.40, 0.60],
+            g: fuel_like(&D),
+        };
+        let p = DpProblem {
+            x_min: 0.40,
+            x_max: 0.60,
+            points: 21,
+            x_start: 0.5,
+            end: [0.6, 0.6],
+        };
+        let dp = solve(&m, &p).unwrap();
+        let bf = brute_force(&m, 0.5, p.end).unwrap();
+        assert!(
+            (dp.cost - bf).abs() < 1e-9,
+            "DP {} brute force {bf}",
+            dp.cost
+        );
+        assert!((dp.states[6] - 0.6).abs() < 1e-9);
     }
 
     #[test]
