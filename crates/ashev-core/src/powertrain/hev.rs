@@ -14,12 +14,14 @@
 //!    request the friction brakes take.
 //! 5. Bus: motor electrical power + accessories + AS supply, drawn from the battery.
 
-use crate::powertrain::conventional::engine_at_shaft;
+use crate::powertrain::conventional::{
+    engine_at_shaft, engine_demand, transmitted_torque, EngineDemand,
+};
 use crate::powertrain::driveline::ClutchMode;
-use crate::powertrain::electric::Electric;
+use crate::powertrain::electric::{Electric, MotorSpeed};
 use crate::powertrain::engine::EngineUnit;
 use crate::powertrain::shaft::{ShaftInput, ShaftOutput};
-use crate::powertrain::strategy::manager::{EnergyManager, SplitRequest};
+use crate::powertrain::strategy::manager::{EnergyManager, SplitCost, SplitPowers, SplitRequest};
 
 /// The HEV's parts beside the engine.
 #[derive(Debug, Clone)]
@@ -77,15 +79,23 @@ pub(crate) fn split(
         vehicle_speed_m_per_s: input.vehicle_speed_m_per_s,
         engine_was_on: hev.engine_was_on,
     };
-    let decision = hev.manager.decide(&request);
+    let cost = StepCost {
+        engine,
+        electric: &hev.electric,
+        input,
+        motor_speed: &motor_speed,
+        motor_limits_n_m: (m_max, m_min),
+        battery_limits_w: battery_limits,
+        other_bus_w,
+        accessory_mech_power_w,
+        engine_inertia_kg_m2,
+    };
+    let decision = hev.manager.decide_costed(&request, &cost);
     let on = decision.engine_on && !input.standstill;
     hev.engine_was_on = on;
 
     let mut out = if on {
-        let t_cmd = decision
-            .engine_torque_n_m
-            .max(t_req - m_max)
-            .min(t_req - m_min);
+        let t_cmd = feasible_engine_torque(decision.engine_torque_n_m, t_req, m_max, m_min);
         let mode = ClutchMode::select(w_in, idle, t_cmd);
         engine_at_shaft(
             engine,
@@ -128,4 +138,71 @@ pub(crate) fn split(
     };
     out.shaft_torque_max_n_m = engine_spare + m_max;
     out
+}
+
+/// A running engine's torque at the shaft moved into `[request − motor max, request − motor min]`, N·m:
+/// the engine covers what the motor cannot, and the motor takes what the engine need not.
+fn feasible_engine_torque(wanted_n_m: f64, t_req: f64, m_max: f64, m_min: f64) -> f64 {
+    wanted_n_m.max(t_req - m_max).min(t_req - m_min)
+}
+
+/// The current step's [`SplitCost`]: [`split`]'s rules with the engine and the motor settled.
+struct StepCost<'a> {
+    engine: &'a EngineUnit,
+    electric: &'a Electric,
+    input: &'a ShaftInput,
+    motor_speed: &'a MotorSpeed,
+    /// (max ≥ 0, min ≤ 0) at the shaft, N·m.
+    motor_limits_n_m: (f64, f64),
+    battery_limits_w: (f64, f64),
+    other_bus_w: f64,
+    accessory_mech_power_w: f64,
+    engine_inertia_kg_m2: f64,
+}
+
+impl SplitCost for StepCost<'_> {
+    fn powers(&self, engine_on: bool, engine_torque_n_m: f64) -> SplitPowers {
+        let input = self.input;
+        let t_req = input.torque_request_n_m;
+        let (m_max, m_min) = self.motor_limits_n_m;
+        let (t_e_shaft, fuel_g_per_s, t_cmd) = if engine_on && !input.standstill {
+            let idle = self.engine.idle_speed_rad_per_s();
+            let t_cmd = feasible_engine_torque(engine_torque_n_m, t_req, m_max, m_min);
+            let mode = ClutchMode::select(input.shaft_speed_rad_per_s, idle, t_cmd);
+            let EngineDemand {
+                w_e,
+                t_loads,
+                t_inertia,
+                demand,
+                ..
+            } = engine_demand(
+                idle,
+                mode,
+                t_cmd,
+                self.accessory_mech_power_w,
+                self.engine_inertia_kg_m2,
+                input,
+            );
+            let (t_e, fuel) = self.engine.steady(w_e, demand);
+            (
+                transmitted_torque(mode, t_e - t_loads - t_inertia),
+                fuel,
+                t_cmd,
+            )
+        } else {
+            (0.0, 0.0, 0.0)
+        };
+        let t_m = (t_req - t_e_shaft).clamp(m_min, m_max);
+        let p_motor = self.electric.motor_power_at(self.motor_speed, t_m);
+        let battery = self
+            .electric
+            .battery_response(p_motor + self.other_bus_w, self.battery_limits_w);
+        SplitPowers {
+            fuel_w: fuel_g_per_s * self.engine.map().fuel_lower_heating_value_j_per_g(),
+            battery_chemical_w: battery.chemical_w,
+            shaft_shortage_n_m: (t_req - t_e_shaft - t_m).max(0.0),
+            engine_torque_n_m: t_cmd,
+            motor_torque_n_m: t_m,
+        }
+    }
 }

@@ -452,3 +452,6 @@ fn wheel_capacity_w(
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod ecms_tests;

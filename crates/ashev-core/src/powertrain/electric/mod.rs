@@ -392,6 +392,26 @@ impl Electric {
         demand_w: f64,
         battery_limits_w: (f64, f64),
     ) -> BatteryStep {
+        let step = self.battery_response(demand_w, battery_limits_w);
+        let charge_factor = if step.current_a < 0.0 {
+            self.coulombic_efficiency
+        } else {
+            1.0
+        };
+        // Within [0, 1] by the limits over the step; the clamp takes off the rounding of a step that fills
+        // (empties) the pack exactly.
+        let soc =
+            (self.soc - charge_factor * step.current_a * dt_s / self.capacity_a_s).clamp(0.0, 1.0);
+        self.soc = soc;
+        self.at_soc = self.at_soc.at(&self.pack, self.soc, &self.at_temperature);
+        step
+    }
+
+    /// What the battery does at the current SOC asked for `demand_w` at its terminals (> 0 discharging)
+    /// within `battery_limits_w` ([`Electric::battery_limits_over_w`]): current, terminal voltage and
+    /// power, chemical power `V_oc I η` (η the coulombic efficiency when charging, else 1), loss, unmet and
+    /// refused power. Does not change the SOC ([`Electric::battery_step`] does).
+    pub fn battery_response(&self, demand_w: f64, battery_limits_w: (f64, f64)) -> BatteryStep {
         let (p_dis, p_chg) = battery_limits_w;
         let p = demand_w.clamp(p_chg, p_dis);
         let voc = self.at_soc.voc_v;
@@ -407,12 +427,7 @@ impl Electric {
         } else {
             1.0
         };
-        // Within [0, 1] by the limits over the step; the clamp takes off the rounding of a step that fills
-        // (empties) the pack exactly.
-        let soc = (self.soc - charge_factor * current_a * dt_s / self.capacity_a_s).clamp(0.0, 1.0);
         let chemical_w = voc * current_a * charge_factor;
-        self.soc = soc;
-        self.at_soc = self.at_soc.at(&self.pack, self.soc, &self.at_temperature);
         BatteryStep {
             current_a,
             voltage_v: voc - r * current_a,

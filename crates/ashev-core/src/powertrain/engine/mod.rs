@@ -139,6 +139,26 @@ impl EngineUnit {
         (fuel, eo)
     }
 
+    /// Fuel and engine-out rates, g/s, of a running engine at `speed` (≥ 0) delivering `torque`: none in
+    /// fuel cut (no positive torque above idle), else [`EngineUnit::rates`].
+    pub fn burning_rates(&self, speed_rad_per_s: f64, torque_n_m: f64) -> (f64, PerSpecies) {
+        if torque_n_m <= 0.0 && speed_rad_per_s > self.idle_speed_rad_per_s {
+            (0.0, PerSpecies::ZERO)
+        } else {
+            self.rates(speed_rad_per_s, torque_n_m)
+        }
+    }
+
+    /// Steady-state engine at `speed` asked for `demand_n_m` (no lag): (delivered torque within the map's
+    /// range at that speed, N·m; fuel rate, g/s), as [`EngineUnit::run`] settles to. Does not change the
+    /// engine.
+    pub fn steady(&self, speed_rad_per_s: f64, demand_n_m: f64) -> (f64, f64) {
+        let w = speed_rad_per_s.max(0.0);
+        let (t_min, t_max) = self.map.torque_range_n_m(w);
+        let torque = demand_n_m.clamp(t_min, t_max);
+        (torque, self.burning_rates(w, torque).0)
+    }
+
     /// Run over `dt_s` at `speed` with torque demand `demand_n_m` (see the module docs).
     pub fn run(&mut self, dt_s: f64, speed_rad_per_s: f64, demand_n_m: f64) -> EngineOp {
         let w = speed_rad_per_s.max(0.0);
@@ -147,12 +167,7 @@ impl EngineUnit {
         let limit_deficit = (demand_n_m - t_max).max(0.0);
         let lag = self.lag.advance(dt_s, target, t_min, t_max);
         let torque = lag.average;
-        let fuel_cut = torque <= 0.0 && w > self.idle_speed_rad_per_s;
-        let (fuel, eo) = if fuel_cut {
-            (0.0, PerSpecies::ZERO)
-        } else {
-            self.rates(w, torque)
-        };
+        let (fuel, eo) = self.burning_rates(w, torque);
         let thermal = self.thermal.step(dt_s, true, w, torque, fuel, eo);
         EngineOp {
             on: true,

@@ -34,11 +34,43 @@ pub struct SplitDecision {
     pub engine_torque_n_m: f64,
 }
 
+/// What one candidate split would cost over the step, as the powertrain would run it in steady state
+/// ([`SplitCost::powers`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SplitPowers {
+    /// Fuel power, W: fuel rate × lower heating value (0 with the engine off or in fuel cut).
+    pub fuel_w: f64,
+    /// Battery chemical power, W (> 0 discharging): `V_oc I`, times the coulombic efficiency when
+    /// charging, for the bus load of the split (motor, accessories, AS).
+    pub battery_chemical_w: f64,
+    /// Shaft torque the split leaves undelivered, N·m (≥ 0).
+    pub shaft_shortage_n_m: f64,
+    /// Engine torque at the shaft the powertrain would actually command, N·m (0 with the engine off).
+    pub engine_torque_n_m: f64,
+    /// Motor torque at the shaft, N·m (> 0 motoring).
+    pub motor_torque_n_m: f64,
+}
+
+/// Evaluates candidate splits of the current step with the powertrain's own engine, motor and battery
+/// models (for managers that optimise, e.g. ECMS), without changing the powertrain.
+pub trait SplitCost {
+    /// The step's powers if the manager answered `engine_on`, `engine_torque_n_m` (N·m at the shaft): the
+    /// powertrain's feasibility rules applied (engine torque moved into what the motor can complement,
+    /// engine and motor limits, the battery's limits), engine and motor settled (no lag). With the engine
+    /// on, its speed is the shaft's or idle and the clutch mode is the powertrain's.
+    fn powers(&self, engine_on: bool, engine_torque_n_m: f64) -> SplitPowers;
+}
+
 /// An HEV energy-management strategy. Object safe; implementations must be deterministic. A manager is
 /// built at the start of a run (its state is its own, as built), and cloned with the powertrain.
 pub trait EnergyManager: Send + Sync + std::fmt::Debug {
     /// The engine decision for this step (updating what the manager remembers).
     fn decide(&mut self, request: &SplitRequest) -> SplitDecision;
+
+    /// [`EnergyManager::decide`] with the step's split evaluator at hand; the default ignores it.
+    fn decide_costed(&mut self, request: &SplitRequest, _cost: &dyn SplitCost) -> SplitDecision {
+        self.decide(request)
+    }
 
     /// Short name for tables (e.g. `baseline`).
     fn name(&self) -> &'static str;

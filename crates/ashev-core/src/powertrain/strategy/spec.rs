@@ -9,12 +9,13 @@ use crate::error::{Invalid, Result};
 use crate::powertrain::checked::{present_or_default, Checked};
 use crate::powertrain::engine::map::EngineMap;
 use crate::powertrain::strategy::baseline::{BaselineSpec, BaselineStrategy};
+use crate::powertrain::strategy::ecms::{EcmsSpec, EcmsStrategy};
 use crate::powertrain::strategy::fuzzy::{FuzzySpec, FuzzyStrategy};
 use crate::powertrain::strategy::manager::EnergyManager;
 
 /// Which strategy drives the HEV: `strategy:` is a mapping with exactly one key, `fuzzy` (the default,
-/// [`FuzzyStrategy`], docs/MODEL.md §8.6) or `baseline` ([`BaselineStrategy`], for comparison). `fuzzy:` or
-/// `baseline:` with no value takes that strategy's defaults.
+/// [`FuzzyStrategy`], docs/MODEL.md §8.6), `baseline` ([`BaselineStrategy`], for comparison) or `ecms`
+/// ([`EcmsStrategy`]). A key with no value takes that strategy's defaults.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
 #[serde(try_from = "RawStrategySpec", into = "RawStrategySpec")]
 pub enum StrategySpec {
@@ -22,6 +23,8 @@ pub enum StrategySpec {
     Baseline(BaselineSpec),
     /// [`FuzzyStrategy`] (boxed: its spec is much larger than the baseline's).
     Fuzzy(Box<FuzzySpec>),
+    /// [`EcmsStrategy`].
+    Ecms(EcmsSpec),
 }
 
 impl Default for StrategySpec {
@@ -46,18 +49,25 @@ struct RawStrategySpec {
         skip_serializing_if = "Option::is_none"
     )]
     fuzzy: Option<FuzzySpec>,
+    #[serde(
+        default,
+        deserialize_with = "present_or_default",
+        skip_serializing_if = "Option::is_none"
+    )]
+    ecms: Option<EcmsSpec>,
 }
 
 impl TryFrom<RawStrategySpec> for StrategySpec {
     type Error = String;
     fn try_from(r: RawStrategySpec) -> std::result::Result<Self, String> {
-        match (r.baseline, r.fuzzy) {
-            (Some(b), None) => Ok(StrategySpec::Baseline(b)),
-            (None, Some(f)) => Ok(StrategySpec::Fuzzy(Box::new(f))),
-            (b, f) => Err(format!(
-                "a strategy needs exactly one of the keys `fuzzy`, `baseline`, got {}",
-                if b.is_some() && f.is_some() {
-                    "both"
+        match (r.baseline, r.fuzzy, r.ecms) {
+            (Some(b), None, None) => Ok(StrategySpec::Baseline(b)),
+            (None, Some(f), None) => Ok(StrategySpec::Fuzzy(Box::new(f))),
+            (None, None, Some(e)) => Ok(StrategySpec::Ecms(e)),
+            (b, f, e) => Err(format!(
+                "a strategy needs exactly one of the keys `fuzzy`, `baseline`, `ecms`, got {}",
+                if b.is_some() || f.is_some() || e.is_some() {
+                    "more than one"
                 } else {
                     "none"
                 }
@@ -72,10 +82,17 @@ impl From<StrategySpec> for RawStrategySpec {
             StrategySpec::Baseline(b) => RawStrategySpec {
                 baseline: Some(b),
                 fuzzy: None,
+                ecms: None,
             },
             StrategySpec::Fuzzy(f) => RawStrategySpec {
                 baseline: None,
                 fuzzy: Some(*f),
+                ecms: None,
+            },
+            StrategySpec::Ecms(e) => RawStrategySpec {
+                baseline: None,
+                fuzzy: None,
+                ecms: Some(e),
             },
         }
     }
@@ -88,6 +105,7 @@ impl StrategySpec {
         match self {
             StrategySpec::Baseline(b) => b.validate().map_err(|e| e.within("baseline")),
             StrategySpec::Fuzzy(f) => f.validate().map_err(|e| e.within("fuzzy")),
+            StrategySpec::Ecms(e) => e.validate().map_err(|err| err.within("ecms")),
         }
     }
 
@@ -102,6 +120,7 @@ impl StrategySpec {
         match self {
             StrategySpec::Baseline(b) => (b.soc_low, b.soc_high),
             StrategySpec::Fuzzy(f) => (f.soc_low, f.soc_high),
+            StrategySpec::Ecms(e) => (e.soc_low, e.soc_high),
         }
     }
 
@@ -110,6 +129,7 @@ impl StrategySpec {
         match self {
             StrategySpec::Baseline(_) => "baseline".to_string(),
             StrategySpec::Fuzzy(f) => format!("fuzzy {}", f.rule_base),
+            StrategySpec::Ecms(e) => format!("ecms s {}", e.equivalence_factor),
         }
     }
 
@@ -139,6 +159,7 @@ impl StrategySpec {
                 idle_speed_rad_per_s,
                 base_dir,
             )?),
+            StrategySpec::Ecms(e) => Box::new(EcmsStrategy::new(e)),
         })
     }
 }

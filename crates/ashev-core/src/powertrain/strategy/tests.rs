@@ -57,7 +57,12 @@ mod baseline {
         s.validate().unwrap();
         assert!(serde_yaml::from_str::<StrategySpec>("{}").is_err());
         let both = serde_yaml::from_str::<StrategySpec>("{baseline: {}, fuzzy: {}}").unwrap_err();
-        assert!(both.to_string().contains("both"), "{both}");
+        assert!(both.to_string().contains("more than one"), "{both}");
+        assert!(serde_yaml::from_str::<StrategySpec>("{fuzzy: {}, ecms: {}}").is_err());
+        assert_eq!(
+            serde_yaml::from_str::<StrategySpec>("ecms:").unwrap(),
+            StrategySpec::Ecms(EcmsSpec::default())
+        );
         assert_eq!(
             serde_yaml::from_str::<StrategySpec>("baseline:").unwrap(),
             StrategySpec::Baseline(BaselineSpec::default())
