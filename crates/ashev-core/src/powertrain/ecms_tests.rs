@@ -202,3 +202,160 @@ fn an_equivalence_factor_out_of_range_is_refused_naming_the_field() {
             .is_ok()
     );
 }
+
+/// Wraps ECMS and keeps its last decision (shared with the test through the `Arc`).
+#[derive(Debug, Clone)]
+struct Recorder {
+    inner: EcmsStrategy,
+    last: std::sync::Arc<std::sync::Mutex<Option<crate::powertrain::strategy::SplitDecision>>>,
+}
+
+impl EnergyManager for Recorder {
+    fn decide(&mut self, r: &SplitRequest) -> crate::powertrain::strategy::SplitDecision {
+        self.inner.decide(r)
+    }
+    fn decide_costed(
+        &mut self,
+        r: &SplitRequest,
+        cost: &dyn SplitCost,
+    ) -> crate::powertrain::strategy::SplitDecision {
+        let d = self.inner.decide_costed(r, cost);
+        *self.last.lock().unwrap() = Some(d);
+        d
+    }
+    fn name(&self) -> &'static str {
+        "recorder"
+    }
+    fn clone_box(&self) -> Box<dyn EnergyManager> {
+        Box::new(self.clone())
+    }
+}
+
+/// One HEV step at shaft speed `w` (engaged, steady) asked for `t_req` with `as_w` on the bus, decided
+/// by ECMS with factor `s`; returns the decision, the test's own cost of an engine torque at the shaft
+/// (None: engine off; infinite for a split that misses the request), the motor limits and the engine's
+/// full torque.
+#[allow(clippy::type_complexity)]
+fn one_step(
+    s: f64,
+    w: f64,
+    t_req: f64,
+    as_w: f64,
+) -> (
+    crate::powertrain::strategy::SplitDecision,
+    Box<dyn Fn(Option<f64>) -> f64>,
+    (f64, f64),
+    f64,
+) {
+    let spec: PowertrainSpec = serde_yaml::from_str(&format!(
+        "parallel_hev: {{thermal: {{start: hot}}, strategy: {{ecms: {{equivalence_factor: {s}}}}}}}"
+    ))
+    .unwrap();
+    let mut pt = Powertrain::new(&spec, &vehicle(), Path::new(".")).unwrap();
+    let last = std::sync::Arc::new(std::sync::Mutex::new(None));
+    let Kind::Hev(h) = &mut pt.kind else {
+        panic!("not an HEV")
+    };
+    h.manager = Box::new(Recorder {
+        inner: ecms(s, 41),
+        last: last.clone(),
+    });
+    let input = crate::powertrain::shaft::ShaftInput {
+        dt_s: 0.1,
+        vehicle_speed_m_per_s: 15.0,
+        standstill: false,
+        shaft_speed_rad_per_s: w,
+        shaft_speed_start_rad_per_s: w,
+        shaft_speed_end_rad_per_s: w,
+        shaft_accel_rad_per_s2: 0.0,
+        torque_request_n_m: t_req,
+        as_power_w: as_w,
+    };
+    assert!(w > pt.engine.idle_speed_rad_per_s());
+    let e = &h.electric;
+    let (m_max, m_min) = e.motor_limits_at_shaft(w, e.accessory_elec_power_w() + as_w, 0.1);
+    let t_e_max = pt.engine.torque_max_n_m(w);
+    // The test's own cost from the component maps: engine fuel map × LHV (crank torque = shaft torque, no
+    // mechanical accessories, steady), motor electrical-power map at k·ω, k⁻¹·T_m, the R-int battery.
+    let map = pt.engine.map().clone();
+    let motor = e.motor().clone();
+    let pack = e.pack().clone();
+    let (k, soc, temp, eta_c) = (
+        e.coupler_ratio(),
+        e.soc(),
+        e.temperature_c(),
+        e.coulombic_efficiency(),
+    );
+    let bus_other = e.accessory_elec_power_w() + as_w;
+    let cost = move |t_e: Option<f64>| {
+        let (t_shaft, fuel_w) = match t_e {
+            None => (0.0, 0.0),
+            Some(t) => {
+                let t = t.max(t_req - m_max).min(t_req - m_min);
+                let fuel = if t <= 0.0 {
+                    0.0
+                } else {
+                    map.fuel_g_per_s(w, t)
+                };
+                (t, fuel * map.fuel_lower_heating_value_j_per_g())
+            }
+        };
+        let t_m = (t_req - t_shaft).clamp(m_min, m_max);
+        if t_req - t_shaft - t_m > 1e-9 {
+            return f64::INFINITY; // misses the request: never preferred while a split meets it
+        }
+        let p = motor.electrical_power_w(k * w, t_m / k) + bus_other;
+        let voc = pack.voc_v(soc, temp);
+        let r = if p >= 0.0 {
+            pack.resistance_discharge_ohm(soc, temp)
+        } else {
+            pack.resistance_charge_ohm(soc, temp)
+        };
+        let i = (voc - (voc * voc - 4.0 * r * p).sqrt()) / (2.0 * r);
+        let chem = voc * i * if i < 0.0 { eta_c } else { 1.0 };
+        fuel_w + s * chem
+    };
+    hev::split(&mut pt.engine, h, 0.0, 0.0, &input);
+    let d = last.lock().unwrap().expect("ECMS decided");
+    (d, Box::new(cost), (m_max, m_min), t_e_max)
+}
+
+#[test]
+fn on_one_step_the_choice_is_the_brute_force_minimum_of_the_cost_from_the_maps() {
+    // Truth: the test's own evaluation of J = P_fuel + s·P_batt from the engine's fuel map, the motor's
+    // power map and the R-int pack. ECMS's answer is the least of the test's J over ECMS's own candidate
+    // set, and a 10× finer grid finds nothing lower than 1 % of J below it.
+    for (s, t_req) in [(2.5, 40.0), (3.0, 70.0), (1.0, 20.0)] {
+        let (d, cost, _, t_e_max) = one_step(s, 250.0, t_req, 150.0);
+        let chosen = cost(d.engine_on.then_some(d.engine_torque_n_m));
+        let grid = |n: u32| {
+            (0..n)
+                .map(|i| cost(Some(t_e_max * f64::from(i) / f64::from(n - 1))))
+                .fold(cost(None), f64::min)
+        };
+        let coarse = grid(41);
+        let fine = grid(401);
+        assert!(
+            (chosen - coarse).abs() <= 1e-9 * coarse.abs().max(1.0),
+            "s {s} T_req {t_req}: chosen {chosen} vs brute force {coarse}"
+        );
+        assert!(fine <= coarse + 1e-9);
+        assert!(
+            coarse - fine <= 0.01 * coarse.abs(),
+            "s {s}: {coarse} vs finer {fine}"
+        );
+    }
+}
+
+#[test]
+fn with_a_free_battery_the_motor_gives_all_it_can_and_with_a_dear_one_it_charges() {
+    // s → 0: the engine makes only what the motor cannot (its torque clamps to T_req − motor max).
+    let (d, _, (m_max, _), _) = one_step(1e-6, 250.0, 100.0, 150.0);
+    assert!(d.engine_on, "the motor alone cannot give 100 N·m");
+    assert!(m_max < 100.0);
+    assert!(d.engine_torque_n_m <= 100.0 - m_max + 1e-9);
+    // s large: the engine makes more than the request, and the motor generates (within its limit).
+    let (d, _, (_, m_min), _) = one_step(10.0, 250.0, 20.0, 150.0);
+    assert!(d.engine_on && d.engine_torque_n_m > 20.0, "{d:?}");
+    assert!(m_min < 0.0);
+}

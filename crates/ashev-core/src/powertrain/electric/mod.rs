@@ -196,6 +196,11 @@ impl Electric {
         self.coulombic_efficiency
     }
 
+    /// Battery temperature, °C (fixed over a run).
+    pub fn temperature_c(&self) -> f64 {
+        self.temperature_c
+    }
+
     /// Electrical accessory load, W.
     pub fn accessory_elec_power_w(&self) -> f64 {
         self.accessory_elec_power_w
