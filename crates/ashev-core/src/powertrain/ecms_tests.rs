@@ -325,8 +325,12 @@ fn on_one_step_the_choice_is_the_brute_force_minimum_of_the_cost_from_the_maps()
     // Truth: the test's own evaluation of J = P_fuel + s·P_batt from the engine's fuel map, the motor's
     // power map and the R-int pack. ECMS's answer is the least of the test's J over ECMS's own candidate
     // set, and a 10× finer grid finds nothing lower than 1 % of J below it.
-    for (s, t_req) in [(2.5, 40.0), (3.0, 70.0), (1.0, 20.0)] {
+    let mut interior = 0;
+    for (s, t_req) in [(2.5, 40.0), (3.0, 70.0), (1.0, 20.0), (4.0, 40.0)] {
         let (d, cost, _, t_e_max) = one_step(s, 250.0, t_req, 150.0);
+        if d.engine_on && d.engine_torque_n_m > 0.0 && d.engine_torque_n_m < t_e_max {
+            interior += 1;
+        }
         let chosen = cost(d.engine_on.then_some(d.engine_torque_n_m));
         let grid = |n: u32| {
             (0..n)
@@ -345,6 +349,8 @@ fn on_one_step_the_choice_is_the_brute_force_minimum_of_the_cost_from_the_maps()
             "s {s}: {coarse} vs finer {fine}"
         );
     }
+    // Not only the engine-off corner: some cases choose a part-load engine torque.
+    assert!(interior >= 2, "{interior}");
 }
 
 #[test]
