@@ -121,7 +121,8 @@ def test_setting_the_base_reaches_the_variants_that_do_not_override_it() -> None
 def test_set_creates_missing_mappings_and_vehicle_overrides() -> None:
     sc = ashev.load_scenario(RIDE_BUMP)
     sc.set("vehicle.ride.sprung_mass_kg", 1500.0)
-    assert sc.to_dict()["vehicle"] == {"base": "small_car", "ride": {"sprung_mass_kg": 1500.0}}
+    # ride_bump keeps the study's unified mass (`mass: {mode: fixed}`), which the set leaves as it was.
+    assert sc.to_dict()["vehicle"] == {"base": "small_car", "mass": {"mode": "fixed"}, "ride": {"sprung_mass_kg": 1500.0}}
     for v in sc.variants:
         assert sc.get("vehicle.ride.sprung_mass_kg", variant=v) == 1500.0
     # Other vehicle values are still the base vehicle's.

@@ -141,7 +141,7 @@ def test_no_key_of_the_summary_is_typed_any() -> None:
         if isinstance(c, ast.ClassDef) and c.name in {"Summary", "_SummaryRequired", "RunInfo", "RideMetrics",
                                                       "ActiveSuspensionMetrics", "PowertrainSummary",
                                                       "_PowertrainRequired", "EnergyAudit", "SocBalance",
-                                                      "_SocBalanceRequired"}:
+                                                      "_SocBalanceRequired", "MassSummary", "MassParts"}:
             assert "Any" not in ast.unparse(c), c.name
 
 

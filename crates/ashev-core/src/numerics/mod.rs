@@ -1,7 +1,9 @@
 //! Numerical building blocks with no physics of their own: validated lookup tables, the RK4 stepper,
-//! the exact first-order lag and Welch's PSD.
+//! the exact first-order lag, Welch's PSD, the bracketed zero search and dynamic programming over a
+//! known horizon.
 
 pub mod bracket;
+pub mod dp;
 pub mod lag;
 pub mod rk4;
 pub mod table;

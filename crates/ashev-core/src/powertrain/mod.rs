@@ -454,3 +454,6 @@ fn wheel_capacity_w(
 
 #[cfg(test)]
 mod tests;
+
+#[cfg(test)]
+mod ecms_tests;

@@ -15,6 +15,8 @@ _Law = Callable[[float, dict[str, float], tuple[float, float, float, float]], Se
 __all__ = [
     "ActiveSuspensionMetrics",
     "EnergyAudit",
+    "MassParts",
+    "MassSummary",
     "AshevError",
     "Result",
     "RideMetrics",
@@ -137,6 +139,29 @@ class SocBalance(_SocBalanceRequired, total=False):
 
     jump: list[list[float]]
 
+class MassParts(TypedDict):
+    """The parts of a test mass, kg (`powertrain.mass.parts`)."""
+
+    glider_kg: float
+    engine_kg: float
+    exhaust_kg: float
+    gearbox_kg: float
+    motor_kg: float
+    battery_kg: float
+    cargo_kg: float
+
+
+class MassSummary(TypedDict):
+    """The `powertrain.mass` section of a summary: the test mass the run used, kg, its sprung part, and
+    what it is made of; `mode` is `built_up` (the sum of the parts) or `fixed` (the ride section's
+    masses as written)."""
+
+    mode: str
+    test_mass_kg: float
+    sprung_mass_kg: float
+    parts: MassParts
+
+
 class _PowertrainRequired(TypedDict):
     kind: str
     engine_map: str
@@ -173,6 +198,7 @@ class _PowertrainRequired(TypedDict):
     battery_limited_time_s: float
     as_supply_energy_j: float
     audit: EnergyAudit
+    mass: MassSummary
 
 class PowertrainSummary(_PowertrainRequired, total=False):
     """The `powertrain` section of a summary: fuel, emissions, the battery, shortage and the energy audit
