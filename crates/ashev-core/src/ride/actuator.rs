@@ -30,7 +30,7 @@ pub struct ElectromagneticSpec {
     /// Force constant `k_F` (force per coil current), N/A, in (0, 1e5].
     pub force_constant_n_per_a: f64,
     /// Coil resistance `R`, Ω, in [0, 1e3], with `R / k_F²` at most
-    /// [`MAX_COPPER_COEFFICIENT_W_PER_N2`] (0.1 W/N²).
+    /// `MAX_COPPER_COEFFICIENT_W_PER_N2` (0.1 W/N²).
     pub resistance_ohm: f64,
 }
 

@@ -266,7 +266,7 @@ impl RideModel {
 
     /// Whether the step `dt_s` (s) is at most [`RideModel::max_step_s`]. Decided first by an upper bound
     /// on the largest eigenvalue magnitude (the largest absolute row sum of the balanced closed-loop
-    /// matrix, see [`balanced_radius_bound`]): a step within the limit of that bound is within the exact
+    /// matrix, see `balanced_radius_bound`): a step within the limit of that bound is within the exact
     /// limit, since the limit falls as |λ| grows. Only a step the bound cannot decide costs the
     /// eigen-analysis, so a sweep's points are checked in a few microseconds each.
     pub fn step_within_limit(&self, dt_s: f64) -> bool {
