@@ -48,17 +48,7 @@ impl Default for BaselineSpec {
 impl BaselineSpec {
     /// Range checks; `field` relative to the `baseline` mapping.
     pub fn validate(&self) -> std::result::Result<(), Invalid> {
-        check::in_range("soc_low", self.soc_low, 0.0, 1.0, "")?;
-        check::in_range("soc_high", self.soc_high, 0.0, 1.0, "")?;
-        if self.soc_high <= self.soc_low {
-            return Err(Invalid::new(
-                "soc_high",
-                format!(
-                    "must be above soc_low ({}), got {}",
-                    self.soc_low, self.soc_high
-                ),
-            ));
-        }
+        super::spec::check_soc_band(self.soc_low, self.soc_high)?;
         if let Some(t) = self.charge_torque_n_m {
             check::in_range("charge_torque_n_m", t, 0.0, 1000.0, "N·m")?;
         }

@@ -61,17 +61,7 @@ impl EcmsSpec {
             1001.0,
             "",
         )?;
-        check::in_range("soc_low", self.soc_low, 0.0, 1.0, "")?;
-        check::in_range("soc_high", self.soc_high, 0.0, 1.0, "")?;
-        if self.soc_high <= self.soc_low {
-            return Err(Invalid::new(
-                "soc_high",
-                format!(
-                    "must be above soc_low ({}), got {}",
-                    self.soc_low, self.soc_high
-                ),
-            ));
-        }
+        super::spec::check_soc_band(self.soc_low, self.soc_high)?;
         Ok(())
     }
 }

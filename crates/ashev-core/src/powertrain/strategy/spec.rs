@@ -163,3 +163,17 @@ impl StrategySpec {
         })
     }
 }
+
+/// The SOC band of a manager: `soc_low` and `soc_high` each in [0, 1], `soc_high` above `soc_low`;
+/// `Invalid.field` relative to the manager's mapping.
+pub(super) fn check_soc_band(soc_low: f64, soc_high: f64) -> std::result::Result<(), Invalid> {
+    crate::check::in_range("soc_low", soc_low, 0.0, 1.0, "")?;
+    crate::check::in_range("soc_high", soc_high, 0.0, 1.0, "")?;
+    if soc_high <= soc_low {
+        return Err(Invalid::new(
+            "soc_high",
+            format!("must be above soc_low ({soc_low}), got {soc_high}"),
+        ));
+    }
+    Ok(())
+}
