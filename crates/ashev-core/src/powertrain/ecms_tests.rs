@@ -164,11 +164,13 @@ fn a_dear_battery_is_charged_a_free_one_drained_and_energy_is_conserved() {
     assert!(free.fuel_g < dear.fuel_g);
     for s in [&dear, &free] {
         let a = &s.audit;
+        // Relative to all the energy put in: with a free battery the light built-up car may burn no
+        // fuel at all on ECE-15.
         assert!(
-            a.residual_j.abs() < 1e-6 * a.fuel_energy_j,
+            a.residual_j.abs() < 1e-6 * a.sources_j,
             "residual {} of {}",
             a.residual_j,
-            a.fuel_energy_j
+            a.sources_j
         );
         // Limits respected: the battery stayed inside (0, 1) and the trace was met.
         let (_, end) = soc(s);
